@@ -1,0 +1,136 @@
+// The one client for legtune's HTTP API (docs/api.md). Every view talks to the service through
+// this module: JSON in and out, errors as ApiError (status + the service's JSON body, which names
+// the field), the optional bearer token, and Server-Sent Events subscriptions.
+
+const TOKEN_KEY = 'legtune.token';
+
+/// An error answer from the service. `body` is its JSON ({error, field, value, lower, upper, …}).
+export class ApiError extends Error {
+  constructor(status, body, path) {
+    const text = body && body.error ? body.error : `HTTP ${status}`;
+    super(body && body.field ? `${text} (${body.field})` : text);
+    this.name = 'ApiError';
+    this.status = status;
+    this.body = body || {};
+    this.field = this.body.field;
+    this.path = path;
+  }
+}
+
+/// The token for a service bound beyond loopback. The server prints the page's address with
+/// "#token=TOKEN" (a fragment is never sent over the network); captureToken() takes it from there
+/// once, keeps it in sessionStorage for the tab, and clears it from the address bar. Empty when
+/// none is needed.
+export function captureToken() {
+  const m = /^#token=([^&]+)/.exec(location.hash);
+  if (!m) return;
+  sessionStorage.setItem(TOKEN_KEY, decodeURIComponent(m[1]));
+  history.replaceState(null, '', `${location.pathname}${location.search}#/`);
+}
+
+export function token() {
+  return sessionStorage.getItem(TOKEN_KEY) || '';
+}
+
+export function setToken(value) {
+  if (value) sessionStorage.setItem(TOKEN_KEY, value);
+  else sessionStorage.removeItem(TOKEN_KEY);
+}
+
+function headers(hasBody) {
+  const h = { Accept: 'application/json' };
+  if (hasBody) h['Content-Type'] = 'application/json';
+  const t = token();
+  if (t) h.Authorization = `Bearer ${t}`;
+  return h;
+}
+
+/// One request. Resolves to the parsed JSON body (or null for an empty one); rejects with
+/// ApiError for any non-2xx answer, and with the fetch error when the service is unreachable.
+export async function request(method, path, body, { signal } = {}) {
+  const hasBody = body !== undefined;
+  const response = await fetch(path, {
+    method,
+    headers: headers(hasBody),
+    body: hasBody ? JSON.stringify(body) : undefined,
+    signal,
+  });
+  const text = await response.text();
+  let json = null;
+  if (text) {
+    try {
+      json = JSON.parse(text);
+    } catch {
+      json = { error: text.slice(0, 200) };
+    }
+  }
+  if (!response.ok) throw new ApiError(response.status, json, path);
+  return json;
+}
+
+export const api = {
+  get: (path, options) => request('GET', path, undefined, options),
+  post: (path, body = {}, options) => request('POST', path, body, options),
+  put: (path, body = {}, options) => request('PUT', path, body, options),
+  del: (path, options) => request('DELETE', path, undefined, options),
+};
+
+/// Subscribes to a Server-Sent Events stream. `handlers` maps event names to functions of the
+/// parsed JSON data ('message' for unnamed events; 'open' and 'error' get the raw event).
+/// EventSource cannot send headers, so the token travels as ?token=. Returns a function that
+/// closes the stream. The browser reconnects by itself after a drop.
+export function subscribe(path, handlers) {
+  const t = token();
+  const url = t ? `${path}${path.includes('?') ? '&' : '?'}token=${encodeURIComponent(t)}` : path;
+  const source = new EventSource(url);
+  for (const [name, handler] of Object.entries(handlers)) {
+    if (name === 'open' || name === 'error') {
+      source.addEventListener(name, handler);
+      continue;
+    }
+    source.addEventListener(name, (event) => {
+      let data = event.data;
+      try {
+        data = JSON.parse(event.data);
+      } catch {
+        /* plain-text event: pass it as is */
+      }
+      handler(data, event);
+    });
+  }
+  return () => source.close();
+}
+
+/// Calls `fn` at most once per `ms` after the last call, and never while an earlier call is still
+/// running (the newest arguments win). Used for the live preview while a slider moves.
+export function debounceLatest(fn, ms) {
+  let timer = null;
+  let running = false;
+  let pending = null;
+  const run = async () => {
+    if (running || !pending) return;
+    running = true;
+    const args = pending;
+    pending = null;
+    try {
+      await fn(...args);
+    } finally {
+      running = false;
+      if (pending) timer = setTimeout(run, 0);
+    }
+  };
+  const call = (...args) => {
+    pending = args;
+    clearTimeout(timer);
+    timer = setTimeout(run, ms);
+  };
+  call.flush = () => {
+    clearTimeout(timer);
+    return run();
+  };
+  call.cancel = () => {
+    clearTimeout(timer);
+    pending = null;
+  };
+  return call;
+}

@@ -1,0 +1,8 @@
+// The page's entry point: take a token from the address, load every view, then route.
+import { captureToken } from './api.js';
+import './views.js';
+import { start } from './router.js';
+
+captureToken();
+start();
+document.documentElement.dataset.ready = 'true';

@@ -1,0 +1,121 @@
+// Line plots on uPlot (bundled, served from /vendor/). One helper builds every chart of the page so
+// that they share axes styling, units in the axis labels, legends and the baseline-grey /
+// tuned-in-colour convention. Charts follow their container's size.
+// uPlot comes from /vendor/uPlot.iife.min.js (a classic script in index.html): window.uPlot.
+const uPlot = () => window.uPlot;
+
+const css = (name) => getComputedStyle(document.documentElement).getPropertyValue(name).trim();
+
+/// The series colours, Okabe–Ito order (blue first: it is "tuned"), read from style.css.
+export function palette() {
+  return ['--oi-blue', '--oi-vermillion', '--oi-green', '--oi-purple', '--oi-orange', '--oi-sky', '--oi-black'].map(css);
+}
+export const baselineColour = () => css('--baseline');
+export const tunedColour = () => css('--tuned');
+
+const axisStyle = () => ({
+  stroke: css('--ink-soft'),
+  grid: { stroke: css('--line-soft'), width: 1 },
+  ticks: { stroke: css('--line'), width: 1, size: 4 },
+  font: '11px system-ui, sans-serif',
+  labelFont: '11px system-ui, sans-serif',
+  size: 34,
+  labelSize: 16,
+  gap: 3,
+});
+
+/// A line chart in `container`. spec = {
+///   title, xLabel, yLabel,                     // axis labels carry the unit: "Torque (N·m/kg)"
+///   x: number[],                               // shared x values
+///   series: [{label, values, colour, dash, width, fill}],
+///   legend: true|false, yRange: [lo, hi] (optional), compact: bool (small multiples) }
+/// Returns {update(spec), destroy()}; update keeps the chart when the series layout is unchanged.
+export function linePlot(container, spec) {
+  let chart = null;
+  let layoutKey = '';
+  let current = spec;
+
+  const size = () => {
+    const r = container.getBoundingClientRect();
+    const legendH = current.legend === false ? 0 : legendHeight(container);
+    const titleH = current.title ? 18 : 0;
+    return { width: Math.max(80, Math.floor(r.width)), height: Math.max(50, Math.floor(r.height - legendH - titleH)) };
+  };
+
+  const build = () => {
+    chart?.destroy();
+    const { width, height } = size();
+    const compact = !!current.compact;
+    const xAxis = { ...axisStyle(), label: current.xLabel, size: compact ? 22 : 30, labelSize: current.xLabel ? 14 : 0 };
+    const yAxis = { ...axisStyle(), label: current.yLabel, size: compact ? 32 : 40, labelSize: current.yLabel ? 14 : 0 };
+    if (compact) {
+      xAxis.font = yAxis.font = '10px system-ui, sans-serif';
+      xAxis.ticks = { ...xAxis.ticks, size: 3 };
+    }
+    const options = {
+      title: current.title,
+      width,
+      height,
+      cursor: { drag: { x: false, y: false }, points: { size: 5 } },
+      legend: { show: current.legend !== false, live: !compact },
+      scales: {
+        x: { time: false, range: current.xRange ? () => current.xRange : undefined },
+        y: current.yRange ? { range: current.yRange } : { range: (u, lo, hi) => padRange(lo, hi) },
+      },
+      axes: [xAxis, yAxis],
+      series: [
+        { label: current.xLabel || 'x' },
+        ...current.series.map((s) => ({
+          label: s.label,
+          stroke: s.colour,
+          width: s.width ?? 1.75,
+          dash: s.dash,
+          fill: s.fill,
+          points: { show: false },
+          value: (u, v) => (v == null ? '–' : v.toFixed(2)),
+        })),
+      ],
+    };
+    chart = new (uPlot())(options, data(), container);
+    layoutKey = key(current);
+  };
+
+  const data = () => [current.x, ...current.series.map((s) => s.values)];
+  const key = (s) => JSON.stringify([s.title, s.xLabel, s.yLabel, s.x.length, s.series.map((x) => [x.label, x.colour, x.dash])]);
+
+  const observer = new ResizeObserver(() => {
+    if (!chart) return;
+    const next = size();
+    if (next.width !== chart.width || next.height !== chart.height) chart.setSize(next);
+  });
+  observer.observe(container);
+  build();
+
+  return {
+    update(next) {
+      current = next;
+      if (key(next) !== layoutKey) build();
+      else chart.setData(data());
+    },
+    destroy() {
+      observer.disconnect();
+      chart?.destroy();
+      chart = null;
+    },
+    get chart() {
+      return chart;
+    },
+  };
+}
+
+function legendHeight(container) {
+  const legend = container.querySelector('.u-legend');
+  return legend ? legend.getBoundingClientRect().height : 18;
+}
+
+function padRange(lo, hi) {
+  if (!Number.isFinite(lo) || !Number.isFinite(hi)) return [0, 1];
+  if (lo === hi) return [lo - 1, hi + 1];
+  const pad = 0.06 * (hi - lo);
+  return [lo - pad, hi + pad];
+}

@@ -1,0 +1,213 @@
+// The tuning screen's plots, from the plot data of docs/api.md (baseline: GET /api/plots/baseline;
+// tuned: the plots of the last preview or generate). Baseline grey, tuned in colour; every axis
+// names its unit. Four panels:
+//   commanded torque per task — small multiples over every incline (columns) for ankle and knee
+//                               (rows) at one speed: the automatic carry-over made visible;
+//   impedance over stance      — stiffness, equilibrium, damping per incline for one joint;
+//   swing knee trajectory      — the knee's swing reference per incline;
+//   sit-stand knee torque      — sit-to-stand and stand-to-sit.
+import { h } from './ui.js';
+import { linePlot, baselineColour, tunedColour } from './plots.js';
+
+const css = (name) => getComputedStyle(document.documentElement).getPropertyValue(name).trim();
+
+/// Colours per incline, decline → incline, from the Okabe–Ito palette.
+function inclineColours() {
+  return { '-10': css('--oi-blue'), '-5': css('--oi-sky'), 0: css('--oi-black'), 5: css('--oi-orange'), 10: css('--oi-vermillion') };
+}
+const colourOf = (incline, i) => inclineColours()[String(incline)] ?? [css('--oi-green'), css('--oi-purple')][i % 2];
+
+const inclineText = (d) => (d === 0 ? 'level' : `${d > 0 ? '+' : '−'}${Math.abs(d)}°`);
+const JOINTS = [
+  ['ankle', 'Ankle'],
+  ['knee', 'Knee'],
+];
+const IMPEDANCE = [
+  ['stiffness_Nm_per_rad_kg', 'Stiffness', 'N·m/rad/kg'],
+  ['equilibrium_deg', 'Equilibrium', '°'],
+  ['damping_Nms_per_rad_kg', 'Damping', 'N·m·s/rad/kg'],
+];
+
+/// Draws (first call) or updates the plots. `store` keeps the charts between calls.
+export function renderPlots(container, store, baseline, tuned, { preview } = {}) {
+  if (!baseline || !tuned) return;
+  if (!store.built) build(container, store, baseline);
+  store.tuned = tuned;
+  store.baseline = baseline;
+  store.badge.hidden = !preview;
+  draw(store);
+}
+
+function build(container, store, baseline) {
+  const speeds = [...new Set(baseline.walking.map((t) => t.speed_mps))].sort((a, b) => a - b);
+  store.speed = baseline.impedance_speed_mps ?? speeds[Math.floor(speeds.length / 2)];
+  store.joint = 'knee';
+  store.inclines = [...new Set(baseline.walking.map((t) => t.incline_deg))].sort((a, b) => a - b);
+  store.charts = {};
+
+  const speedPicker = segmented('Speed', speeds.map((v) => [v, `${v} m/s`]), store.speed, (v) => {
+    store.speed = Number(v);
+    draw(store);
+  }, 'speed');
+  const jointPicker = segmented('Joint', JOINTS.map(([k, l]) => [k, l]), store.joint, (v) => {
+    store.joint = v;
+    draw(store);
+  }, 'joint');
+  store.badge = h('span', { class: 'badge preview-badge', id: 'preview-badge', hidden: true }, 'Preview — not recorded');
+
+  const legend = h('div', { class: 'plot-legend small', 'aria-label': 'Legend' },
+    key(baselineColour(), 'baseline (untuned)', 'dash'),
+    key(tunedColour(), 'tuned'),
+    h('span', { class: 'legend-sep' }),
+    ...store.inclines.map((d, i) => key(colourOf(d, i), inclineText(d))));
+
+  // Torque small multiples.
+  const torqueGrid = h('div', { class: 'multiples', style: { '--cols': store.inclines.length } });
+  for (const [joint, jointLabel] of JOINTS) {
+    torqueGrid.append(h('div', { class: 'multiples-row-label' }, h('span', {}, jointLabel)));
+    for (const incline of store.inclines) {
+      const cell = h('div', { class: 'plot cell', dataset: { joint, incline } });
+      torqueGrid.append(cell);
+      store.charts[`torque:${joint}:${incline}`] = { cell, joint, incline };
+    }
+  }
+  const torquePanel = h('section', { class: 'plot-panel torque-panel', 'aria-labelledby': 'torque-title' },
+    h('header', {}, h('h2', { id: 'torque-title' }, 'Commanded torque per task'),
+      h('span', { class: 'small muted' }, 'N·m/kg over the gait cycle (%), every trained incline'), speedPicker),
+    torqueGrid);
+
+  const impedanceRow = h('div', { class: 'impedance-row' });
+  for (const [field] of IMPEDANCE) {
+    const cell = h('div', { class: 'plot' });
+    impedanceRow.append(cell);
+    store.charts[`imp:${field}`] = { cell };
+  }
+  const impedancePanel = h('section', { class: 'plot-panel impedance-panel', 'aria-labelledby': 'imp-title' },
+    h('header', {}, h('h2', { id: 'imp-title' }, 'Impedance over stance'), h('span', { class: 'small muted' }, `per incline at ${store.speed} m/s`), jointPicker),
+    impedanceRow);
+
+  const swingCell = h('div', { class: 'plot' });
+  const sitCell = h('div', { class: 'plot' });
+  store.charts.swing = { cell: swingCell };
+  store.charts.sit = { cell: sitCell };
+  const swingPanel = h('section', { class: 'plot-panel swing-panel', 'aria-labelledby': 'swing-title' },
+    h('header', {}, h('h2', { id: 'swing-title' }, 'Swing knee angle')), swingCell);
+  const sitPanel = h('section', { class: 'plot-panel sit-panel', 'aria-labelledby': 'sit-title' },
+    h('header', {}, h('h2', { id: 'sit-title' }, 'Sit-stand')), sitCell);
+
+  container.replaceChildren(
+    h('div', { class: 'plots-head' }, legend, store.badge),
+    torquePanel,
+    h('div', { class: 'plots-bottom' }, impedancePanel, swingPanel, sitPanel));
+  store.built = true;
+}
+
+function draw(store) {
+  const { baseline, tuned } = store;
+  const x = baseline.phase_pct;
+  const task = (plots, incline, speed = store.speed) => plots.walking.find((t) => t.incline_deg === incline && t.speed_mps === speed);
+
+  // Torque: one y range per joint across all inclines, so the panels compare at a glance.
+  for (const [joint] of JOINTS) {
+    const pairs = store.inclines.map((incline) => [incline, task(baseline, incline), task(tuned, incline)]);
+    const range = rangeOf(pairs.flatMap(([, b, t]) => [b?.[joint]?.torque_Nm_per_kg, t?.[joint]?.torque_Nm_per_kg]));
+    for (const [incline, b, t] of pairs) {
+      const entry = store.charts[`torque:${joint}:${incline}`];
+      plot(entry, {
+        title: `${joint === 'ankle' ? 'Ankle' : 'Knee'} ${inclineText(incline)}`,
+        x,
+        xRange: [0, 100],
+        compact: true,
+        legend: false,
+        yRange: range,
+        series: [
+          { label: 'baseline', values: b?.[joint]?.torque_Nm_per_kg ?? [], colour: baselineColour(), width: 1.5, dash: [4, 3] },
+          { label: 'tuned', values: t?.[joint]?.torque_Nm_per_kg ?? [], colour: tunedColour(), width: 2 },
+        ],
+      });
+    }
+  }
+
+  // Impedance per incline at the impedance speed, for the chosen joint.
+  const impSpeed = baseline.impedance_speed_mps ?? store.speed;
+  for (const [field, label, unit] of IMPEDANCE) {
+    const series = [];
+    store.inclines.forEach((incline, i) => {
+      const b = task(baseline, incline, impSpeed)?.[store.joint]?.[field];
+      if (b) series.push({ label: `baseline ${inclineText(incline)}`, values: b, colour: baselineColour(), width: 1.25, dash: [4, 3] });
+    });
+    store.inclines.forEach((incline, i) => {
+      const t = task(tuned, incline, impSpeed)?.[store.joint]?.[field];
+      if (t) series.push({ label: `tuned ${inclineText(incline)}`, values: t, colour: colourOf(incline, i), width: 1.75 });
+    });
+    plot(store.charts[`imp:${field}`], {
+      title: `${store.joint === 'ankle' ? 'Ankle' : 'Knee'} ${label.toLowerCase()}`,
+      x, xRange: [0, 100], xLabel: 'Gait cycle (%)', yLabel: unit, legend: false, compact: true, series,
+    });
+  }
+
+  // Swing knee angle per incline at the chosen speed.
+  const swing = [];
+  store.inclines.forEach((incline) => {
+    const b = task(baseline, incline)?.knee?.swing_reference_deg;
+    if (b) swing.push({ label: `baseline ${inclineText(incline)}`, values: b, colour: baselineColour(), width: 1.25, dash: [4, 3] });
+  });
+  store.inclines.forEach((incline, i) => {
+    const t = task(tuned, incline)?.knee?.swing_reference_deg;
+    if (t) swing.push({ label: `tuned ${inclineText(incline)}`, values: t, colour: colourOf(incline, i), width: 1.75 });
+  });
+  plot(store.charts.swing, { title: `Knee flexion at ${store.speed} m/s`, x, xRange: [0, 100], xLabel: 'Gait cycle (%)', yLabel: '°', legend: false, compact: true, series: swing });
+
+  // Sit-stand knee torque, both motions.
+  const sitSeries = [];
+  const motions = [
+    ['sit_to_stand', 'sit-to-stand', css('--oi-blue')],
+    ['stand_to_sit', 'stand-to-sit', css('--oi-vermillion')],
+  ];
+  for (const [activity, label] of motions) {
+    const b = baseline.sit_stand?.find((m) => m.activity === activity)?.knee?.torque_Nm_per_kg;
+    if (b) sitSeries.push({ label: `baseline ${label}`, values: b, colour: baselineColour(), width: 1.25, dash: [4, 3] });
+  }
+  for (const [activity, label, colour] of motions) {
+    const t = tuned.sit_stand?.find((m) => m.activity === activity)?.knee?.torque_Nm_per_kg;
+    if (t) sitSeries.push({ label: `tuned ${label}`, values: t, colour, width: 1.75 });
+  }
+  plot(store.charts.sit, { title: 'Knee torque', x, xRange: [0, 100], xLabel: 'Motion (%)', yLabel: 'N·m/kg', legend: false, compact: true, series: sitSeries });
+  if (!store.sitLegend) {
+    store.sitLegend = h('div', { class: 'plot-legend small inline' }, ...motions.map(([, label, colour]) => key(colour, label)));
+    store.charts.sit.cell.before(store.sitLegend);
+  }
+}
+
+function plot(entry, spec) {
+  if (entry.chart) entry.chart.update(spec);
+  else entry.chart = linePlot(entry.cell, spec);
+}
+
+function rangeOf(arrays) {
+  let lo = Infinity;
+  let hi = -Infinity;
+  for (const a of arrays) for (const v of a || []) if (v != null) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+  if (!Number.isFinite(lo)) return undefined;
+  const pad = 0.08 * (hi - lo || 1);
+  return [lo - pad, hi + pad];
+}
+
+function key(colour, label, style) {
+  return h('span', { class: 'legend-key' },
+    h('span', { class: `swatch ${style || ''}`, style: { '--c': colour }, 'aria-hidden': 'true' }), label);
+}
+
+/// A row of toggle buttons (one pressed), keyboard-reachable, labelled.
+function segmented(label, options, value, onChange, id) {
+  const group = h('div', { class: 'segmented', role: 'group', 'aria-label': label, id: `seg-${id}` });
+  for (const [v, text] of options) {
+    const b = h('button', { type: 'button', 'aria-pressed': String(v === value), dataset: { value: String(v) } }, text);
+    b.addEventListener('click', () => {
+      group.querySelectorAll('button').forEach((x) => x.setAttribute('aria-pressed', String(x === b)));
+      onChange(v);
+    });
+    group.append(b);
+  }
+  return group;
+}

@@ -1,0 +1,4 @@
+// Every view of the page, imported once: each module calls registerView (router.js) when it is
+// loaded. Add a view by adding its import here; the order below is the routes' matching order.
+import './tuning.js';
+import './help.js';
