@@ -109,17 +109,21 @@ function mountTuning(section, patientId) {
       s.separation = params.max_sit_stand_separation_pct ?? null;
       await waitUntilReady();
       if (s.disposed) return;
-      const [state, baseline, sessions] = await Promise.all([
+      const normative = Object.fromEntries(s.table.map((p) => [p.key, p.normative]));
+      const [state, baseline, baselineFit, sessions] = await Promise.all([
         loadState(),
         api.get('/api/plots/baseline'),
+        api.post(`${base}/preview`, { parameters: normative, split_sit_stand: false }),
         api.get(`${base}/sessions`).catch(() => ({ sessions: [] })),
       ]);
       if (s.disposed) return;
       s.baselinePlots = baseline;
+      s.baselineFit = baselineFit;
       s.sessionStart = sessionStart(sessions.sessions) ?? s.sessionStart;
       build();
       adopt(state, { quiet: true });
       cleanups.push(subscribeToPatient());
+      performance.mark('legtune-interactive');
       document.documentElement.dataset.tuningReady = 'true';
     } catch (error) {
       if (s.disposed) return;
@@ -488,7 +492,9 @@ function mountTuning(section, patientId) {
       ['sit_stand', 'knee', 'Sit-stand · knee'],
       ['sit_stand', 'ankle', 'Sit-stand · ankle'],
     ];
-    ui.gauges.replaceChildren(...items.map(([activity, joint, label]) => gauge(label, vaf[activity]?.[joint], `${activity}-${joint}`)));
+    const base = s.baselineFit?.vaf || {};
+    ui.gauges.replaceChildren(...items.map(([activity, joint, label]) =>
+      gauge(label, vaf[activity]?.[joint], base[activity]?.[joint], `${activity}-${joint}`)));
   }
 
   function renderWarnings(result) {
@@ -675,24 +681,36 @@ function mountTuning(section, patientId) {
 
 // ---------------------------------------------------------------- pieces
 
-function gauge(label, fraction, id) {
-  const f = Number.isFinite(fraction) ? Math.max(0, Math.min(1, fraction)) : null;
-  // Bands for the eye only; the number is what counts (see the clinician's guide).
-  const band = f === null ? 'none' : f >= 0.9 ? 'good' : f >= 0.75 ? 'fair' : 'poor';
+/// A half-circle VAF gauge with the baseline's VAF as a grey tick. No colour bands: there is no
+/// fixed good value (the walking VAF includes scatter no model follows), the comparison that
+/// means something is against the baseline.
+function gauge(label, fraction, baseline, id) {
+  const clamp = (v) => (Number.isFinite(v) ? Math.max(0, Math.min(1, v)) : null);
+  const f = clamp(fraction);
+  const b = clamp(baseline);
   const r = 26;
   const circumference = Math.PI * r; // half circle
   const arc = f === null ? 0 : f * circumference;
+  const at = (v, radius) => {
+    const angle = Math.PI * (1 - v);
+    return [32 + radius * Math.cos(angle), 32 - radius * Math.sin(angle)].map((n) => n.toFixed(2));
+  };
+  const tick = b === null ? '' : `<line x1="${at(b, r - 6)[0]}" y1="${at(b, r - 6)[1]}" x2="${at(b, r + 6)[0]}" y2="${at(b, r + 6)[1]}" stroke="var(--baseline)" stroke-width="2.5"/>`;
   const svg = `<svg viewBox="0 0 64 36" width="64" height="36" aria-hidden="true">
     <path d="M6 32 A26 26 0 0 1 58 32" fill="none" stroke="var(--line-soft)" stroke-width="7"/>
     <path d="M6 32 A26 26 0 0 1 58 32" fill="none" stroke="currentColor" stroke-width="7"
-      stroke-dasharray="${arc.toFixed(2)} ${circumference.toFixed(2)}"/></svg>`;
+      stroke-dasharray="${arc.toFixed(2)} ${circumference.toFixed(2)}"/>${tick}</svg>`;
   const node = h('div', {
-    class: `gauge ${band}`, id: `gauge-${id}`, role: 'meter', 'aria-valuemin': 0, 'aria-valuemax': 100,
-    'aria-valuenow': f === null ? 0 : Math.round(1000 * f) / 10, 'aria-label': `VAF ${label}`,
+    class: `gauge${f === null ? ' none' : ''}`, id: `gauge-${id}`, role: 'meter', 'aria-valuemin': 0, 'aria-valuemax': 100,
+    'aria-valuenow': f === null ? 0 : Math.round(1000 * f) / 10,
+    'aria-label': `VAF ${label}${b === null ? '' : `, baseline ${percent(b)}`}`,
     dataset: { vaf: f === null ? '' : String(fraction) },
   });
   node.innerHTML = svg;
-  node.append(h('div', { class: 'gauge-text' }, h('div', { class: 'gauge-value num' }, f === null ? '–' : percent(f)), h('div', { class: 'gauge-label' }, label)));
+  node.append(h('div', { class: 'gauge-text' },
+    h('div', { class: 'gauge-value num' }, f === null ? '–' : percent(f)),
+    h('div', { class: 'gauge-label' }, label),
+    b === null ? null : h('div', { class: 'gauge-base num' }, `baseline ${percent(b)}`)));
   return node;
 }
 
