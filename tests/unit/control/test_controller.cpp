@@ -337,7 +337,7 @@ TEST(Controller, ModelSwapHappensBetweenTicksAndRampsWithoutJump) {
   const double ramp = f.model->device.model_ramp_time_s;
   const double ratio = f.walker.dt_s / ramp;
   const double from = prev.joints[0].torque_Nm;
-  double prev_target = 0.0;
+  double prev_target = 0.0, largest_step = 0.0;
   int ramp_ticks = 0;
   for (int k = 0; k < static_cast<int>(ramp / f.walker.dt_s) + 5; ++k) {
     const ControllerOutputs o = f.step(frozen(f.t));
@@ -347,6 +347,7 @@ TEST(Controller, ModelSwapHappensBetweenTicksAndRampsWithoutJump) {
     if (k == 0) prev_target = target;
     const double step = std::abs(o.joints[0].torque_Nm - prev.joints[0].torque_Nm);
     EXPECT_LE(step, ratio * std::abs(target - from) + std::abs(target - prev_target) + 1e-9);
+    largest_step = std::max(largest_step, step);
     if (has(o, StatusFlag::kModelRamping)) ++ramp_ticks;
     if (k == 0) {
       EXPECT_TRUE(has(o, StatusFlag::kModelRamping));  // swapped in at the very next tick
@@ -358,7 +359,9 @@ TEST(Controller, ModelSwapHappensBetweenTicksAndRampsWithoutJump) {
     prev_target = target;
   }
   EXPECT_NEAR(ramp_ticks, ramp / f.walker.dt_s, 1.0);
-  EXPECT_GT(std::abs(prev_target - from), 10.0 * ratio * std::abs(prev_target - from));
+  // The ramp is what kept the steps small: the new model's torque differs from the old one by
+  // many times the largest step (an instant swap would make one step the whole difference).
+  EXPECT_GT(std::abs(prev_target - from), 10.0 * largest_step);
 }
 
 TEST(Controller, SitStandModeChangesOnlyWhenQuietAndStanding) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <nlohmann/json.hpp>
 
 #include "legtune/core/atomic_file.hpp"
@@ -151,18 +153,35 @@ TEST(Synthetic, IndividualityOfTheOrderThePaperReports) {
   }
 }
 
+// Measured over the ten subjects (the printout): K estimate / K from 0.945 to 1.169 (default
+// seed). Bound ±25 %: the worst deviation, 17 %, and half again (it was ±35 % on one subject).
+constexpr double kStiffnessTolerance = 0.25;
+
 TEST(Synthetic, StanceTorqueFollowsTheGeneratorsImpedanceLaw) {
-  // Stride-to-stride torque changes in stance follow −K·δθ: the regression slope of ankle moment
-  // on ankle angle across strides at mid-stance is close to −K of the generator.
+  // Stride-to-stride torque changes in stance follow −K·δθ − B·δθ̇ plus the ankle's own small
+  // torque noise: the regression slope of ankle moment on ankle angle across one subject's strides
+  // at mid-stance estimates −K of the generator. The estimate scatters from subject to subject
+  // (few strides, the damping term and the noise are not in the regressor); the tolerance is from
+  // that measured scatter, printed below for every subject.
   const Dataset& d = population();
-  const Trial& t = *d.find(0, walking_task(1.0, 0.0));
   const int k = 45;  // s = 0.3, mid-stance
-  const auto th = t.channel(Channel::kAnkleAngle).row(k).array();
-  const auto tau = t.channel(Channel::kAnkleMoment).row(k).array();
-  const double cov = ((th - th.mean()) * (tau - tau.mean())).sum();
-  const double var = (th - th.mean()).square().sum();
-  const double k_true = synthetic_stance_impedance(Joint::kAnkle, 0.3 / 0.61).stiffness_Nm_per_rad_kg;
-  EXPECT_NEAR(-cov / var, k_true, 0.35 * k_true);
+  double lo = 1e9, hi = -1e9;
+  for (std::size_t subject = 0; subject < d.subjects().size(); ++subject) {
+    const Trial& t = *d.find(subject, walking_task(1.0, 0.0));
+    const double toe_off = t.toe_off_phase.mean();
+    const auto th = t.channel(Channel::kAnkleAngle).row(k).array();
+    const auto tau = t.channel(Channel::kAnkleMoment).row(k).array();
+    const double cov = ((th - th.mean()) * (tau - tau.mean())).sum();
+    const double var = (th - th.mean()).square().sum();
+    const double k_true =
+        synthetic_stance_impedance(Joint::kAnkle, 0.3 / toe_off).stiffness_Nm_per_rad_kg;
+    const double ratio = -cov / var / k_true;
+    std::printf("%s: K estimate / K = %.3f\n", d.subjects()[subject].id.c_str(), ratio);
+    lo = std::min(lo, ratio);
+    hi = std::max(hi, ratio);
+    EXPECT_NEAR(ratio, 1.0, kStiffnessTolerance) << d.subjects()[subject].id;
+  }
+  std::printf("K estimate / K over subjects: %.3f to %.3f\n", lo, hi);
 }
 
 TEST(DataInfoCli, SyntheticJsonListsEverything) {

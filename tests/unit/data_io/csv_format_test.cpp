@@ -299,14 +299,26 @@ TEST_F(CsvBadInput, BlankLineInTheMiddle) {
   auto lines = test::split_lines(good_);
   lines.insert(lines.begin() + 5, "");
   expect_csv_error(test::join_lines(lines), {"bad.csv:6", "row", "empty line"});
-  // ... but trailing blank lines are fine.
-  EXPECT_NO_THROW(parse_csv(good_ + "\n\n", "ok.csv"));
+  // ... but trailing blank lines are fine: the same data as without them.
+  expect_same_data(parse_csv(good_ + "\n\n", "ok.csv"), tiny_, 1e-12);
 }
 
 TEST_F(CsvBadInput, AcceptsWindowsLineEndings) {
   std::string crlf;
   for (const auto& l : test::split_lines(good_)) crlf += l + "\r\n";
-  EXPECT_NO_THROW(parse_csv(crlf, "crlf.csv"));
+  // The same data as the LF file, every channel, duration and toe-off.
+  const Dataset lf = parse_csv(good_, "lf.csv"), windows = parse_csv(crlf, "crlf.csv");
+  expect_same_data(windows, lf, 0.0);
+  ASSERT_EQ(windows.trials().size(), lf.trials().size());
+  for (std::size_t i = 0; i < lf.trials().size(); ++i) {
+    EXPECT_EQ(windows.trials()[i].stride_duration_s, lf.trials()[i].stride_duration_s);
+    const auto& a = windows.trials()[i].toe_off_phase;
+    const auto& b = lf.trials()[i].toe_off_phase;
+    ASSERT_EQ(a.size(), b.size());
+    for (Eigen::Index j = 0; j < a.size(); ++j) {
+      EXPECT_TRUE(a[j] == b[j] || (std::isnan(a[j]) && std::isnan(b[j]))) << i << " " << j;
+    }
+  }
 }
 
 }  // namespace

@@ -92,7 +92,8 @@ TEST(StanceFit, ActiveHeelStrikeBoundIsMetWithEqualityAndKkt) {
   EXPECT_EQ(r.active_set.front(), 0);
   const qp::QpResult& q = cache.last_qp_result();
   EXPECT_GT(q.inequality_multipliers[0], 0.0);
-  // KKT of the QP actually solved, recomputed independently of the solver's own report.
+  // KKT of the QP actually solved, recomputed from the cache's problem (kkt_residuals shares its
+  // code with the solver's report, so this is not independent; the stationarity by hand below is).
   const qp::KktResiduals kkt = qp::kkt_residuals(cache.last_problem(), q.x, q.equality_multipliers,
                                                  q.inequality_multipliers);
   EXPECT_LE(kkt.stationarity, 1e-9);

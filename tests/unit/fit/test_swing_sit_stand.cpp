@@ -109,11 +109,26 @@ TEST(SwingFit, TrajectoryOffsetEqualsRefitOnOffsetTrajectories) {
 
 TEST(SwingFit, TooFewTasksForTheDegreesIsAnError) {
   std::vector<Task> tasks = {walking_task(1.0, 0.0), walking_task(1.0, 5.0)};
-  std::vector<Curve> traj(2, Curve::Zero());
+  // Two trajectories a degree-10 Fourier series represents exactly.
+  std::vector<Curve> traj(2);
+  for (int k = 0; k < static_cast<int>(kPhasePoints); ++k) {
+    const double s = phase_at(static_cast<std::size_t>(k));
+    traj[0][k] = 0.5 + 0.3 * std::cos(2 * kPi * s) + 0.1 * std::sin(4 * kPi * s);
+    traj[1][k] = 0.55 + 0.35 * std::cos(2 * kPi * s) - 0.05 * std::cos(6 * kPi * s);
+  }
   EXPECT_THROW((void)SwingFitCache(Joint::kKnee, tasks, traj, {1.0, 1.0}, {}), Error);
+  // Degrees that two tasks can carry (constant in speed, linear in incline): the fit is exact at
+  // both tasks and halfway between them at the middle incline.
   SwingFitSettings s;
   s.joints[0] = {0, 1};
-  EXPECT_NO_THROW((void)SwingFitCache(Joint::kKnee, tasks, traj, {1.0, 1.0}, s));
+  SwingFitCache c(Joint::kKnee, tasks, traj, {1.0, 1.0}, s);
+  const SwingFitResult& r = c.solve();
+  for (int k = 0; k < static_cast<int>(kPhasePoints); ++k) {
+    const double ph = phase_at(static_cast<std::size_t>(k));
+    EXPECT_NEAR(evaluate_swing(r.model, ph, 1.0, 0.0), traj[0][k], 1e-9) << k;
+    EXPECT_NEAR(evaluate_swing(r.model, ph, 1.0, 5.0), traj[1][k], 1e-9) << k;
+    EXPECT_NEAR(evaluate_swing(r.model, ph, 1.0, 2.5), 0.5 * (traj[0][k] + traj[1][k]), 1e-9) << k;
+  }
 }
 
 TEST(SitStand, PhaseMapComesFromTheDataAndBothDirectionsFitWell) {
