@@ -1,10 +1,12 @@
 // Fit benchmarks (issue 4). Targets: one stance QP < 50 µs median; the whole model (15 tasks × 2
 // joints stance, both swing models, both sit-stand fits, continuity) < 10 ms on one core.
 //   build/bench/bench_fit --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-// What is timed: BM_WholeModel* time GaitModelFitter::solve_all + model() on caches built once
-// before the loop (the per-phase statistics, normal matrices, R factors, constraint rows and
-// swing/sit-stand sums: exactly what a tuning session keeps). BM_BuildCaches times building those
-// caches from a dataset already in memory (reading/generating the data is outside every timing).
+// What is timed: BM_SolveAll* time GaitModelFitter::solve_all (every fit plus the continuity step,
+// which solve_all runs once) on caches built once before the loop (the per-phase statistics,
+// normal matrices, R factors, constraint rows and swing/sit-stand sums: exactly what a tuning
+// session keeps), without / with a warm start. BM_BuildCaches times building those caches from a
+// dataset already in memory; BM_FitFromData times both, caches and a solve without warm start:
+// the whole model from data (reading/generating the data is outside every timing).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -63,24 +65,36 @@ void BM_StanceRefitAfterTorqueOffset(benchmark::State& state) {
 }
 BENCHMARK(BM_StanceRefitAfterTorqueOffset)->Unit(benchmark::kMicrosecond);
 
-void BM_WholeModelCold(benchmark::State& state) {
+void BM_SolveAllNoWarmStart(benchmark::State& state) {
   GaitModelFitter f(data());
   for (auto _ : state) {
     f.solve_all(false);
-    benchmark::DoNotOptimize(f.model());
+    benchmark::DoNotOptimize(&f);
+    benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_WholeModelCold)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SolveAllNoWarmStart)->Unit(benchmark::kMillisecond);
 
-void BM_WholeModelWarm(benchmark::State& state) {
+void BM_SolveAllWarm(benchmark::State& state) {
   GaitModelFitter f(data());
   f.solve_all(false);
   for (auto _ : state) {
     f.solve_all(true);
-    benchmark::DoNotOptimize(f.model());
+    benchmark::DoNotOptimize(&f);
+    benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_WholeModelWarm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SolveAllWarm)->Unit(benchmark::kMillisecond);
+
+void BM_FitFromData(benchmark::State& state) {
+  for (auto _ : state) {
+    GaitModelFitter f(data());
+    f.solve_all(false);
+    benchmark::DoNotOptimize(&f);
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_FitFromData)->Unit(benchmark::kMillisecond);
 
 void BM_BuildCaches(benchmark::State& state) {
   for (auto _ : state) {

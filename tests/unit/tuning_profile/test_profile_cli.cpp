@@ -1,6 +1,8 @@
 // End to end: the built `legtune` program in a temporary folder.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <nlohmann/json.hpp>
 
 #include "legtune/core/atomic_file.hpp"
@@ -30,8 +32,22 @@ TEST(ProfileCli, NewFromPresetShowAndValidate) {
 
   const auto text = run_cli("profile show " + quoted(file));
   ASSERT_EQ(text.exit_code, 0) << text.output;
-  EXPECT_NE(text.output.find("push_off_pct"), std::string::npos);
-  EXPECT_NE(text.output.find("50"), std::string::npos);
+  // Each parameter's own line carries its value (the bounds "[-50, 60]" are on every line, so
+  // looking for "50" anywhere would always pass).
+  auto value_on_line = [&](const std::string& key) {
+    std::istringstream lines(text.output);
+    for (std::string line; std::getline(lines, line);) {
+      std::istringstream fields(line);
+      std::string first, value;
+      if (fields >> first >> value && first == key) return value;
+    }
+    return std::string("(no line for ") + key + ")";
+  };
+  EXPECT_EQ(value_on_line("push_off_pct"), "50");
+  EXPECT_EQ(value_on_line("stance_flexion_resistance_pct"), "25");
+  EXPECT_EQ(value_on_line("sit_to_stand_pct"), "20");
+  EXPECT_EQ(value_on_line("stand_to_sit_pct"), "0");
+  EXPECT_EQ(value_on_line("swing_knee_flexion_deg"), "0");
 
   const auto valid = run_cli("profile validate " + quoted(file));
   EXPECT_EQ(valid.exit_code, 0) << valid.output;

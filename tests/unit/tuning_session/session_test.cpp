@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "legtune/assess/comparison.hpp"
 #include "legtune/core/error.hpp"
@@ -63,6 +64,27 @@ void expect_same_model(const GaitModel& a, const GaitModel& b) {
   }
 }
 
+constexpr double kLevelPushOffTolerancePct = 5.0;
+constexpr double kMinCarriedPushOffPct = 20.0;
+
+TEST(TuningSession, StanceFlexionResistanceScalesTheHeelStrikeBoundByThePercentage) {
+  TuningSession& session = shared_session();
+  session.apply(ClinicalParameters{});
+  const double base = session.model().stance[0].stiffness_min[0];
+  for (double pct : {-40.0, 30.0, 55.0}) {
+    ClinicalParameters p;
+    p.stance_flexion_resistance_pct = pct;
+    session.apply(p);
+    EXPECT_NEAR(session.model().stance[0].stiffness_min[0], base * (1.0 + pct / 100.0),
+                1e-12 * base)
+        << pct;
+    // Only the knee's heel-strike bound moves (the ankle and the rest of the knee table stay).
+    EXPECT_EQ(session.model().stance[1].stiffness_min[0],
+              session.fitter().stance(0, Joint::kAnkle).bounds().stiffness_min_heel_strike_Nm_per_rad_kg);
+  }
+  session.apply(ClinicalParameters{});
+}
+
 TEST(TuningSession, CaseStudyTF01AgainstBaseline) {
   TuningSession session(population());
   const GaitModel baseline = session.model();
@@ -73,7 +95,17 @@ TEST(TuningSession, CaseStudyTF01AgainstBaseline) {
   const Assessment s = assess(baseline, session.model());
   int binding = 0;
   for (const auto& w : s.walking) {
-    EXPECT_GE(w.ankle_peak_torque_change_pct(), 20.0) << w.speed_mps << " " << w.incline_deg;
+    // The +50 % request scales the level-ground push-off peak by 1.5 and carries the same
+    // absolute change to every task, so level ground changes by ~50 % and the others by
+    // 50 % × (level peak / their peak). Bounds from the measured values (printed): PLACEHOLDER.
+    std::printf("push-off change at %.1f m/s %+.0f deg: %.1f %% (peak %.3f -> %.3f N·m/kg)\n",
+                w.speed_mps, w.incline_deg, w.ankle_peak_torque_change_pct(),
+                w.ankle_peak_torque_a, w.ankle_peak_torque_b);
+    if (w.speed_mps == 1.0 && w.incline_deg == 0.0) {
+      EXPECT_NEAR(w.ankle_peak_torque_change_pct(), 50.0, kLevelPushOffTolerancePct);
+    }
+    EXPECT_GE(w.ankle_peak_torque_change_pct(), kMinCarriedPushOffPct)
+        << w.speed_mps << " " << w.incline_deg;
     EXPECT_NEAR(w.swing_knee_flexion_peak_change_deg(), 0.0, 1e-9);
     if (std::abs(w.knee_heel_strike_stiffness_a - bound) < 1e-6) {
       ++binding;
