@@ -41,7 +41,7 @@ endif()
 
 # legtune: everything else (data, analysis, fit, tuning, io, assess).
 file(GLOB_RECURSE LEGTUNE_SOURCES CONFIGURE_DEPENDS
-  src/data/*.cpp src/plot/*.cpp src/analysis/*.cpp src/fit/*.cpp src/tuning/*.cpp src/io/*.cpp src/assess/*.cpp)
+  src/data/*.cpp src/plot/*.cpp src/analysis/*.cpp src/qp/*.cpp src/fit/*.cpp src/tuning/*.cpp src/io/*.cpp src/assess/*.cpp)
 add_library(legtune STATIC ${LEGTUNE_SOURCES})
 add_library(legtune::legtune ALIAS legtune)
 target_link_libraries(legtune

@@ -14,7 +14,7 @@ namespace {
 using namespace legtune::control;
 
 std::vector<ControllerInputs> walking_inputs(int ticks) {
-  testing::SimpleWalker walker;
+  legtune::test::SimpleWalker walker;
   std::vector<ControllerInputs> inputs;
   for (int k = 0; k < ticks; ++k) {
     ControllerInputs in = walker.at(k * walker.dt_s);
@@ -26,7 +26,7 @@ std::vector<ControllerInputs> walking_inputs(int ticks) {
 }
 
 void BM_ControllerStepWalking(benchmark::State& state) {
-  const auto model = std::make_unique<ControllerModel>(testing::make_controller_model());
+  const auto model = std::make_unique<ControllerModel>(legtune::test::make_controller_model());
   auto controller = std::make_unique<Controller>(*model);
   const std::vector<ControllerInputs> inputs = walking_inputs(22000);  // 20 strides at 200 Hz
   ControllerOutputs out;
@@ -42,7 +42,7 @@ void BM_ControllerStepWalking(benchmark::State& state) {
 BENCHMARK(BM_ControllerStepWalking);
 
 void BM_ControllerStepSafeMode(benchmark::State& state) {
-  const auto model = std::make_unique<ControllerModel>(testing::make_controller_model());
+  const auto model = std::make_unique<ControllerModel>(legtune::test::make_controller_model());
   auto controller = std::make_unique<Controller>(*model);
   ControllerInputs in = walking_inputs(1)[0];
   in.knee_angle_rad = std::numeric_limits<double>::quiet_NaN();

@@ -1,6 +1,6 @@
-// Fit benchmarks (issue 4). Targets: one stance QP < 50 µs median; the whole model (15 tasks × 2
+// Fit benchmarks. Targets: one stance QP < 50 µs median; the whole model (15 tasks × 2
 // joints stance, both swing models, both sit-stand fits, continuity) < 10 ms on one core.
-//   build/bench/bench_fit --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/test/bench/bench_fit --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // What is timed: BM_WholeModel* time GaitModelFitter::solve_all + model() on caches built once
 // before the loop (the per-phase statistics, normal matrices, R factors, constraint rows and
 // swing/sit-stand sums: exactly what a tuning session keeps). BM_BuildCaches times building those

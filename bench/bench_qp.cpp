@@ -1,10 +1,10 @@
 // One stance-like QP (15 unknowns, 150 inequalities, Hessian given as the R of a QR of a
-// 1000×15 regressor in the shifted-Legendre basis). Target (issue 4): < 50 µs median per solve.
-//   build/bench/bench_qp --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
+// 1000×15 regressor in the shifted-Legendre basis). Target: < 50 µs median per solve.
+//   build/test/bench/bench_qp --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include "../tests/unit/qp/qp_problems.hpp"
-#include "legtune/fit/qp.hpp"
+#include "legtune/qp/qp.hpp"
 
 namespace {
 
@@ -12,8 +12,8 @@ using legtune::qp::QpProblem;
 using legtune::qp::QpResult;
 using legtune::qp::QpSolver;
 using legtune::qp::QpStatus;
-using legtune::qp::testing::make_stance_like_problem;
-using legtune::qp::testing::Rng;
+using legtune::test::make_stance_like_problem;
+using legtune::test::Rng;
 
 void report(benchmark::State& state, const QpResult& r) {
   if (r.status != QpStatus::kSolved) state.SkipWithError("QP not solved");
@@ -87,7 +87,7 @@ BENCHMARK(BM_StanceQpColdDenseHessian);
 void BM_Random20By200Cold(benchmark::State& state) {
   Rng rng(43);
   const QpProblem p =
-      legtune::qp::testing::make_random_feasible_problem(rng, 20, 200, 100.0, false);
+      legtune::test::make_random_feasible_problem(rng, 20, 200, 100.0, false);
   QpSolver solver;
   QpResult r;
   for (auto _ : state) {

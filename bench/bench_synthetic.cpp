@@ -1,4 +1,4 @@
-// Issue 2: generating the whole embedded synthetic population (10 subjects × 15 walking tasks ×
+// Generating the whole embedded synthetic population (10 subjects × 15 walking tasks ×
 // ~30 strides, plus 2 × 15 sit-stand repetitions each) takes well under a second.
 
 #include <benchmark/benchmark.h>

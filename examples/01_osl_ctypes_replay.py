@@ -9,7 +9,7 @@ inputs tick by tick and checks that the library's outputs are the replay's (exit
 so the ABI, the package loader and the replay are proven to be the same controller.
 
 Standard library only. Usage:
-  python3 examples/01_osl_ctypes_replay.py --library build/abi/liblegtune_controller.so \
+  python3 examples/01_osl_ctypes_replay.py --library build/test/abi/liblegtune_controller.so \
       --package PACKAGE_DIR --trace trace.csv [--realtime] [--out outputs.csv]
 
 With --swap-at TICK --swap-package DIR it also hot-swaps a model while running, as a clinician's

@@ -9,7 +9,7 @@
 #include "legtune/data/dataset.hpp"
 
 // The individual kinematic/kinetic contribution (IKC) validation study of Reznick et al.,
-// Appendix (DESIGN §2, issue 3), with its definitions fixed so anyone can recompute the numbers:
+// Appendix, with its definitions fixed so anyone can recompute the numbers:
 //  - a subject's trajectory at a task is the mean of its strides;
 //  - the leave-one-out (LOO) mean at a task is the mean, over the other subjects that have the
 //    task, of each one's mean over all its strides there;

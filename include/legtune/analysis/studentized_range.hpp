@@ -2,7 +2,7 @@
 
 // The studentized range distribution: Q = (max − min of k independent N(0, σ²)) / S, where
 // ν S² / σ² ~ χ²_ν independently. Not in Boost.Math, so it is computed here by numerical
-// integration (Boost's adaptive Gauss–Kronrod):
+// integration (fixed Gauss–Legendre panels from Boost.Math):
 //   P(Q ≤ q) = ∫₀^∞ f_ν(s) · W(q s) ds,   W(w) = k ∫ φ(z) [Φ(z) − Φ(z − w)]^(k−1) dz,
 // with f_ν the density of S/σ = √(χ²_ν / ν). See docs/analysis.md.
 

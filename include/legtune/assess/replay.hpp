@@ -8,7 +8,7 @@
 #include "legtune/data/dataset.hpp"
 
 // Offline assessment: replay reference kinematics through a controller model and record what the
-// prosthesis would command (issue 5). The reference is open-loop: the recorded angles and
+// prosthesis would command. The reference is open-loop: the recorded angles and
 // velocities drive the model; nothing is simulated.
 
 namespace legtune {

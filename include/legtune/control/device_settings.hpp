@@ -35,7 +35,7 @@ struct JointLimits {
   double safe_damping_Nms_per_rad = 5.0;
 };
 
-/// Default limits of the knee (flexion +) and the ankle (dorsiflexion +), DESIGN §3.
+/// Default limits of the knee (flexion +) and the ankle (dorsiflexion +), radians.
 JointLimits default_knee_limits();
 JointLimits default_ankle_limits();
 

@@ -8,7 +8,7 @@
 
 // The recorded channels of a stride. Inside the library: angles in rad, moments in N·m/kg
 // (internal joint moments, positive in the direction of the positive angle), vertical ground
-// reaction force in body weights. Signs per DESIGN §3: hip flexion +, knee flexion +, ankle
+// reaction force in body weights. Signs: hip flexion +, knee flexion +, ankle
 // dorsiflexion +, global thigh angle flexion + from vertical.
 
 namespace legtune {

@@ -13,9 +13,9 @@ namespace legtune {
 /// Sign convention of the sagittal angles and moments stored in a Normalized.mat file. Versions of
 /// third-party conversion code for that data set disagree (see docs/data-formats.md): one negates
 /// the knee angle and knee moment, a later one negates the hip and knee moments. The loader applies
-/// the chosen negation and then checks the result against DESIGN §3 (sign_check.hpp).
+/// the chosen negation and then checks the result against legtune's sign convention (sign_check.hpp).
 enum class MatSignConvention {
-  kAsStored,                  ///< the file already follows DESIGN §3: nothing is negated
+  kAsStored,                  ///< the file already follows legtune's sign convention: nothing is negated
   kNegateKneeAngleAndMoment,  ///< negate the sagittal knee angle and the knee moment
   kNegateHipAndKneeMoments,   ///< negate the sagittal hip and knee moments
 };

@@ -5,7 +5,7 @@
 
 #include "legtune/data/dataset.hpp"
 
-// Checks that loaded walking data follow DESIGN §3 signs and units, on each trial's stride mean.
+// Checks that loaded walking data follow legtune's signs (hip, knee flexion +, ankle dorsiflexion +; internal moments positive along the angle) and units, on each trial's stride mean.
 // Files from other tools differ in sign convention (see MatSignConvention); a flipped channel
 // looks plausible curve by curve, so the loaders run these checks and put a note in the Dataset.
 

@@ -13,7 +13,7 @@
 // The whole controller model from a dataset: stance fits per walking task and joint, the swing
 // kinematic models, the sit-stand fits, and the task-continuous stance model. GaitModelFitter keeps
 // every piece's cache (what a tuning session keeps): building it reads the data once; solve_all()
-// and model() then touch only the caches. Issue 5 changes one cache's inputs and re-solves it.
+// and model() then touch only the caches. Clinical tuning changes one cache's inputs and re-solves it.
 
 namespace legtune::fit {
 

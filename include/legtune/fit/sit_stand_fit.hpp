@@ -4,7 +4,7 @@
 
 #include "legtune/core/gait_model.hpp"
 #include "legtune/data/dataset.hpp"
-#include "legtune/fit/qp.hpp"
+#include "legtune/qp/qp.hpp"
 #include "legtune/fit/training_set.hpp"
 
 // Sit-stand impedance of one joint (Welker et al. 2023), one convex QP over both motion directions.
@@ -12,7 +12,7 @@
 // τ̂ = −K(s)θ + P₁(s) + f(θ̇_knee)·P₂(s) − B(s)θ̇, with P₁ = K·e₁, P₂ = K·e₂, all shifted-Legendre
 // polynomials of order `order` in s, and f(θ̇) = clamp(θ̇ / ω_sat, 0, 1): active while the knee
 // flexes (θ̇ > 0), i.e. while sitting down, saturating at ω_sat. The ankle has no P₂ (f ≡ 0).
-// Data enter through per-(direction, sample) sums, so a per-direction torque scale (issue 5:
+// Data enter through per-(direction, sample) sums, so a per-direction torque scale (clinical tuning:
 // sit_to_stand_pct, stand_to_sit_pct) re-sums τ-terms only.
 
 namespace legtune::fit {

@@ -4,11 +4,11 @@
 #include <vector>
 
 #include "legtune/data/dataset.hpp"
-#include "legtune/fit/qp.hpp"
+#include "legtune/qp/qp.hpp"
 #include "legtune/fit/stance_settings.hpp"
 #include "legtune/fit/training_set.hpp"
 
-// Stance impedance fit of one joint at one task (DESIGN §2): τ̂ = −K(x)θ + P(x) − B(x)θ̇ with K, P,
+// Stance impedance fit of one joint at one task: τ̂ = −K(x)θ + P(x) − B(x)θ̇ with K, P,
 // B polynomials of order `order` in the shifted-Legendre basis on the stance fraction
 // x = s / toe_off ∈ [0, 1], least squares over the training samples of stance, subject to
 // K ≥ K_min(x), B_min ≤ B ≤ B_max, θ_min·K ≤ P ≤ θ_max·K.

@@ -3,7 +3,7 @@
 
 #include "legtune/core/task.hpp"
 #include "legtune/core/units.hpp"
-#include "legtune/fit/qp.hpp"
+#include "legtune/qp/qp.hpp"
 
 // The settings of the stance impedance fit, and the per-joint constraint values that clinical
 // tuning scales ("published values"). Every default names its unit and where it comes from.
@@ -61,7 +61,7 @@ inline StanceJointBounds default_stance_bounds(Joint joint) {
 }
 
 struct StanceFitSettings {
-  /// Polynomial order of K, P and B in the stance fraction (4: DESIGN §2, the paper's fits).
+  /// Polynomial order of K, P and B in the stance fraction (4: the paper's fits).
   int order = 4;
   /// Points of the uniform constraint grid on x ∈ [0, 1] (30 → 150 inequality rows).
   int constraint_grid_points = 30;

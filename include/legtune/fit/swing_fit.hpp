@@ -56,7 +56,7 @@ class SwingFitCache {
                 std::vector<double> stride_counts, const SwingFitSettings& settings);
 
   /// Adds ψ(s) (rad) to task t's training trajectory, replacing any previous offset of that task
-  /// (issue 5: knee swing flexion tuning). Cheap: a Fourier projection of ψ.
+  /// (knee swing flexion tuning). Cheap: a Fourier projection of ψ.
   void set_trajectory_offset(std::size_t task, const Curve& offset_rad);
   void clear_offsets();
   const SwingFitResult& solve();

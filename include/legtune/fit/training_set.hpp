@@ -5,7 +5,7 @@
 
 // Which strides of a dataset a fit learns from, and the strides themselves for one task and joint.
 // Default: every stride of every subject at the task, pooled (stride-to-stride and subject-to-
-// subject variation is what makes K and B identifiable: issue 4).
+// subject variation is what makes K and B identifiable).
 
 namespace legtune::fit {
 

@@ -3,7 +3,7 @@
 #include <span>
 #include <string_view>
 
-// The five clinical tuning parameters (issue 5, DESIGN §2), in clinical units as the clinician
+// The five clinical tuning parameters of the paper's tuning interface, in clinical units as the clinician
 // sees them (% change from normative, degrees). This header's kParameters table is the single
 // source of truth for keys, units, bounds, defaults and help texts: the profile files, the
 // command line and the interface all read it. Conversion to SI (percent_to_scale, deg_to_rad in
@@ -39,13 +39,13 @@ struct ParameterInfo {
   double lower;            ///< inclusive bounds, in `unit`
   double upper;
   double default_value;
-  std::string_view effect;       ///< what it changes in the model (DESIGN §2)
+  std::string_view effect;       ///< what it changes in the model (training data or constraints)
   std::string_view help;         ///< help text for the interface, in the clinician's words
   std::string_view preset_stem;  ///< preset names: <stem>-high, <stem>-low
   double ClinicalParameters::*member;
 };
 
-/// Bounds from issue 5's table; the ±60 separation rule from Reznick et al. (the interpolation
+/// Bounds: ±50 % to +60 % for torques and stiffness, −10° to +30° for swing flexion, the paper's heuristic "safe but extreme" ranges; the ±60 separation rule from Reznick et al. (the interpolation
 /// between the two sit-stand scales misbehaves above 60 points of separation).
 inline constexpr std::array<ParameterInfo, 5> kParameters{{
     {ParameterId::kStanceFlexionResistance, "stance_flexion_resistance_pct",

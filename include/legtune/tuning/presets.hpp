@@ -4,7 +4,7 @@
 
 #include "legtune/tuning/profile.hpp"
 
-// Built-in presets (issue 5): baseline, HIGH and LOW of each parameter, and the paper's case study.
+// Built-in presets: baseline, HIGH and LOW of each parameter, and the paper's case study.
 
 namespace legtune::tuning {
 

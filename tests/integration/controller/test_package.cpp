@@ -33,7 +33,7 @@ int run(const std::string& command) {
 
 TEST(ControllerPackage, RoundTripThroughTheDirectory) {
   const fs::path dir = fresh_dir("roundtrip");
-  const control::ControllerModel model = control::testing::make_controller_model(1.2, 68.0);
+  const control::ControllerModel model = test::make_controller_model(1.2, 68.0);
   PackageInfo info;
   info.profile = "test-profile";
   const PackageSummary written = write_controller_package(dir, model, info, true);
@@ -55,7 +55,7 @@ TEST(ControllerPackage, RoundTripThroughTheDirectory) {
 
 TEST(ControllerPackage, CSourceCarriesTheSameBytesAndCompiles) {
   const fs::path dir = fresh_dir("csource");
-  write_controller_package(dir, control::testing::make_controller_model(), {}, true);
+  write_controller_package(dir, test::make_controller_model(), {}, true);
   const std::string bin = read_file(dir / kPackageModelFile);
   const std::string c = read_file(dir / kPackageCSourceFile);
   std::string baked;
@@ -75,7 +75,7 @@ TEST(ControllerPackage, CSourceCarriesTheSameBytesAndCompiles) {
 
 TEST(ControllerPackage, InvalidModelIsNeverWritten) {
   const fs::path dir = fresh_dir("invalid");
-  control::ControllerModel model = control::testing::make_controller_model();
+  control::ControllerModel model = test::make_controller_model();
   model.device.joints[1].torque_limit_Nm = -5.0;
   try {
     write_controller_package(dir, model, {}, true);
@@ -89,7 +89,7 @@ TEST(ControllerPackage, InvalidModelIsNeverWritten) {
 
 TEST(ControllerPackage, CorruptionAndMismatchAreDetected) {
   const fs::path dir = fresh_dir("corrupt");
-  write_controller_package(dir, control::testing::make_controller_model(), {}, false);
+  write_controller_package(dir, test::make_controller_model(), {}, false);
   std::string bin = read_file(dir / kPackageModelFile);
   const std::string manifest = read_file(dir / kPackageManifestFile);
   // One flipped payload bit: CRC mismatch.
@@ -97,7 +97,7 @@ TEST(ControllerPackage, CorruptionAndMismatchAreDetected) {
   write_file_atomically(dir / kPackageModelFile, bin);
   EXPECT_THROW(read_controller_package(dir), Error);
   // A valid model of another package with this manifest: checksum mismatch with the manifest.
-  write_controller_package(dir, control::testing::make_controller_model(2.0), {}, false);
+  write_controller_package(dir, test::make_controller_model(2.0), {}, false);
   write_file_atomically(dir / kPackageManifestFile, manifest);
   try {
     read_controller_package(dir);
@@ -109,7 +109,7 @@ TEST(ControllerPackage, CorruptionAndMismatchAreDetected) {
   EXPECT_NE(run(std::string(LEGTUNE_CLI_PATH) + " controller check " + dir.string() +
                 " > /dev/null 2>&1"),
             0);
-  write_controller_package(dir, control::testing::make_controller_model(2.0), {}, false);
+  write_controller_package(dir, test::make_controller_model(2.0), {}, false);
   EXPECT_EQ(
       run(std::string(LEGTUNE_CLI_PATH) + " controller check " + dir.string() + " > /dev/null"), 0);
   fs::remove_all(dir);
@@ -157,7 +157,7 @@ TEST(ExportCli, WritesAPackageFromAModelFileAndRefusesInvalidOnes) {
   const fs::path dir = fresh_dir("export");
   fs::create_directories(dir);
   ModelFile file;
-  file.model = control::testing::make_gait_model();
+  file.model = test::make_gait_model();
   file.profile = {{"name", "stiffer-knee"}};
   file.created_utc = utc_now_iso8601();
   save_model_file(dir / "model.json", file);
@@ -233,7 +233,7 @@ TEST(ExportCli, DeviceSettingsFileSetsTheLimitsAndIsValidated) {
   const fs::path dir = fresh_dir("export_device");
   fs::create_directories(dir);
   ModelFile file;
-  file.model = control::testing::make_gait_model();
+  file.model = test::make_gait_model();
   file.created_utc = utc_now_iso8601();
   save_model_file(dir / "model.json", file);
   write_file_atomically(dir / "device.json",

@@ -34,11 +34,11 @@ TEST(ControllerReplay, ResamplesStridesInTime) {
   }
 }
 
-// Issue 6 check: phase estimate RMSE under 5 % of the cycle in steady walking on the synthetic
+// Requirement: phase estimate RMSE under 5 % of the cycle in steady walking on the synthetic
 // population (every subject, every walking task, after 3 warm-up strides per trial).
 TEST(ControllerReplay, PhaseEstimateRmseBelowFivePercentOnSyntheticPopulation) {
   auto model =
-      std::make_unique<control::ControllerModel>(control::testing::make_controller_model());
+      std::make_unique<control::ControllerModel>(test::make_controller_model());
   auto controller = std::make_unique<control::Controller>(*model);
   const ReplayReport r = replay_dataset(*controller, population(), std::nullopt);
   EXPECT_EQ(r.trials, 150u);

@@ -50,7 +50,7 @@ class FitCli : public ::testing::Test {
     static const fs::path m = [] {
       const fs::path out = dir() / "model.json";
       const fs::path profile = dir() / "profile.json";
-      // A real profile (issue 5): the fit applies it through a tuning session.
+      // A real profile: the fit applies it through a tuning session.
       const CliRun made = run("profile new " + profile.string() + " --preset baseline --name \"clinic A\"");
       EXPECT_EQ(made.code, 0) << made.out;
       EXPECT_EQ(run("profile set " + profile.string() + " push_off_pct=20").code, 0);

@@ -19,7 +19,7 @@ std::size_t count(const std::string& text, const std::string& what) {
 }
 
 TEST(IkcFigures, TrajectoriesDrawEveryTaskWithTheBaselineBold) {
-  const Dataset data = testdata::make_dataset(3, testdata::hand_trials());
+  const Dataset data = test::make_dataset(3, test::hand_trials());
   const IkcSettings settings;
   const IkcMeans means(data, settings);
   const IkcStudy study = run_ikc_study(data, means, settings);
@@ -37,7 +37,7 @@ TEST(IkcFigures, TrajectoriesDrawEveryTaskWithTheBaselineBold) {
 }
 
 TEST(IkcFigures, BoxPlotHasOneBoxPerInclineAndJoint) {
-  const Dataset data = testdata::make_dataset(3, testdata::hand_trials());
+  const Dataset data = test::make_dataset(3, test::hand_trials());
   const IkcStudy study = run_ikc_study(data);
   const std::string svg = improvement_boxplot_svg(study);
   // A panel per joint, a box per incline: 3 × 2 boxes in the joint colours of the paper.
@@ -51,7 +51,7 @@ TEST(IkcFigures, BoxPlotHasOneBoxPerInclineAndJoint) {
 }
 
 TEST(IkcFigures, WritesBothFiguresAndRefusesAFileAsDirectory) {
-  const Dataset data = testdata::make_dataset(3, testdata::hand_trials());
+  const Dataset data = test::make_dataset(3, test::hand_trials());
   const IkcSettings settings;
   const IkcMeans means(data, settings);
   const IkcReport report = analyse_ikc(data, means, settings);

@@ -37,9 +37,9 @@ struct Expected {
   double untuned;
 };
 const Expected kAnkle[] = {
-    {0, testdata::kBaseline, 2.0, 0.5}, {0, testdata::kUphill, 3.5, 2.0},
-    {1, testdata::kBaseline, 2.0, 1.0}, {1, testdata::kUphill, 1.0, 2.0},
-    {2, testdata::kBaseline, 0.0, 2.5}, {2, testdata::kUphill, 1.5, 4.0},
+    {0, test::kBaseline, 2.0, 0.5}, {0, test::kUphill, 3.5, 2.0},
+    {1, test::kBaseline, 2.0, 1.0}, {1, test::kUphill, 1.0, 2.0},
+    {2, test::kBaseline, 0.0, 2.5}, {2, test::kUphill, 1.5, 4.0},
 };
 
 const IkcRow& find_row(const IkcStudy& s, std::size_t subject, const Task& task, Joint joint) {
@@ -50,7 +50,7 @@ const IkcRow& find_row(const IkcStudy& s, std::size_t subject, const Task& task,
 }
 
 TEST(IkcHand, RmsesMatchTheHandComputation) {
-  const Dataset data = testdata::make_dataset(3, testdata::hand_trials());
+  const Dataset data = test::make_dataset(3, test::hand_trials());
   const IkcStudy s = run_ikc_study(data);
   ASSERT_EQ(s.rows.size(), 3u * 2u * 3u);
   EXPECT_EQ(s.tasks.size(), 2u);
@@ -75,7 +75,7 @@ TEST(IkcHand, RmsesMatchTheHandComputation) {
 // Average over subjects: individualized 5/3, un-tuned 6/3 = 2; improvement 1/3 (16.67 %).
 // Baseline method wins (strictly) only for S3: share 1/3 for each joint, so 1/3 overall.
 TEST(IkcHand, SummaryMatchesTheHandComputation) {
-  const Dataset data = testdata::make_dataset(3, testdata::hand_trials());
+  const Dataset data = test::make_dataset(3, test::hand_trials());
   const IkcSummary sum = summarize_ikc(run_ikc_study(data));
   const std::size_t ankle = ikc_joint_slot(Joint::kAnkle);
   EXPECT_NEAR(sum.all.cells[0][ankle].individualized, 2.75, 1e-12);
@@ -99,7 +99,7 @@ TEST(IkcHand, SummaryMatchesTheHandComputation) {
 // Mean −1/3; Σ(d − mean)² = 18.3333; s² = 3.6667; se = √(3.6667/6) = 0.781736;
 // t = −0.333333 / 0.781736 = −0.426401, df = 5. The hip's differences are 2× the ankle's: same t.
 TEST(IkcHand, PairedTTestMatchesTheHandComputation) {
-  const Dataset data = testdata::make_dataset(3, testdata::hand_trials());
+  const Dataset data = test::make_dataset(3, test::hand_trials());
   const IkcReport r = analyse_ikc(data);
   const TTestResult& t = r.statistics.ttest[ikc_joint_slot(Joint::kAnkle)];
   EXPECT_NEAR(t.t, -0.426401, 1e-6);

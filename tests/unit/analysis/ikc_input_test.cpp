@@ -10,10 +10,10 @@
 namespace legtune {
 namespace {
 
-using testdata::kBaseline;
-using testdata::kUphill;
-using testdata::make_dataset;
-using testdata::TinyTrial;
+using test::kBaseline;
+using test::kUphill;
+using test::make_dataset;
+using test::TinyTrial;
 
 std::string error_of(const Dataset& d, const IkcSettings& s = {}) {
   try {
@@ -43,12 +43,12 @@ TEST(IkcInput, ASubjectMissingTheBaselineTaskIsNamed) {
 TEST(IkcInput, AnAbsentBaselineTaskIsNamed) {
   IkcSettings s;
   s.baseline_speed_mps = 1.2;
-  const std::string e = error_of(make_dataset(3, testdata::hand_trials()), s);
+  const std::string e = error_of(make_dataset(3, test::hand_trials()), s);
   EXPECT_NE(e.find("no subject has the baseline task walk 1.2 m/s"), std::string::npos) << e;
 }
 
 TEST(IkcInput, FewerThanTwoStridesToSplitIsNamed) {
-  auto trials = testdata::hand_trials();
+  auto trials = test::hand_trials();
   trials[5].ankle_strides = {6};  // S3 at +5 deg: one stride
   const std::string e = error_of(make_dataset(3, trials));
   EXPECT_NE(e.find("S3"), std::string::npos) << e;
@@ -57,9 +57,9 @@ TEST(IkcInput, FewerThanTwoStridesToSplitIsNamed) {
 }
 
 TEST(IkcInput, AMissingChannelIsNamed) {
-  auto trials = testdata::hand_trials();
+  auto trials = test::hand_trials();
   std::vector<Trial> built;
-  for (const auto& t : trials) built.push_back(testdata::make_trial(t));
+  for (const auto& t : trials) built.push_back(test::make_trial(t));
   built[2].channels[index_of(Channel::kHipMoment)].resize(static_cast<Eigen::Index>(kPhasePoints),
                                                           0);
   std::vector<Subject> subjects = {{"S1", 70}, {"S2", 70}, {"S3", 70}};
@@ -70,7 +70,7 @@ TEST(IkcInput, AMissingChannelIsNamed) {
 }
 
 TEST(IkcInput, SubjectsLackingNonBaselineTasksAreAnalysedOnWhatTheyHave) {
-  auto trials = testdata::hand_trials();
+  auto trials = test::hand_trials();
   trials.push_back({3, kBaseline, {2, 2}});  // S4 has only the baseline task
   const Dataset d = make_dataset(4, trials);
   const IkcReport r = analyse_ikc(d);
@@ -95,7 +95,7 @@ TEST(IkcInput, SubjectsLackingNonBaselineTasksAreAnalysedOnWhatTheyHave) {
 }
 
 TEST(IkcInput, ATaskOnlyOneSubjectHasIsSkippedAndNoted) {
-  auto trials = testdata::hand_trials();
+  auto trials = test::hand_trials();
   trials.push_back({0, walking_task(1.0, 10.0), {1, 2}});
   const IkcStudy s = run_ikc_study(make_dataset(3, trials));
   EXPECT_EQ(s.tasks.size(), 2u);

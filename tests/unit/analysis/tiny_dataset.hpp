@@ -9,7 +9,7 @@
 // second; the hip moment is twice the ankle value. So, for any IKC difference e of the ankle,
 // the knee's RMSE is |e|/√2 and the hip's 2|e|: the hand computation is done once, for the ankle.
 
-namespace legtune::testdata {
+namespace legtune::test {
 
 struct TinyTrial {
   std::size_t subject;
@@ -62,4 +62,4 @@ inline std::vector<TinyTrial> hand_trials() {
   };
 }
 
-}  // namespace legtune::testdata
+}  // namespace legtune::test

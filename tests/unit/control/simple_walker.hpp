@@ -4,7 +4,7 @@
 #include "legtune/control/controller_io.hpp"
 #include "legtune/core/units.hpp"
 
-namespace legtune::control::testing {
+namespace legtune::test {
 
 /// Smooth periodic walking inputs with known phase: thigh φ = 0.1 + 0.35 cos 2πs (flexed at heel
 /// strike), load 700 N·sin(πs/toe_off)^½ in stance, zero in swing, sinusoidal knee and ankle.
@@ -14,9 +14,9 @@ struct SimpleWalker {
   double dt_s = 0.005;
 
   double phase(double t) const { return t / period_s - std::floor(t / period_s); }
-  ControllerInputs at(double t) const {
+  control::ControllerInputs at(double t) const {
     const double s = phase(t), w = 2 * kPi / period_s;
-    ControllerInputs in;
+    control::ControllerInputs in;
     in.thigh_angle_rad = 0.1 + 0.35 * std::cos(2 * kPi * s);
     in.thigh_velocity_rad_s = -0.35 * w * std::sin(2 * kPi * s);
     in.load_N = s < toe_off ? 700.0 * std::sqrt(std::sin(kPi * s / toe_off)) : 0.0;
@@ -31,4 +31,4 @@ struct SimpleWalker {
   }
 };
 
-}  // namespace legtune::control::testing
+}  // namespace legtune::test

@@ -53,10 +53,10 @@ TEST(ControllerAllocation, CounterSeesAllocations) {
 }
 
 TEST(ControllerAllocation, StepNeverAllocates) {
-  auto model = std::make_unique<ControllerModel>(testing::make_controller_model());
-  auto other = std::make_unique<ControllerModel>(testing::make_controller_model(1.5));
+  auto model = std::make_unique<ControllerModel>(test::make_controller_model());
+  auto other = std::make_unique<ControllerModel>(test::make_controller_model(1.5));
   auto c = std::make_unique<Controller>(*model);
-  testing::SimpleWalker walker;
+  test::SimpleWalker walker;
   ControllerOutputs out;
   const long before = g_allocations.load();
   double t = 0.0;

@@ -16,7 +16,7 @@
 namespace legtune::control {
 namespace {
 
-using testing::SimpleWalker;
+using test::SimpleWalker;
 
 bool has(const ControllerOutputs& o, StatusFlag f) {
   return (o.status_flags & bit(f)) != 0;
@@ -29,7 +29,7 @@ double wrapped_error(double a, double b) {
 
 struct Fixture {
   std::unique_ptr<ControllerModel> model =
-      std::make_unique<ControllerModel>(testing::make_controller_model());
+      std::make_unique<ControllerModel>(test::make_controller_model());
   std::unique_ptr<Controller> controller = std::make_unique<Controller>(*model);
   SimpleWalker walker;
   double t = 0.0;
@@ -46,7 +46,7 @@ struct Fixture {
 };
 
 TEST(Controller, RejectsInvalidModelAtConstruction) {
-  ControllerModel m = testing::make_controller_model();
+  ControllerModel m = test::make_controller_model();
   m.device.load_on_N = 10.0;  // below load_off_N
   EXPECT_THROW(Controller c(m), Error);
 }
@@ -322,7 +322,7 @@ TEST(Controller, ModelSwapHappensBetweenTicksAndRampsWithoutJump) {
     return in;
   };
   // Invalid offers are refused and change nothing.
-  ControllerModel bad = testing::make_controller_model(2.0);
+  ControllerModel bad = test::make_controller_model(2.0);
   bad.user_mass_kg = -1.0;
   EXPECT_EQ(f.controller->offer_model(bad), OfferStatus::kInvalid);
   EXPECT_STREQ(f.controller->last_offer_issue().field.data(), "user_mass_kg");
@@ -330,7 +330,7 @@ TEST(Controller, ModelSwapHappensBetweenTicksAndRampsWithoutJump) {
   while (f.t < 4 * f.walker.period_s) f.step(frozen(f.t));
   while (f.walker.phase(f.t) < 0.15 || f.walker.phase(f.t) > 0.2)
     f.step(frozen(f.t));  // mid-stance, no blend running
-  auto stiff = std::make_unique<ControllerModel>(testing::make_controller_model(2.0));
+  auto stiff = std::make_unique<ControllerModel>(test::make_controller_model(2.0));
   ControllerOutputs prev = f.step(frozen(f.t));
   ASSERT_EQ(prev.joints[0].mode, JointMode::kStance);
   ASSERT_EQ(f.controller->offer_model(*stiff), OfferStatus::kAccepted);
@@ -437,8 +437,8 @@ namespace {
 TEST(Controller, ConcurrentOffersNeverTearTheRunningModel) {
   // One thread steps (the loop), another keeps offering two different valid models. Every tick
   // must run a whole model: outputs bounded and the stiffness equal to one of the two models'.
-  auto a = std::make_unique<ControllerModel>(testing::make_controller_model(1.0));
-  auto b = std::make_unique<ControllerModel>(testing::make_controller_model(1.7));
+  auto a = std::make_unique<ControllerModel>(test::make_controller_model(1.0));
+  auto b = std::make_unique<ControllerModel>(test::make_controller_model(1.7));
   auto c = std::make_unique<Controller>(*a);
   std::atomic<bool> done{false};
   std::atomic<int> accepted{0};

@@ -31,7 +31,7 @@ TEST(Crc32, IncrementalEqualsWhole) {
 }
 
 TEST(ModelBinary, RoundTripIsExact) {
-  const ControllerModel model = testing::make_controller_model(1.3, 82.5);
+  const ControllerModel model = test::make_controller_model(1.3, 82.5);
   const std::vector<std::uint8_t> bytes = encode_model(model);
   ASSERT_GT(bytes.size(), kModelHeaderBytes);
   EXPECT_EQ(std::memcmp(bytes.data(), "LGTC", 4), 0);
@@ -49,7 +49,7 @@ TEST(ModelBinary, RoundTripIsExact) {
 }
 
 TEST(ModelBinary, EveryPayloadByteFlipIsDetected) {
-  const std::vector<std::uint8_t> bytes = encode_model(testing::make_controller_model());
+  const std::vector<std::uint8_t> bytes = encode_model(test::make_controller_model());
   auto out = std::make_unique<ControllerModel>();
   for (std::size_t i = kModelHeaderBytes; i < bytes.size(); i += 7) {
     std::vector<std::uint8_t> bad = bytes;
@@ -59,7 +59,7 @@ TEST(ModelBinary, EveryPayloadByteFlipIsDetected) {
 }
 
 TEST(ModelBinary, HeaderCorruptionAndTruncationAreDetected) {
-  const std::vector<std::uint8_t> bytes = encode_model(testing::make_controller_model());
+  const std::vector<std::uint8_t> bytes = encode_model(test::make_controller_model());
   auto out = std::make_unique<ControllerModel>();
   auto with = [&](std::size_t i, std::uint8_t v) {
     std::vector<std::uint8_t> b = bytes;
@@ -76,7 +76,7 @@ TEST(ModelBinary, HeaderCorruptionAndTruncationAreDetected) {
 }
 
 TEST(ModelBinary, ConsistentButInvalidPayloadIsRejectedByValidation) {
-  ControllerModel m = testing::make_controller_model();
+  ControllerModel m = test::make_controller_model();
   std::vector<std::uint8_t> bytes = encode_model(m);
   // Patch the mass (first payload field) to 5 kg and fix the CRC: structure fine, value not.
   const double mass = 5.0;
@@ -94,7 +94,7 @@ TEST(ModelBinary, ConsistentButInvalidPayloadIsRejectedByValidation) {
 }
 
 TEST(ControllerModel, CompileRejectsOversizeAndInvalidFieldsNamingThem) {
-  GaitModel g = testing::make_gait_model();
+  GaitModel g = test::make_gait_model();
   g.stance[0].speeds_mps.assign(6, 1.0);
   try {
     (void)compile_controller_model(g, 75.0);
@@ -103,7 +103,7 @@ TEST(ControllerModel, CompileRejectsOversizeAndInvalidFieldsNamingThem) {
     EXPECT_NE(std::string(e.what()).find("stance[knee].speeds_mps.size()"), std::string::npos)
         << e.what();
   }
-  g = testing::make_gait_model();
+  g = test::make_gait_model();
   g.stance[1].toe_off_phase[3] = 0.99;
   try {
     (void)compile_controller_model(g, 75.0);
@@ -113,18 +113,18 @@ TEST(ControllerModel, CompileRejectsOversizeAndInvalidFieldsNamingThem) {
     EXPECT_NE(what.find("stance[ankle].toe_off_phase[3]"), std::string::npos) << what;
     EXPECT_NE(what.find("0.99"), std::string::npos) << what;
   }
-  g = testing::make_gait_model();
+  g = test::make_gait_model();
   g.swing[0].weights.pop_back();
   EXPECT_THROW((void)compile_controller_model(g, 75.0), Error);
-  g = testing::make_gait_model();
+  g = test::make_gait_model();
   g.stance[0].stiffness[0] = -50.0;  // K < 0 somewhere, with no stiffness_min to catch it
   g.stance[0].stiffness_min.clear();
   EXPECT_THROW((void)compile_controller_model(g, 75.0), Error);
-  EXPECT_THROW((void)compile_controller_model(testing::make_gait_model(), 300.0), Error);
+  EXPECT_THROW((void)compile_controller_model(test::make_gait_model(), 300.0), Error);
 }
 
 TEST(ControllerModel, EvaluatesExactlyLikeTheGaitModel) {
-  const GaitModel g = testing::make_gait_model();
+  const GaitModel g = test::make_gait_model();
   const ControllerModel m = compile_controller_model(g, 75.0);
   for (double s : {0.0, 0.2, 0.45, 0.7}) {
     for (int j = 0; j < 2; ++j) {
@@ -174,7 +174,7 @@ namespace legtune::control {
 namespace {
 
 TEST(SwingReference, RateIsThePhaseDerivativeOfTheAngle) {
-  const ControllerModel m = testing::make_controller_model();
+  const ControllerModel m = test::make_controller_model();
   const SwingJointView v = view(m.swing[0]);
   for (double s : {0.05, 0.3, 0.61, 0.8, 0.97}) {
     const double h = 1e-6;

@@ -8,7 +8,7 @@
 // Hand-built GaitModels for the controller tests (the fitter lives elsewhere): polynomial K, θ_eq,
 // B in stance, a swing reference made of a few Fourier weights, a simple sit-stand model.
 
-namespace legtune::control::testing {
+namespace legtune::test {
 
 /// Stance over a 3 × 5 task grid: K(x) = k0 (1 + 0.5 x) + 0.2 v, θ_eq = eq0 + 0.1 x, B = b0, all
 /// per kg; toe-off 0.62 − 0.05 (v − 1). Swing: θ_d = mean + amp·cos 2π(s − peak) (+ incline term).
@@ -81,8 +81,8 @@ inline GaitModel make_gait_model(double stiffness_scale = 1.0) {
   return g;
 }
 
-inline ControllerModel make_controller_model(double stiffness_scale = 1.0, double mass = 75.0) {
-  return compile_controller_model(make_gait_model(stiffness_scale), mass);
+inline control::ControllerModel make_controller_model(double stiffness_scale = 1.0, double mass = 75.0) {
+  return control::compile_controller_model(make_gait_model(stiffness_scale), mass);
 }
 
-}  // namespace legtune::control::testing
+}  // namespace legtune::test

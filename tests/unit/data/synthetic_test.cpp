@@ -8,7 +8,7 @@
 #include "legtune/data/synthetic.hpp"
 #include "support/cli.hpp"
 
-// Plausibility of the embedded synthetic population against the ranges issue 2 sets from published
+// Plausibility of the embedded synthetic population against ranges from published
 // normative gait (Winter 1991; Schwartz et al. 2008) and slope studies (McIntosh et al. 2006).
 
 namespace legtune {

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "legtune/core/gait_model.hpp"
-#include "legtune/fit/qp.hpp"
+#include "legtune/qp/qp.hpp"
 
-namespace legtune::qp::testing {
+namespace legtune::test {
 
 class Rng {
  public:
@@ -44,7 +44,7 @@ inline Eigen::MatrixXd random_factor(Rng& rng, int n, int samples, double column
 /// at x* with multipliers `lambda` (≥ 0; zero entries make degenerate tight constraints), the
 /// others slack by a random margin; equalities (their multipliers `nu`) tight at x*.
 struct KnownProblem {
-  QpProblem problem;
+  qp::QpProblem problem;
   Eigen::VectorXd x;
   Eigen::VectorXd nu;
   Eigen::VectorXd lambda;
@@ -91,9 +91,9 @@ inline std::vector<int> random_subset(Rng& rng, int count, int size) {
 /// A generic (not constructed) feasible problem: a feasible point x_f, constraints slack at it by
 /// up to 1, the unconstrained minimum elsewhere; R from the QR of a random (10n)×n regressor with
 /// column scales spread over `spread`; optionally 2 equalities through x_f.
-inline QpProblem make_random_feasible_problem(Rng& rng, int n, int m_in, double spread,
+inline qp::QpProblem make_random_feasible_problem(Rng& rng, int n, int m_in, double spread,
                                               bool with_equalities) {
-  QpProblem p;
+  qp::QpProblem p;
   p.hessian_factor = random_factor(rng, n, 10 * n, spread);
   p.linear = 3.0 * rng.normal_vector(n);
   p.inequality_matrix = rng.normal_matrix(m_in, n);
@@ -107,14 +107,14 @@ inline QpProblem make_random_feasible_problem(Rng& rng, int n, int m_in, double 
   return p;
 }
 
-/// A stance-like QP in the shape of the stance impedance fit (issue 4): unknowns are the
+/// A stance-like QP in the shape of the stance impedance fit: unknowns are the
 /// shifted-Legendre coefficients (order 4) of K(s), P(s) = K·θ_eq and B(s), 15 in all; the
 /// objective is the least-squares error of τ = −Kθ + P − Bθ̇ over `samples` stance samples, given
 /// as the R of a QR of that regressor; 150 constraints on a 30-point phase grid: K ≥ K_min,
 /// B_min ≤ B ≤ B_max, θ_min·K ≤ P ≤ θ_max·K. The "true" impedance dips below K_min early in stance
 /// and its damping crosses both bounds, so a realistic handful of constraints is active.
 /// `torque_scale` scales the reference torque, as a tuning parameter would.
-inline QpProblem make_stance_like_problem(Rng& rng, double torque_scale = 1.0, int samples = 1000) {
+inline qp::QpProblem make_stance_like_problem(Rng& rng, double torque_scale = 1.0, int samples = 1000) {
   constexpr int kOrder = 4;
   constexpr int kBasis = kOrder + 1;
   constexpr int kGrid = 30;
@@ -139,7 +139,7 @@ inline QpProblem make_stance_like_problem(Rng& rng, double torque_scale = 1.0, i
         torque_scale * (-theta * b.dot(k_true) + b.dot(p_true) - theta_dot * b.dot(b_true)) +
         0.02 * rng.normal();
   }
-  QpProblem p;
+  qp::QpProblem p;
   Eigen::HouseholderQR<Eigen::MatrixXd> qr(regressor);
   p.hessian_factor = qr.matrixQR().topRows(n).triangularView<Eigen::Upper>();
   p.linear = -(regressor.transpose() * torque);  // ½‖Mx − τ‖² = ½xᵀRᵀRx − (Mᵀτ)ᵀx + const
@@ -165,4 +165,4 @@ inline QpProblem make_stance_like_problem(Rng& rng, double torque_scale = 1.0, i
   return p;
 }
 
-}  // namespace legtune::qp::testing
+}  // namespace legtune::test

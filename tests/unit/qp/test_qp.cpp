@@ -3,18 +3,18 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 
-#include "legtune/fit/qp.hpp"
+#include "legtune/qp/qp.hpp"
 #include "qp_problems.hpp"
 
 namespace legtune::qp {
 namespace {
 
-using testing::KnownProblem;
-using testing::make_known_problem;
-using testing::make_stance_like_problem;
-using testing::random_factor;
-using testing::random_subset;
-using testing::Rng;
+using test::KnownProblem;
+using test::make_known_problem;
+using test::make_stance_like_problem;
+using test::random_factor;
+using test::random_subset;
+using test::Rng;
 
 constexpr double kKktTolerance = 1e-9;
 
@@ -387,7 +387,7 @@ void check_random_problems(int n, int m_in, int count, std::uint64_t seed, doubl
   QpSolver solver;
   QpResult r;
   for (int trial = 0; trial < count; ++trial) {
-    const QpProblem p = testing::make_random_feasible_problem(rng, n, m_in, spread, trial % 4 == 0);
+    const QpProblem p = test::make_random_feasible_problem(rng, n, m_in, spread, trial % 4 == 0);
     solver.solve(p, r);
     ASSERT_EQ(r.status, QpStatus::kSolved) << "trial " << trial << ": " << r.message;
     expect_kkt(r);
@@ -403,7 +403,7 @@ TEST(QpSolver, RandomProblems15By150MeetKktTolerance) {
 TEST(QpSolver, RandomProblems20By200MeetKktTolerance) {
   check_random_problems(20, 200, 100, 13);
 }
-// cond(H) ≈ 1e8: the monomial-basis conditioning issue 4 warns about.
+// cond(H) ≈ 1e8: the monomial-basis conditioning docs/fitting.md measures.
 TEST(QpSolver, IllConditionedRandomProblemsMeetKktTolerance) {
   check_random_problems(15, 150, 50, 15, 1e4);
 }

@@ -7,7 +7,7 @@
 #include <atomic>
 #include <cstdlib>
 
-#include "legtune/fit/qp.hpp"
+#include "legtune/qp/qp.hpp"
 #include "qp_problems.hpp"
 
 extern "C" void* __libc_malloc(size_t size);
@@ -66,9 +66,9 @@ TEST(QpSolverAllocation, CounterSeesEigenAllocations) {
 }
 
 TEST(QpSolverAllocation, ReuseOnSameSizeAllocatesNothing) {
-  testing::Rng rng(21);
-  const QpProblem first = testing::make_stance_like_problem(rng);
-  const QpProblem second = testing::make_stance_like_problem(rng, 1.3);
+  test::Rng rng(21);
+  const QpProblem first = test::make_stance_like_problem(rng);
+  const QpProblem second = test::make_stance_like_problem(rng, 1.3);
   const QpProblem dense = [&] {
     QpProblem p = second;
     p.hessian = p.hessian_factor.transpose() * p.hessian_factor;

@@ -8,7 +8,7 @@
 #include <Eigen/LU>
 #include <optional>
 
-#include "legtune/fit/qp.hpp"
+#include "legtune/qp/qp.hpp"
 #include "qp_problems.hpp"
 
 namespace legtune::qp {
@@ -45,14 +45,14 @@ std::optional<Eigen::VectorXd> brute_force(const Eigen::MatrixXd& h, const Eigen
 }
 
 TEST(QpSolverBruteForce, AgreesWithEnumerationOfWorkingSets) {
-  testing::Rng rng(31);
+  test::Rng rng(31);
   int infeasible = 0;
   int solved = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const int n = 2 + trial % 3;
     const int m = 6 + trial % 4;
     QpProblem p;
-    p.hessian_factor = testing::random_factor(rng, n, 3 * n);
+    p.hessian_factor = test::random_factor(rng, n, 3 * n);
     p.linear = 2.0 * rng.normal_vector(n);
     p.inequality_matrix = rng.normal_matrix(m, n);
     // Offsets of both signs: some problems are infeasible.

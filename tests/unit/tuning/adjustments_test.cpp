@@ -49,7 +49,7 @@ TEST(SwingFlexion, PeakEqualsParameterOnTrajectoryPeakAndZeroInStance) {
 
 TEST(SwingFlexion, SurvivesTheKinematicModelsFourierBasis) {
   // The kinematic model represents trajectories in the degree-10 Fourier basis: the bump's
-  // truncation must leave stance within 0.5° and the peak within 1° (issue 5's checks).
+  // truncation must leave stance within 0.5° and the peak within 1°.
   const Curve knee = level(Channel::kKneeAngle);
   const Curve psi = swing_flexion_offset(knee, 0.61, 30.0);
   Eigen::Matrix<double, kN, kFourierFunctions, Eigen::RowMajor> basis;

@@ -5,7 +5,7 @@
 
 // Classic data sets shipped with R (package `datasets`), typed in from their R documentation.
 
-namespace legtune::testdata {
+namespace legtune::test {
 
 /// PlantGrowth: dried plant weights, 10 plants per group (Dobson 1983, Table 7.1).
 struct PlantGrowth {
@@ -36,4 +36,4 @@ struct Warpbreaks {
   }
 };
 
-}  // namespace legtune::testdata
+}  // namespace legtune::test

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "data_io_test_support.hpp"
+#include "loader_test_support.hpp"
 
 namespace legtune {
 namespace {

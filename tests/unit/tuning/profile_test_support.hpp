@@ -12,7 +12,7 @@
 
 #include "legtune/core/error.hpp"
 
-namespace legtune::testing {
+namespace legtune::test {
 
 /// Expects `f` to throw legtune::Error whose message contains every one of `parts`.
 inline void expect_error(const std::function<void()>& f,
@@ -72,4 +72,4 @@ inline std::string quoted(const std::filesystem::path& p) {
   return s;
 }
 
-}  // namespace legtune::testing
+}  // namespace legtune::test

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "data_io_test_support.hpp"
+#include "loader_test_support.hpp"
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/units.hpp"
 

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
-#include "data_io_test_support.hpp"
+#include "loader_test_support.hpp"
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/data/csv_format.hpp"
 #include "legtune/data/reznick_mat.hpp"

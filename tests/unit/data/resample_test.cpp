@@ -6,7 +6,7 @@
 #include <cstring>
 #include <random>
 
-#include "data_io_test_support.hpp"
+#include "loader_test_support.hpp"
 #include "legtune/core/phase.hpp"
 #include "legtune/core/units.hpp"
 

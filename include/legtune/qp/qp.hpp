@@ -9,7 +9,7 @@
 // 1983):  min ½xᵀHx + gᵀx  s.t.  A_eq x = b_eq,  A_in x ≥ b_in,  H symmetric positive definite.
 // H may be given as its upper-triangular factor R (H = RᵀR), e.g. the R of a QR factorization of a
 // least-squares regressor, so that RᵀR is never formed. Settings / problem / workspace / result
-// (DESIGN §5). "Invalid input" (wrong sizes, NaN, H not positive definite) is a status, not a
+// (the OSQP/proxsuite shape). "Invalid input" (wrong sizes, NaN, H not positive definite) is a status, not a
 // throw, so a tuning loop can report it per task.
 
 namespace legtune::qp {

@@ -1,4 +1,4 @@
-#include "legtune/fit/qp.hpp"
+#include "legtune/qp/qp.hpp"
 
 #include <Eigen/Cholesky>
 #include <algorithm>

@@ -4,12 +4,12 @@
 #include <set>
 
 #include "legtune/tuning/parameters.hpp"
-#include "test_support.hpp"
+#include "profile_test_support.hpp"
 
 namespace legtune::tuning {
 namespace {
 
-using legtune::testing::expect_error;
+using legtune::test::expect_error;
 
 TEST(Parameters, TableMatchesTheIssue) {
   struct Expected {

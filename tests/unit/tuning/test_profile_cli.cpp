@@ -6,15 +6,15 @@
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/io/profile_file.hpp"
 #include "legtune/tuning/presets.hpp"
-#include "test_support.hpp"
+#include "profile_test_support.hpp"
 
 namespace legtune {
 namespace {
 
 using nlohmann::json;
-using testing::quoted;
-using testing::run_cli;
-using testing::TempDir;
+using test::quoted;
+using test::run_cli;
+using test::TempDir;
 
 TEST(ProfileCli, NewFromPresetShowAndValidate) {
   TempDir dir;

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <functional>
 
-#include "data_io_test_support.hpp"
+#include "loader_test_support.hpp"
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/units.hpp"
 #include "legtune/data/load.hpp"

@@ -9,7 +9,7 @@
 #include "legtune/tuning/presets.hpp"
 #include "legtune/tuning/session.hpp"
 
-// Issue 5's checks on the synthetic population: what each clinical parameter does to the model,
+// The tuning requirements on the synthetic population: what each clinical parameter does to the model,
 // carried from level ground to every slope, and that incremental regeneration equals a refit.
 
 namespace legtune::tuning {

@@ -3,13 +3,13 @@
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/io/profile_file.hpp"
 #include "legtune/tuning/profile.hpp"
-#include "test_support.hpp"
+#include "profile_test_support.hpp"
 
 namespace legtune::tuning {
 namespace {
 
-using legtune::testing::expect_error;
-using legtune::testing::TempDir;
+using legtune::test::expect_error;
+using legtune::test::TempDir;
 using nlohmann::json;
 
 Profile sample_profile() {

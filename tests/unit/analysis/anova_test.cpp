@@ -18,7 +18,7 @@ namespace {
 //   Residuals 27 10.492  0.3886
 // (F = 4.846 on 2 and 27 DF, p-value: 0.01591 in summary(lm(weight ~ group, PlantGrowth))).
 TEST(Anova, OneWayMatchesRPlantGrowth) {
-  const testdata::PlantGrowth pg;
+  const test::PlantGrowth pg;
   const AnovaTable t = main_effects_anova(pg.weight, {{"group", pg.group}});
   ASSERT_EQ(t.effects.size(), 1u);
   EXPECT_NEAR(t.effects[0].ss, 3.76634, 5e-5);
@@ -37,7 +37,7 @@ TEST(Anova, OneWayMatchesRPlantGrowth) {
 //   Residuals 50 6747.9   135.0
 // The design is balanced, so these sequential sums of squares equal type II.
 TEST(Anova, TwoWayAdditiveMatchesRWarpbreaks) {
-  const testdata::Warpbreaks wb;
+  const test::Warpbreaks wb;
   const AnovaTable t = main_effects_anova(wb.breaks, {{"wool", wb.wool}, {"tension", wb.tension}});
   ASSERT_EQ(t.effects.size(), 2u);
   EXPECT_NEAR(t.effects[0].ss, 450.7, 0.05);
@@ -102,7 +102,7 @@ struct UnbalancedWarpbreaks {
   std::vector<double> y;
   std::vector<std::size_t> wool, tension;
   UnbalancedWarpbreaks() {
-    const testdata::Warpbreaks wb;
+    const test::Warpbreaks wb;
     // Drop looms 1–4 of A-L, 1–2 of B-M, 1–5 of B-H (cells of 5, 9, 9, 9, 7, 4 looms).
     for (std::size_t i = 0; i < wb.breaks.size(); ++i) {
       const std::size_t cell = i / 9;
@@ -140,7 +140,7 @@ TEST(Anova, TypeTwoDoesNotDependOnFactorOrder) {
 }
 
 TEST(Anova, UnobservedAndConstantFactorsGetNoDegreesOfFreedom) {
-  const testdata::PlantGrowth pg;
+  const test::PlantGrowth pg;
   // Level numbers need not be dense: 0, 5, 9 behave as three levels.
   std::vector<std::size_t> sparse;
   for (std::size_t g : pg.group) sparse.push_back(g == 0 ? 0 : (g == 1 ? 5 : 9));

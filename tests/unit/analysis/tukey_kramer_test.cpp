@@ -31,7 +31,7 @@ std::vector<GroupMean> group_means(const std::vector<double>& y, const std::vect
 //   trt2-ctrl  0.494 -0.1972161 1.1852161 0.1979960
 //   trt2-trt1  0.865  0.1737839 1.5562161 0.0120064
 TEST(TukeyKramer, MatchesRTukeyHsdOnPlantGrowth) {
-  const testdata::PlantGrowth pg;
+  const test::PlantGrowth pg;
   const AnovaTable a = main_effects_anova(pg.weight, {{"group", pg.group}});
   const auto groups = group_means(pg.weight, pg.group, {"ctrl", "trt1", "trt2"});
   const auto c = tukey_kramer(groups, a.residual.ms, a.residual.df);
@@ -58,7 +58,7 @@ TEST(TukeyKramer, MatchesRTukeyHsdOnPlantGrowth) {
 //   H-L -14.722 -24.07564 -5.3688015 0.0011218
 //   H-M  -4.722 -14.07564  4.6311985 0.4474210
 TEST(TukeyKramer, UsesTheErrorTermOfAMultiFactorAnova) {
-  const testdata::Warpbreaks wb;
+  const test::Warpbreaks wb;
   const AnovaTable a = main_effects_anova(wb.breaks, {{"wool", wb.wool}, {"tension", wb.tension}});
   const auto groups = group_means(wb.breaks, wb.tension, {"L", "M", "H"});
   const auto c = tukey_kramer(groups, a.residual.ms, a.residual.df);
@@ -84,7 +84,7 @@ TEST(TukeyKramer, UnequalGroupSizesUseKramersStandardError) {
 }
 
 TEST(TukeyKramer, ReportsOnlyRequestedPairsButKeepsTheFamily) {
-  const testdata::PlantGrowth pg;
+  const test::PlantGrowth pg;
   const AnovaTable a = main_effects_anova(pg.weight, {{"group", pg.group}});
   const auto groups = group_means(pg.weight, pg.group, {"ctrl", "trt1", "trt2"});
   const auto c = tukey_kramer(groups, a.residual.ms, a.residual.df, {{1, 2}});
