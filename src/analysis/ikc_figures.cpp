@@ -10,14 +10,14 @@
 #include "legtune/core/error.hpp"
 #include "legtune/data/synthetic.hpp"
 #include "legtune/plot/svg_chart.hpp"
-#include "svg_document.hpp"
+#include "legtune/plot/svg_document.hpp"
 
 namespace legtune {
 namespace {
 
-using svg::Document;
-using svg::Frame;
-using svg::Stroke;
+using plot::Document;
+using plot::Frame;
+using plot::Stroke;
 
 // Incline colours: declines blue, level grey, inclines red (darker = steeper).
 std::string incline_color(double incline_deg) {
@@ -106,7 +106,7 @@ std::string ikc_trajectories_svg(const IkcStudy& study, const IkcMeans& means,
       lo = std::min(lo, c.minCoeff());
       hi = std::max(hi, c.maxCoeff());
     }
-    const auto [y_lo, y_hi] = svg::nice_range(lo, hi);
+    const auto [y_lo, y_hi] = plot::nice_range(lo, hi);
     const Frame f{kLeft + static_cast<double>(p) * (kPanelWidth + kGap),
                   kTop,
                   kPanelWidth,

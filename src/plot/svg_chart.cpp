@@ -1,6 +1,6 @@
 #include "legtune/plot/svg_chart.hpp"
 
-#include <fmt/format.h>
+#include "legtune/plot/svg_document.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,10 +8,6 @@
 
 namespace legtune::plot {
 namespace {
-
-struct Box {
-  double left, top, width, height;
-};
 
 struct Range {
   double lo = std::numeric_limits<double>::infinity();
@@ -27,95 +23,37 @@ struct Range {
   }
 };
 
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+constexpr const char* kDash = "6 4";
 
-std::string tick_label(double v, double step) {
-  const int decimals = step >= 1 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
-  return fmt::format("{:.{}f}", std::abs(v) < step * 1e-6 ? 0.0 : v, decimals);
-}
-
-std::string text(double x, double y, const std::string& s, const char* anchor, int size,
-                 const char* extra = "") {
-  return fmt::format(
-      "<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"{}\" font-size=\"{}\" "
-      "font-family=\"Helvetica, Arial, sans-serif\"{}>{}</text>\n",
-      x, y, anchor, size, extra, escape(s));
-}
-
-/// Axes frame, ticks, grid, and titles; returns the mapping plot box.
-struct Axes {
-  Box box;
-  double x0, x1, y0, y1;
-  double px(double x) const { return box.left + (x - x0) / (x1 - x0) * box.width; }
-  double py(double y) const { return box.top + box.height - (y - y0) / (y1 - y0) * box.height; }
-};
-
-std::string draw_axes(const Axes& a, const std::vector<double>& xticks,
-                      const std::vector<double>& yticks, const std::string& title,
-                      const std::string& xl, const std::string& yl, double ox, double oy,
-                      double w, bool label_x_ticks = true) {
-  std::string s;
-  s += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" "
-                   "fill=\"none\" stroke=\"#444\"/>\n",
-                   a.box.left, a.box.top, a.box.width, a.box.height);
-  const double ystep = yticks.size() > 1 ? yticks[1] - yticks[0] : 1;
-  for (double t : yticks) {
-    const double y = a.py(t);
-    s += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" "
-                     "stroke=\"#ddd\"/>\n",
-                     a.box.left, y, a.box.left + a.box.width, y);
-    s += text(a.box.left - 6, y + 4, tick_label(t, ystep), "end", 11);
-  }
-  const double xstep = xticks.size() > 1 ? xticks[1] - xticks[0] : 1;
-  for (double t : xticks) {
-    const double x = a.px(t);
-    s += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" "
-                     "stroke=\"#444\"/>\n",
-                     x, a.box.top + a.box.height, x, a.box.top + a.box.height + 4);
-    if (label_x_ticks) s += text(x, a.box.top + a.box.height + 17, tick_label(t, xstep), "middle", 11);
-  }
-  s += text(ox + w / 2, oy + 20, title, "middle", 14, " font-weight=\"bold\"");
-  s += text(a.box.left + a.box.width / 2, a.box.top + a.box.height + 36, xl, "middle", 12);
-  const double yx = ox + 16, yy = a.box.top + a.box.height / 2;
-  s += text(yx, yy, yl, "middle", 12,
-            fmt::format(" transform=\"rotate(-90 {:.1f} {:.1f})\"", yx, yy).c_str());
-  return s;
-}
-
-std::string legend(const std::vector<std::pair<std::string, std::pair<std::string, bool>>>& items,
-                   const Box& box) {
-  std::string s;
-  const double x = box.left + box.width + 10;
-  double y = box.top + 8;
-  for (const auto& [label, style] : items) {
-    s += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" "
-                     "stroke-width=\"2.5\"{}/>\n",
-                     x, y, x + 22, y, style.first, style.second ? " stroke-dasharray=\"6 4\"" : "");
-    s += text(x + 28, y + 4, label, "start", 11);
+void legend(Document& doc, const std::vector<const Series*>& items, const Frame& f) {
+  const double x = f.left + f.width + 10;
+  double y = f.top + 8;
+  for (const Series* s : items) {
+    doc.line(x, y, x + 22, y, Stroke{s->color, 2.5, s->dashed ? kDash : ""});
+    doc.text(x + 28, y + 4, s->label, 11);
     y += 17;
   }
-  return s;
 }
 
-double legend_width(const std::vector<std::string>& labels) {
+double legend_width(const std::vector<const Series*>& items) {
   std::size_t longest = 0;
-  for (const auto& l : labels) longest = std::max(longest, l.size());
-  return labels.empty() ? 10.0 : 44.0 + 6.2 * static_cast<double>(longest);
+  for (const Series* s : items) longest = std::max(longest, s->label.size());
+  return items.empty() ? 10.0 : 44.0 + 6.2 * static_cast<double>(longest);
 }
 
-std::string line_chart_body(const LineChart& c, double ox, double oy, double w, double h) {
+/// The plot frame of a panel at (ox, oy) of size w × h, leaving `right` pixels for a legend.
+Frame panel_frame(double ox, double oy, double w, double h, double right, double x_lo, double x_hi,
+                  Range y) {
+  const auto yt = nice_ticks(y.lo, y.hi);
+  return Frame{ox + 62, oy + 34, w - 62 - right, h - 34 - 50,
+               x_lo,    x_hi,    std::min(y.lo, yt.front()), std::max(y.hi, yt.back())};
+}
+
+void zero_line(Document& doc, const Frame& f, const std::string& dash) {
+  if (f.y_lo < 0 && f.y_hi > 0) doc.line(f.left, f.py(0), f.left + f.width, f.py(0), {"#888888", 1.0, dash});
+}
+
+void line_chart_body(Document& doc, const LineChart& c, double ox, double oy, double w, double h) {
   Range xr, yr;
   for (const auto& s : c.series) {
     for (double v : s.x) xr.add(v);
@@ -124,87 +62,60 @@ std::string line_chart_body(const LineChart& c, double ox, double oy, double w, 
   if (c.zero_line) yr.add(0.0);
   xr.pad();
   yr.pad();
-  const auto yt = nice_ticks(yr.lo, yr.hi), xt = nice_ticks(xr.lo, xr.hi);
-  std::vector<std::string> labels;
+  std::vector<const Series*> labelled;
   for (const auto& s : c.series) {
-    if (!s.label.empty()) labels.push_back(s.label);
+    if (!s.label.empty()) labelled.push_back(&s);
   }
-  const double lw = legend_width(labels);
-  Axes a{{ox + 62, oy + 34, w - 62 - lw - 8, h - 34 - 50},
-         xr.lo, xr.hi, std::min(yr.lo, yt.front()), std::max(yr.hi, yt.back())};
-  std::string s = draw_axes(a, xt, yt, c.title, c.x_label, c.y_label, ox, oy, w);
-  if (c.zero_line && a.y0 < 0 && a.y1 > 0) {
-    s += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" "
-                     "stroke=\"#888\" stroke-width=\"1\"/>\n",
-                     a.box.left, a.py(0), a.box.left + a.box.width, a.py(0));
-  }
-  std::vector<std::pair<std::string, std::pair<std::string, bool>>> items;
+  const Frame f = panel_frame(ox, oy, w, h, legend_width(labelled) + 8, xr.lo, xr.hi, yr);
+  f.draw_axes(doc, c.title, c.x_label, c.y_label);
+  if (c.zero_line) zero_line(doc, f, "");
   for (const auto& ser : c.series) {
-    std::string points;
+    std::vector<std::pair<double, double>> points;
     for (std::size_t i = 0; i < std::min(ser.x.size(), ser.y.size()); ++i) {
       if (std::isfinite(ser.x[i]) && std::isfinite(ser.y[i])) {
-        points += fmt::format("{:.1f},{:.1f} ", a.px(ser.x[i]), a.py(ser.y[i]));
+        points.emplace_back(f.px(ser.x[i]), f.py(ser.y[i]));
       }
     }
-    s += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"{:.1f}\"{} points=\"{}\"/>\n",
-                     ser.color, ser.width, ser.dashed ? " stroke-dasharray=\"6 4\"" : "", points);
-    if (!ser.label.empty()) items.push_back({ser.label, {ser.color, ser.dashed}});
+    doc.polyline(points, Stroke{ser.color, ser.width, ser.dashed ? kDash : ""});
   }
-  return s + legend(items, a.box);
+  legend(doc, labelled, f);
 }
 
-std::string box_chart_body(const BoxChart& c, double ox, double oy, double w, double h) {
+void box(Document& doc, const Frame& f, const BoxGroup& g, double cx, double half) {
+  const double q1 = quantile(g.values, 0.25), med = quantile(g.values, 0.5),
+               q3 = quantile(g.values, 0.75), fence = 1.5 * (q3 - q1);
+  double lo = q1, hi = q3;
+  for (double v : g.values) {
+    if (v >= q1 - fence) lo = std::min(lo, v);
+    if (v <= q3 + fence) hi = std::max(hi, v);
+  }
+  const Stroke outline{"#333333", 1.0, ""};
+  doc.line(cx, f.py(lo), cx, f.py(hi), outline);
+  doc.rect(cx - half, f.py(q3), 2 * half, std::max(f.py(q1) - f.py(q3), 0.5), g.color, outline,
+           0.6);
+  doc.line(cx - half, f.py(med), cx + half, f.py(med), Stroke{"#000000", 2.0, ""});
+  for (double v : g.values) {
+    if (v < q1 - fence || v > q3 + fence) doc.circle(cx, f.py(v), 3, "none", outline);
+  }
+}
+
+void box_chart_body(Document& doc, const BoxChart& c, double ox, double oy, double w, double h) {
   Range yr;
   for (const auto& g : c.groups) {
     for (double v : g.values) yr.add(v);
   }
   if (c.zero_line) yr.add(0.0);
   yr.pad();
-  const auto yt = nice_ticks(yr.lo, yr.hi);
   const double n = static_cast<double>(std::max<std::size_t>(c.groups.size(), 1));
-  Axes a{{ox + 62, oy + 34, w - 62 - 16, h - 34 - 50},
-         0.0, n, std::min(yr.lo, yt.front()), std::max(yr.hi, yt.back())};
-  std::string s = draw_axes(a, {}, yt, c.title, c.x_label, c.y_label, ox, oy, w, false);
-  if (c.zero_line && a.y0 < 0 && a.y1 > 0) {
-    s += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" "
-                     "stroke=\"#888\" stroke-dasharray=\"3 3\"/>\n",
-                     a.box.left, a.py(0), a.box.left + a.box.width, a.py(0));
-  }
+  const Frame f = panel_frame(ox, oy, w, h, 16, 0.0, n, yr);
+  f.draw_axes(doc, c.title, c.x_label, c.y_label, /*x_ticks=*/false);
+  if (c.zero_line) zero_line(doc, f, "3 3");
   for (std::size_t i = 0; i < c.groups.size(); ++i) {
     const auto& g = c.groups[i];
-    const double cx = a.px(static_cast<double>(i) + 0.5), half = 0.3 * a.box.width / n;
-    s += text(cx, a.box.top + a.box.height + 17, g.label, "middle", 11);
-    if (g.values.empty()) continue;
-    const double q1 = quantile(g.values, 0.25), med = quantile(g.values, 0.5),
-                 q3 = quantile(g.values, 0.75), fence = 1.5 * (q3 - q1);
-    double lo = q1, hi = q3;
-    for (double v : g.values) {
-      if (v >= q1 - fence) lo = std::min(lo, v);
-      if (v <= q3 + fence) hi = std::max(hi, v);
-    }
-    s += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#333\"/>\n",
-                     cx, a.py(lo), a.py(hi));
-    s += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\" "
-                     "fill-opacity=\"0.6\" stroke=\"#333\"/>\n",
-                     cx - half, a.py(q3), 2 * half, std::max(a.py(q1) - a.py(q3), 0.5), g.color);
-    s += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#000\" "
-                     "stroke-width=\"2\"/>\n",
-                     cx - half, a.py(med), cx + half, a.py(med));
-    for (double v : g.values) {
-      if (v < q1 - fence || v > q3 + fence) {
-        s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3\" fill=\"none\" stroke=\"#333\"/>\n",
-                         cx, a.py(v));
-      }
-    }
+    const double cx = f.px(static_cast<double>(i) + 0.5), half = 0.3 * f.width / n;
+    doc.text(cx, f.top + f.height + 17, g.label, 11, "middle");
+    if (!g.values.empty()) box(doc, f, g, cx, half);
   }
-  return s;
-}
-
-std::string document(int width, int height, const std::string& body) {
-  return fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" "
-      "viewBox=\"0 0 {0} {1}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n{2}</svg>\n",
-      width, height, body);
 }
 
 template <typename Chart, typename Body>
@@ -213,13 +124,13 @@ std::string panels(const std::string& title, const std::vector<Chart>& charts, i
   const int cols = std::max(columns, 1);
   const int rows = (static_cast<int>(charts.size()) + cols - 1) / cols;
   const int top = title.empty() ? 0 : 34;
-  std::string s;
-  if (!title.empty()) s += text(cols * pw / 2.0, 24, title, "middle", 16, " font-weight=\"bold\"");
+  Document doc(cols * pw, top + rows * ph);
+  if (!title.empty()) doc.text(cols * pw / 2.0, 24, title, 16, "middle", 0, true);
   for (std::size_t i = 0; i < charts.size(); ++i) {
     const int r = static_cast<int>(i) / cols, c = static_cast<int>(i) % cols;
-    s += body(charts[i], c * pw, top + r * ph, pw, ph);
+    body(doc, charts[i], c * pw, top + r * ph, pw, ph);
   }
-  return document(cols * pw, top + rows * ph, s);
+  return doc.str();
 }
 
 }  // namespace
@@ -258,11 +169,15 @@ double quantile(std::vector<double> values, double q) {
 }
 
 std::string render_svg(const LineChart& chart, int width, int height) {
-  return document(width, height, line_chart_body(chart, 0, 0, width, height));
+  Document doc(width, height);
+  line_chart_body(doc, chart, 0, 0, width, height);
+  return doc.str();
 }
 
 std::string render_svg(const BoxChart& chart, int width, int height) {
-  return document(width, height, box_chart_body(chart, 0, 0, width, height));
+  Document doc(width, height);
+  box_chart_body(doc, chart, 0, 0, width, height);
+  return doc.str();
 }
 
 std::string render_panels(const std::string& title, const std::vector<LineChart>& charts,

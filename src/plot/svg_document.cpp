@@ -1,4 +1,4 @@
-#include "svg_document.hpp"
+#include "legtune/plot/svg_document.hpp"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 
 #include "legtune/plot/svg_chart.hpp"
 
-namespace legtune::svg {
+namespace legtune::plot {
 namespace {
 
 constexpr const char* kFont = "DejaVu Sans, Arial, Helvetica, sans-serif";
@@ -20,17 +20,17 @@ std::string stroke_attributes(const Stroke& s) {
   return a;
 }
 
+}  // namespace
+
 std::string tick_label(double v, double step) {
   const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
   if (std::fabs(v) < step * 1e-6) v = 0.0;  // avoid "-0.00"
   return fmt::format("{:.{}f}", v, decimals);
 }
 
-}  // namespace
-
 std::pair<double, double> nice_range(double lo, double hi) {
   if (!(hi > lo)) return {lo - 1.0, lo + 1.0};
-  const std::vector<double> ticks = plot::nice_ticks(lo, hi);
+  const std::vector<double> ticks = nice_ticks(lo, hi);
   return {std::min(lo, ticks.front()), std::max(hi, ticks.back())};
 }
 
@@ -58,9 +58,7 @@ std::string escape(std::string_view text) {
 }
 
 Document::Document(double width, double height) : width_(width), height_(height) {
-  body_ +=
-      fmt::format(R"(<rect x="0" y="0" width="{}" height="{}" fill="#ffffff"/>)", width, height);
-  body_ += "\n";
+  body_ += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
 }
 
 void Document::line(double x1, double y1, double x2, double y2, const Stroke& stroke) {
@@ -79,10 +77,12 @@ void Document::polyline(const std::vector<std::pair<double, double>>& points,
 }
 
 void Document::rect(double x, double y, double w, double h, const std::string& fill,
-                    const Stroke& stroke) {
-  body_ +=
-      fmt::format(R"(<rect x="{:.2f}" y="{:.2f}" width="{:.2f}" height="{:.2f}" fill="{}" {}/>)", x,
-                  y, w, h, fill, stroke_attributes(stroke));
+                    const Stroke& stroke, double fill_opacity) {
+  const std::string opacity =
+      fill_opacity < 1.0 ? fmt::format(R"( fill-opacity="{}")", fill_opacity) : "";
+  body_ += fmt::format(
+      R"(<rect x="{:.2f}" y="{:.2f}" width="{:.2f}" height="{:.2f}" fill="{}"{} {}/>)", x, y, w,
+      h, fill, opacity, stroke_attributes(stroke));
   body_ += "\n";
 }
 
@@ -106,15 +106,14 @@ void Document::text(double x, double y, std::string_view content, double size,
 
 std::string Document::str() const {
   return fmt::format(
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" "
       "viewBox=\"0 0 {0} {1}\">\n{2}</svg>\n",
       width_, height_, body_);
 }
 
 void Frame::draw_axes(Document& doc, std::string_view title, std::string_view x_label,
-                      std::string_view y_label) const {
-  const std::vector<double> y_ticks = plot::nice_ticks(y_lo, y_hi);
+                      std::string_view y_label, bool x_ticks) const {
+  const std::vector<double> y_ticks = nice_ticks(y_lo, y_hi);
   const double y_step = y_ticks.size() > 1 ? y_ticks[1] - y_ticks[0] : 1.0;
   for (double v : y_ticks) {
     if (v < y_lo - 1e-12 || v > y_hi + 1e-12) continue;
@@ -122,9 +121,9 @@ void Frame::draw_axes(Document& doc, std::string_view title, std::string_view x_
     doc.line(left - 4, py(v), left, py(v), kAxisStroke);
     doc.text(left - 7, py(v) + 4, tick_label(v, y_step), 11, "end");
   }
-  const std::vector<double> x_ticks = plot::nice_ticks(x_lo, x_hi);
-  const double x_step = x_ticks.size() > 1 ? x_ticks[1] - x_ticks[0] : 1.0;
-  for (double v : x_ticks) {
+  const std::vector<double> x_positions = x_ticks ? nice_ticks(x_lo, x_hi) : std::vector<double>{};
+  const double x_step = x_positions.size() > 1 ? x_positions[1] - x_positions[0] : 1.0;
+  for (double v : x_positions) {
     if (v < x_lo - 1e-12 || v > x_hi + 1e-12) continue;
     doc.line(px(v), top + height, px(v), top + height + 4, kAxisStroke);
     doc.text(px(v), top + height + 17, tick_label(v, x_step), 11, "middle");
@@ -135,4 +134,4 @@ void Frame::draw_axes(Document& doc, std::string_view title, std::string_view x_
   doc.text(left - 48, top + height / 2, y_label, 12, "middle", -90);
 }
 
-}  // namespace legtune::svg
+}  // namespace legtune::plot

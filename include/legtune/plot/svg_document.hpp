@@ -4,13 +4,14 @@
 #include <utility>
 #include <vector>
 
-// Private to the analysis area: the SVG primitives the IKC trajectory figure (paper Fig. 2) needs
-// beyond legtune::plot's LineChart — several dash patterns, a bold baseline and a legend of line
-// styles rather than of series. Ticks come from legtune::plot::nice_ticks.
+// The one SVG writer of the tree: primitives (lines, polylines, rectangles, circles, text with
+// escaping) and a plot frame with ticks and axis titles. svg_chart's line and box charts draw
+// through it, and so do figures that need more than a chart (the IKC trajectory figure's dash
+// patterns and bold baseline). Ticks come from nice_ticks (svg_chart.hpp).
 
-namespace legtune::svg {
+namespace legtune::plot {
 
-/// Widens [lo, hi] to the outer ticks of legtune::plot::nice_ticks (a degenerate range to ±1).
+/// Widens [lo, hi] to the outer ticks of nice_ticks (a degenerate range to ±1).
 std::pair<double, double> nice_range(double lo, double hi);
 
 struct Stroke {
@@ -19,12 +20,16 @@ struct Stroke {
   std::string dash;  ///< SVG stroke-dasharray, empty = solid
 };
 
+/// Tick text with as many decimals as the tick step needs ("-0" printed as "0").
+std::string tick_label(double value, double step);
+
 class Document {
  public:
   Document(double width, double height);
   void line(double x1, double y1, double x2, double y2, const Stroke& stroke);
   void polyline(const std::vector<std::pair<double, double>>& points, const Stroke& stroke);
-  void rect(double x, double y, double w, double h, const std::string& fill, const Stroke& stroke);
+  void rect(double x, double y, double w, double h, const std::string& fill, const Stroke& stroke,
+            double fill_opacity = 1.0);
   void circle(double cx, double cy, double r, const std::string& fill, const Stroke& stroke);
   /// anchor: "start", "middle", "end"; rotate in degrees about (x, y).
   void text(double x, double y, std::string_view content, double size = 12,
@@ -43,11 +48,12 @@ struct Frame {
   double px(double x) const { return left + (x - x_lo) / (x_hi - x_lo) * width; }
   double py(double y) const { return top + height - (y - y_lo) / (y_hi - y_lo) * height; }
   /// Box, y ticks with grid lines, x ticks, axis titles and a panel title.
+  /// x_ticks = false leaves the x axis unlabelled (categories are labelled by the caller).
   void draw_axes(Document& doc, std::string_view title, std::string_view x_label,
-                 std::string_view y_label) const;
+                 std::string_view y_label, bool x_ticks = true) const;
 };
 
 /// Escapes &, <, > and quotes for SVG text and attributes.
 std::string escape(std::string_view text);
 
-}  // namespace legtune::svg
+}  // namespace legtune::plot
