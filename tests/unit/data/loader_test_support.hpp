@@ -1,5 +1,5 @@
 #pragma once
-// Shared by the data_io tests: a scratch folder per test, small synthetic populations, CSV text
+// Shared by the data loader tests: a scratch folder per test, small synthetic populations, CSV text
 // surgery, and error-message checks.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -22,7 +22,7 @@ class ScratchDir : public ::testing::Test {
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = std::filesystem::temp_directory_path() /
-           ("legtune_data_io_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" +
+           ("legtune_loader_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" +
             info->name());
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
