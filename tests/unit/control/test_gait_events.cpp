@@ -15,9 +15,9 @@ namespace {
 
 struct Walk {
   std::unique_ptr<ControllerModel> model =
-      std::make_unique<ControllerModel>(testing::make_controller_model());
+      std::make_unique<ControllerModel>(test::make_controller_model());
   std::unique_ptr<Controller> controller = std::make_unique<Controller>(*model);
-  testing::SimpleWalker walker;
+  test::SimpleWalker walker;
   double t = 0.0;
   ControllerOutputs step(double load_N) {
     ControllerInputs in = walker.at(t);

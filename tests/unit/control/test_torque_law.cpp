@@ -215,7 +215,7 @@ void run_and_check(const Inputs& inputs, double seconds, Checked& c) {
 
 /// Walking with knee and ankle moving on their own (consistent angle and velocity, up to
 /// ~2.5 rad/s at the knee), so the law is exercised at velocities far from zero in every mode.
-ControllerInputs walking(const testing::SimpleWalker& w, double t) {
+ControllerInputs walking(const test::SimpleWalker& w, double t) {
   ControllerInputs in = w.at(t);
   const double wk = 2 * kPi / 0.7, wa = 2 * kPi / 0.9;
   in.knee_angle_rad = 0.45 + 0.25 * std::sin(wk * t);
@@ -226,7 +226,7 @@ ControllerInputs walking(const testing::SimpleWalker& w, double t) {
 }
 
 TEST(TorqueLaw, StanceSwingAndBlendsAtNonZeroVelocityMatchTheHandLaw) {
-  testing::SimpleWalker w;
+  test::SimpleWalker w;
   Checked c;
   run_and_check([&](double t) { return walking(w, t); }, 10 * w.period_s, c);
   std::printf("checked ticks: stance %d, swing %d, blending %d; largest blend effect %.1f N·m\n",

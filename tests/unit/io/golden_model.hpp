@@ -11,7 +11,7 @@
 // accepts them. Changing anything here changes the golden files: regenerate them (see
 // golden/README.md) and say why in the commit.
 
-namespace legtune::testing {
+namespace legtune::test {
 
 /// Distinct values: base + step·i, step irrational-ish so no two fields coincide.
 inline std::vector<double> ramp(std::size_t n, double base, double step) {
@@ -129,4 +129,4 @@ inline control::ControllerModel golden_controller_model() {
                                            golden_device_settings());
 }
 
-}  // namespace legtune::testing
+}  // namespace legtune::test

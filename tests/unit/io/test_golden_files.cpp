@@ -205,7 +205,7 @@ void expect_same(const control::ControllerModel& m, const GaitModel& g, double m
 
 io::ModelFile golden_model_file() {
   io::ModelFile f;
-  f.model = testing::golden_gait_model();
+  f.model = test::golden_gait_model();
   f.settings = {{"stance", {{"order", 2}, {"acceptance_knee_pct", 15.0}}}, {"note", "golden"}};
   f.profile = {{"name", "golden"}, {"parameters", {{"push_off_pct", 12.5}}}};
   f.fit_summary = {{"ankle_vaf", 0.975}, {"excluded_tasks", {"walk 1.4 m/s 2.5 deg"}}};
@@ -244,7 +244,7 @@ TEST(GoldenFiles, ModelFileVersion1) {
 }
 
 TEST(GoldenFiles, BinaryModelVersion1) {
-  const control::ControllerModel source = testing::golden_controller_model();
+  const control::ControllerModel source = test::golden_controller_model();
   const std::vector<std::uint8_t> bytes = control::encode_model(source);
   expect_golden("model_v1.bin", std::string(bytes.begin(), bytes.end()));
   const std::string golden = file_text(kGolden / "model_v1.bin");
@@ -252,8 +252,8 @@ TEST(GoldenFiles, BinaryModelVersion1) {
   auto decoded = std::make_unique<control::ControllerModel>();
   const control::DecodeResult r = control::decode_model(stored, *decoded);
   ASSERT_TRUE(r.ok()) << control::describe(r.status);
-  expect_same(*decoded, testing::golden_gait_model(), testing::kGoldenMassKg,
-              testing::golden_device_settings());
+  expect_same(*decoded, test::golden_gait_model(), test::kGoldenMassKg,
+              test::golden_device_settings());
   // Header fields at their documented offsets: magic, version 1, header size 20, payload size.
   ASSERT_GE(stored.size(), 20u);
   EXPECT_EQ(std::string(golden.begin(), golden.begin() + 4), "LGTC");
@@ -265,7 +265,7 @@ TEST(GoldenFiles, BinaryModelVersion1) {
 }
 
 TEST(GoldenFiles, ControllerPackageVersion1) {
-  const control::ControllerModel source = testing::golden_controller_model();
+  const control::ControllerModel source = test::golden_controller_model();
   const fs::path dir = fs::temp_directory_path() / "legtune-golden-package";
   fs::remove_all(dir);
   const io::PackageInfo info{"golden-profile", "golden_model.json", "2026-12-14T12:34:56Z"};
@@ -275,15 +275,15 @@ TEST(GoldenFiles, ControllerPackageVersion1) {
   expect_golden("package_v1/legtune_model.c", file_text(dir / io::kPackageCSourceFile));
   // The committed package loads, and what it states is what the model carries.
   const io::LoadedPackage p = io::read_controller_package(kGolden / "package_v1");
-  expect_same(*p.model, testing::golden_gait_model(), testing::kGoldenMassKg,
-              testing::golden_device_settings());
+  expect_same(*p.model, test::golden_gait_model(), test::kGoldenMassKg,
+              test::golden_device_settings());
   const nlohmann::json& m = p.summary.manifest;
   EXPECT_EQ(m["format"], "legtune-controller-package");
   EXPECT_EQ(m["format_version"], 1);
   EXPECT_EQ(m["profile"], "golden-profile");
   EXPECT_EQ(m["source_model"], "golden_model.json");
   EXPECT_EQ(m["created_utc"], "2026-12-14T12:34:56Z");
-  EXPECT_EQ(m["user_mass_kg"], testing::kGoldenMassKg);
+  EXPECT_EQ(m["user_mass_kg"], test::kGoldenMassKg);
   EXPECT_EQ(m["ranges"]["speed_mps"]["min"], 0.71);  // the common range of both joints
   EXPECT_EQ(m["ranges"]["speed_mps"]["max"], 1.4);
   EXPECT_EQ(m["ranges"]["incline_deg"]["min"], -8.0);
@@ -296,7 +296,7 @@ TEST(GoldenFiles, ControllerPackageVersion1) {
 }
 
 TEST(GoldenFiles, DeviceSettingsFile) {
-  const control::DeviceSettings source = testing::golden_device_settings();
+  const control::DeviceSettings source = test::golden_device_settings();
   expect_golden("device_settings.json", io::device_settings_json(source).dump(2) + "\n");
   const control::DeviceSettings back = io::load_device_settings(kGolden / "device_settings.json");
   // Degrees at the file edge: equal to the source within the conversion's last bits.

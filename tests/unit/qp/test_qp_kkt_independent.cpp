@@ -14,7 +14,7 @@
 namespace legtune::qp {
 namespace {
 
-using testing::Rng;
+using test::Rng;
 
 /// H = RᵀR (or the given dense H, symmetrized from its lower triangle as documented).
 Eigen::MatrixXd dense_hessian(const QpProblem& p) {
@@ -105,7 +105,7 @@ TEST(QpKktIndependent, RandomProblemsSatisfyKktComputedLoopByLoop) {
   QpResult r;
   for (int trial = 0; trial < 60; ++trial) {
     const int n = 5 + trial % 11, m_in = 10 * n;
-    const QpProblem p = testing::make_random_feasible_problem(rng, n, m_in, 100.0, trial % 3 == 0);
+    const QpProblem p = test::make_random_feasible_problem(rng, n, m_in, 100.0, trial % 3 == 0);
     solver.solve(p, r);
     const double scale = 1.0 + p.linear.lpNorm<Eigen::Infinity>() +
                          p.inequality_rhs.lpNorm<Eigen::Infinity>() +
@@ -119,7 +119,7 @@ TEST(QpKktIndependent, StanceLikeProblemsSatisfyKktComputedLoopByLoop) {
   Rng rng(22);
   QpSolver solver;
   for (int trial = 0; trial < 20; ++trial) {
-    const QpProblem p = testing::make_stance_like_problem(rng, rng.uniform(0.5, 2.0));
+    const QpProblem p = test::make_stance_like_problem(rng, rng.uniform(0.5, 2.0));
     const QpResult r = solver.solve(p);
     ASSERT_GE(r.active_set.size(), 1u);
     SCOPED_TRACE("trial " + std::to_string(trial));
