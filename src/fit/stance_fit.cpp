@@ -119,6 +119,8 @@ Eigen::MatrixXd bernstein_rows(double a, double b, int order) {
 
 std::string_view to_string(StanceFitStatus status) {
   switch (status) {
+    case StanceFitStatus::kNotRun:
+      return "not_run";
     case StanceFitStatus::kAccepted:
       return "accepted";
     case StanceFitStatus::kRejectedAccuracy:

@@ -105,6 +105,8 @@ bool diagonal_well_conditioned(const Eigen::MatrixXd& factor, double tolerance) 
 
 std::string_view to_string(QpStatus status) {
   switch (status) {
+    case QpStatus::kNotRun:
+      return "not_run";
     case QpStatus::kSolved:
       return "solved";
     case QpStatus::kInfeasible:
@@ -583,6 +585,7 @@ void QpSolver::solve(const QpProblem& problem, QpResult& result,
       return finish(status, kMsgInfeasible);
     case QpStatus::kIterationLimit:
       return finish(status, kMsgIterationLimit);
+    case QpStatus::kNotRun:  // iterate() returns neither of these
     case QpStatus::kInvalidInput:
       break;
   }

@@ -68,7 +68,7 @@ SitStandPhaseMap sit_stand_phase_map(const Dataset& data, const TrainingSelectio
 
 struct SitStandFitResult {
   SitStandJointModel model;
-  qp::QpStatus qp_status = qp::QpStatus::kInvalidInput;
+  qp::QpStatus qp_status = qp::QpStatus::kNotRun;
   double vaf = 0.0;  ///< both directions
   double vaf_sit_to_stand = 0.0, vaf_stand_to_sit = 0.0;
   double rmse_Nm_kg = 0.0;

@@ -41,7 +41,7 @@ StanceStatistics stance_statistics(const TrainingStrides& strides);
 /// The reference torque plus an additive per-phase offset ψ (N·m/kg): the statistics of τ + ψ.
 StanceStatistics with_torque_offset(const StanceStatistics& stats, const Curve& offset_Nm_kg);
 
-enum class StanceFitStatus { kAccepted, kRejectedAccuracy, kQpFailed };
+enum class StanceFitStatus { kNotRun, kAccepted, kRejectedAccuracy, kQpFailed };
 std::string_view to_string(StanceFitStatus status);
 
 /// Shifted-Legendre coefficients in x (order + 1 each): K N·m/(rad·kg), P N·m/kg, B N·m·s/(rad·kg).
@@ -50,8 +50,8 @@ struct StanceCoefficients {
 };
 
 struct StanceFitResult {
-  StanceFitStatus status = StanceFitStatus::kQpFailed;
-  qp::QpStatus qp_status = qp::QpStatus::kInvalidInput;
+  StanceFitStatus status = StanceFitStatus::kNotRun;
+  qp::QpStatus qp_status = qp::QpStatus::kNotRun;
   StanceCoefficients coefficients;
   // Two gauges (docs/fitting.md, "Accuracy"): over every training sample (stride-to-stride scatter
   // that no deterministic controller can follow is part of this error), and against the

@@ -14,7 +14,8 @@
 
 namespace legtune::qp {
 
-enum class QpStatus { kSolved, kInfeasible, kIterationLimit, kInvalidInput };
+/// kNotRun: the result of a solve that has not happened yet (a default-constructed result).
+enum class QpStatus { kNotRun, kSolved, kInfeasible, kIterationLimit, kInvalidInput };
 std::string_view to_string(QpStatus status);
 
 struct QpSettings {
@@ -56,7 +57,7 @@ struct KktResiduals {
 };
 
 struct QpResult {
-  QpStatus status = QpStatus::kInvalidInput;
+  QpStatus status = QpStatus::kNotRun;
   Eigen::VectorXd x;
   Eigen::VectorXd equality_multipliers;    ///< ν
   Eigen::VectorXd inequality_multipliers;  ///< λ ≥ 0, zero for inactive constraints

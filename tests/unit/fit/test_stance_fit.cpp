@@ -236,3 +236,16 @@ TEST(StanceFit, WithoutTheIntervalRowsTheBoundsOnlyHoldOnTheGrid) {
 
 }  // namespace
 }  // namespace legtune::fit
+
+namespace legtune::fit {
+namespace {
+
+TEST(StanceFitStatus, AResultThatHasNotRunSaysSo) {
+  const StanceFitResult never_run;
+  EXPECT_EQ(never_run.status, StanceFitStatus::kNotRun);
+  EXPECT_EQ(never_run.qp_status, qp::QpStatus::kNotRun);
+  EXPECT_EQ(to_string(StanceFitStatus::kNotRun), "not_run");
+}
+
+}  // namespace
+}  // namespace legtune::fit

@@ -424,6 +424,17 @@ TEST(QpSolver, StatusNames) {
   EXPECT_EQ(to_string(QpStatus::kInfeasible), "infeasible");
   EXPECT_EQ(to_string(QpStatus::kIterationLimit), "iteration_limit");
   EXPECT_EQ(to_string(QpStatus::kInvalidInput), "invalid_input");
+  EXPECT_EQ(to_string(QpStatus::kNotRun), "not_run");
+}
+
+TEST(QpSolver, AResultThatHasNotRunSaysSo) {
+  EXPECT_EQ(QpResult{}.status, QpStatus::kNotRun);
+  // An invalid problem is reported as such, not left at "not run".
+  QpSolver solver;
+  QpProblem bad;
+  bad.hessian = Eigen::MatrixXd::Identity(2, 2);
+  bad.linear = Eigen::VectorXd::Zero(3);
+  EXPECT_EQ(solver.solve(bad).status, QpStatus::kInvalidInput);
 }
 
 }  // namespace
