@@ -4,12 +4,30 @@ project(legtune VERSION 0.1.0 LANGUAGES C CXX)
 option(LEGTUNE_BUILD_TESTS "Build the unit and integration tests" ON)
 option(LEGTUNE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
+option(LEGTUNE_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(LEGTUNE_BUILD_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang; implies LEGTUNE_SANITIZE)" OFF)
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# Sanitizers for the whole tree (tests included): any report aborts the program, so a test that
+# triggers one fails. With LEGTUNE_BUILD_FUZZ every library also gets libFuzzer's coverage
+# instrumentation; only the harnesses link the fuzzer's main.
+if(LEGTUNE_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LEGTUNE_BUILD_FUZZ needs clang (configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang)")
+  endif()
+  set(LEGTUNE_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(LEGTUNE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 add_library(legtune_warnings INTERFACE)
@@ -39,13 +57,24 @@ else()
   target_link_libraries(legtune_control INTERFACE legtune_core)
 endif()
 
+# legtune_package: the controller package (model.bin + manifest.json) and the checked JSON reader
+# it uses: control + nlohmann-json (header-only) and nothing else, so the leg's shared library can
+# check a package's manifest without Eigen, fmt or matio.
+set(LEGTUNE_PACKAGE_SOURCES
+  src/io/controller_package.cpp src/io/device_settings_file.cpp src/io/json_input.cpp)
+add_library(legtune_package STATIC ${LEGTUNE_PACKAGE_SOURCES})
+target_link_libraries(legtune_package PUBLIC legtune_control nlohmann_json::nlohmann_json
+  PRIVATE legtune_warnings)
+
 # legtune: everything else (data, analysis, fit, tuning, io, assess).
 file(GLOB_RECURSE LEGTUNE_SOURCES CONFIGURE_DEPENDS
   src/data/*.cpp src/plot/*.cpp src/analysis/*.cpp src/fit/*.cpp src/tuning/*.cpp src/io/*.cpp src/assess/*.cpp)
+list(TRANSFORM LEGTUNE_PACKAGE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+list(REMOVE_ITEM LEGTUNE_SOURCES ${LEGTUNE_PACKAGE_SOURCES})
 add_library(legtune STATIC ${LEGTUNE_SOURCES})
 add_library(legtune::legtune ALIAS legtune)
 target_link_libraries(legtune
-  PUBLIC legtune_core legtune_control Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Boost::headers
+  PUBLIC legtune_core legtune_control legtune_package Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Boost::headers
   PRIVATE PkgConfig::MATIO legtune_warnings)
 
 file(GLOB LEGTUNE_APP_SOURCES CONFIGURE_DEPENDS apps/legtune/*.cpp)
@@ -63,4 +92,8 @@ if(LEGTUNE_BUILD_TESTS)
 endif()
 if(LEGTUNE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(LEGTUNE_BUILD_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

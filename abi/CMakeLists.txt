@@ -1,13 +1,20 @@
 # liblegtune_controller.so: the C ABI for the Open-Source Leg's compiled-controller loop.
-# Links only legtune_control + legtune_core (no Eigen, no JSON). Only legtune_* symbols are exported.
+# Links only legtune_control + legtune_core, and legtune_package to check a package's manifest at
+# load time (header-only JSON; nothing of it runs in legtune_step). No Eigen, fmt or matio. Only
+# legtune_* symbols are exported.
 add_library(legtune_controller SHARED legtune_controller.cpp)
 target_include_directories(legtune_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(legtune_controller PRIVATE legtune_control legtune_warnings)
+target_link_libraries(legtune_controller PRIVATE legtune_package legtune_control legtune_warnings)
 set_target_properties(legtune_controller PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/legtune_controller.map)
 target_link_options(legtune_controller PRIVATE
-  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/legtune_controller.map -Wl,--no-undefined)
+  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/legtune_controller.map)
+if(NOT LEGTUNE_SANITIZE)
+  # Under the sanitizers the runtime comes with the executable, so a shared library has undefined
+  # sanitizer symbols by design.
+  target_link_options(legtune_controller PRIVATE -Wl,--no-undefined)
+endif()
 
 # The header is valid C and keeps the prescribed layout.
 add_executable(legtune_controller_header_check header_check.c)
@@ -26,7 +33,9 @@ if(LEGTUNE_BUILD_TESTS)
            COMMAND test_integration_controller --gtest_filter=AbiExample.*)
   set_tests_properties(abi_example_package PROPERTIES
     ENVIRONMENT LEGTUNE_ABI_EXAMPLE_DIR=${example_dir} FIXTURES_SETUP legtune_abi_example)
-  if(Python3_Interpreter_FOUND)
+  # The ctypes example loads the library into an uninstrumented Python, which the sanitizer
+  # runtime cannot join; under LEGTUNE_SANITIZE the library is exercised by the C++ tests.
+  if(Python3_Interpreter_FOUND AND NOT LEGTUNE_SANITIZE)
     add_test(NAME abi_python_example
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/01_osl_ctypes_replay.py
                      --library $<TARGET_FILE:legtune_controller>

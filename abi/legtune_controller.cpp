@@ -15,6 +15,8 @@
 #include "legtune/control/model_binary.hpp"
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/units.hpp"
+#include "legtune/io/controller_package.hpp"
+#include "legtune/io/json_input.hpp"
 
 namespace {
 
@@ -39,10 +41,11 @@ int32_t load_locked(Library& lib, const char* path) {
   }
   std::filesystem::path file = path;
   std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) file /= "model.bin";
+  const bool package_dir = std::filesystem::is_directory(file, ec);
+  if (package_dir) file /= io::kPackageModelFile;
   std::vector<std::uint8_t> bytes;
   try {
-    const std::string s = read_file(file);
+    const std::string s = read_file(file, kModelBinaryFileKind);
     bytes.assign(s.begin(), s.end());
   } catch (const std::exception& e) {
     lib.last_error = e.what();
@@ -59,6 +62,19 @@ int32_t load_locked(Library& lib, const char* path) {
   if (!r.ok()) {
     lib.last_error = file.string() + ": " + describe(r.status);
     return LEGTUNE_ERROR_CORRUPT;
+  }
+  // The manifest is what the clinic saw and signed off (mass, limits): a package whose manifest
+  // promises something else than model.bin holds is not loaded. A bare model.bin (firmware) has
+  // only its own header and CRC; one inside a package directory is always checked.
+  const std::filesystem::path manifest = file.parent_path() / io::kPackageManifestFile;
+  if (package_dir || std::filesystem::exists(manifest, ec)) {
+    try {
+      io::verify_package_manifest(io::load_json_file(manifest, io::kPackageManifestFileKind),
+                                  *model, r.payload_crc32, bytes.size(), manifest.string());
+    } catch (const std::exception& e) {
+      lib.last_error = e.what();
+      return LEGTUNE_ERROR_CORRUPT;
+    }
   }
   Controller* running = lib.controller.load(std::memory_order_acquire);
   if (running == nullptr) {

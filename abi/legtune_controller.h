@@ -54,13 +54,14 @@ enum {
   LEGTUNE_OK = 0,
   LEGTUNE_ERROR_NO_MODEL_PATH = 1, /* LEGTUNE_MODEL unset or the path is NULL/empty */
   LEGTUNE_ERROR_READ = 2,          /* the package's model.bin cannot be read */
-  LEGTUNE_ERROR_CORRUPT = 3,       /* header, size or CRC-32 check failed */
+  LEGTUNE_ERROR_CORRUPT = 3,       /* header, size or CRC-32 check failed, or the package's
+                                      manifest.json disagrees with its model.bin */
   LEGTUNE_ERROR_INVALID = 4,       /* the model decoded but failed validation */
   LEGTUNE_ERROR_BUSY = 5           /* another load is being handed over right now: retry */
 };
 
 /* Loads the package named by the environment variable LEGTUNE_MODEL (a package directory or its
- * model.bin). Without a model, legtune_step outputs zeros with the NO_MODEL status bit. */
+ * model.bin; the manifest beside model.bin, required in a directory, must agree with it). Without a model, legtune_step outputs zeros with the NO_MODEL status bit. */
 LEGTUNE_API int32_t legtune_initialize(void);
 /* Loads, validates and hands over a new package; usable while legtune_step runs in another
  * thread: the swap happens between ticks, and the parameters ramp to the new model. */

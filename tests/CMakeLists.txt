@@ -18,6 +18,9 @@ foreach(kind unit integration)
           LEGTUNE_CLI_PATH="$<TARGET_FILE:legtune_cli>"
           LEGTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
         add_dependencies(${target} legtune_cli)
+        if(area STREQUAL "abi")  # the leg's shared library, through its C header
+          target_link_libraries(${target} PRIVATE legtune_controller)
+        endif()
         add_test(NAME ${kind}_${area} COMMAND ${target})
       endif()
     endif()

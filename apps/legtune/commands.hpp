@@ -18,6 +18,11 @@ void register_fit_commands(CLI::App& app);
 /// `export`, `controller check` and `replay` (apps/legtune/controller_commands.cpp).
 void register_controller_commands(CLI::App& app);
 
+/// Checks every numeric option of `app` and its subcommands by declared type before conversion:
+/// floating-point options take finite numbers only ("", "nan", "1e-400" are errors), unsigned
+/// counts only digits (so "-1" does not wrap), integers only integers.
+void check_numeric_options(CLI::App& app);
+
 /// Adds `--data PATH` ("synthetic" or omitted selects the embedded synthetic population).
 CLI::Option* add_data_option(CLI::App* cmd, std::string& spec);
 /// Adds the file-loader settings (--mat-signs, --default-mass-kg, --drop-non-finite-strides).

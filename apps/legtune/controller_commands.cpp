@@ -1,3 +1,5 @@
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -16,15 +18,24 @@
 namespace legtune::cli {
 namespace {
 
-/// "1.0,5" → walking task (1.0 m/s, +5 deg).
+/// "1.0,5" → walking task (1.0 m/s, +5 deg). Exactly two finite numbers: "1.0,0,5" is an error.
 Task parse_task(const std::string& text) {
-  double speed = 0.0, incline = 0.0;
-  char comma = 0;
-  std::istringstream in(text);
-  if (!(in >> speed >> comma >> incline) || comma != ',') {
-    throw_unexpected("--trace-task", "value", "SPEED_MPS,INCLINE_DEG (e.g. 1.0,0)", text);
+  const auto fail = [&] {
+    throw_unexpected("--trace-task", "value", "SPEED_MPS,INCLINE_DEG (e.g. 1.0,0)",
+                     "'" + text + "'");
+  };
+  const auto comma = text.find(',');
+  if (comma == std::string::npos) fail();
+  double values[2] = {0.0, 0.0};
+  const std::string_view parts[2] = {std::string_view(text).substr(0, comma),
+                                     std::string_view(text).substr(comma + 1)};
+  for (int i = 0; i < 2; ++i) {
+    const std::string_view p = parts[i];
+    const auto [end, ec] = std::from_chars(p.data(), p.data() + p.size(), values[i]);
+    if (p.empty() || ec != std::errc{} || end != p.data() + p.size() || !std::isfinite(values[i]))
+      fail();
   }
-  return walking_task(speed, incline);
+  return walking_task(values[0], values[1]);
 }
 
 void register_check(CLI::App* controller) {
@@ -116,6 +127,7 @@ void register_replay(CLI::App& app) {
                      "the trial traced: SPEED_MPS,INCLINE_DEG of the (first) subject");
   replay->add_flag("--json", o->json, "print JSON");
   replay->callback([o] {
+    const Task trace_task = parse_task(o->trace_task);  // checked before anything runs
     const io::LoadedPackage p = io::read_controller_package(o->package);
     const Dataset data = load_dataset(o->data);
     std::optional<std::size_t> subject;
@@ -136,7 +148,7 @@ void register_replay(CLI::App& app) {
     j["data"] = data.source();
     if (data.synthetic()) j["data_label"] = kSyntheticLabel;
     if (!o->trace_out.empty()) {
-      const Task task = parse_task(o->trace_task);
+      const Task& task = trace_task;
       const std::size_t s = subject.value_or(0);
       const Trial* trial = data.find(s, task);
       if (!trial)

@@ -147,6 +147,13 @@ void transfer(IO& io, M& m) {
 
 }  // namespace
 
+std::uint32_t model_checksum(std::span<const std::uint8_t> file) noexcept {
+  if (file.size() < kModelHeaderBytes) return 0;
+  std::uint32_t crc = crc32(file.first(kModelChecksumOffset));
+  crc = crc32_update(crc, file.subspan(kModelChecksumOffset + 4));  // reserved word + payload
+  return crc;
+}
+
 std::vector<std::uint8_t> encode_model(const ControllerModel& model) {
   require_valid(validate(model), "encode_model");
   std::vector<std::uint8_t> payload;
@@ -160,9 +167,12 @@ std::vector<std::uint8_t> encode_model(const ControllerModel& model) {
   hw.u16(kModelFormatVersion);
   hw.u16(static_cast<std::uint16_t>(kModelHeaderBytes));
   hw.u32(static_cast<std::uint32_t>(payload.size()));
-  hw.u32(crc32(payload));
-  hw.u32(0);
+  hw.u32(0);  // the checksum, filled in below
+  hw.u32(0);  // reserved
   out.insert(out.end(), payload.begin(), payload.end());
+  const std::uint32_t crc = model_checksum(out);
+  for (std::size_t i = 0; i < 4; ++i)
+    out[kModelChecksumOffset + i] = static_cast<std::uint8_t>(crc >> (8 * i));
   return out;
 }
 
@@ -190,7 +200,7 @@ DecodeResult decode_model(std::span<const std::uint8_t> bytes, ControllerModel& 
     return r;
   }
   const auto payload = bytes.subspan(kModelHeaderBytes);
-  if (crc32(payload) != r.payload_crc32) {
+  if (model_checksum(bytes) != r.payload_crc32) {
     r.status = DecodeStatus::kChecksumMismatch;
     return r;
   }
@@ -218,7 +228,7 @@ const char* describe(DecodeStatus status) noexcept {
     case DecodeStatus::kSizeMismatch:
       return "payload size in the header does not match the file";
     case DecodeStatus::kChecksumMismatch:
-      return "CRC-32 of the payload does not match the header";
+      return "CRC-32 of the header and payload does not match the one stored in the header";
     case DecodeStatus::kMalformedPayload:
       return "payload structure is malformed";
     case DecodeStatus::kInvalidModel:

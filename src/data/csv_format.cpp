@@ -374,6 +374,7 @@ class CsvReader {
       trials.push_back(std::move(t));
     }
     Dataset data(std::move(subjects_), std::move(trials), std::string(file_), false);
+    detail::check_plausible(data, settings_);
     if (resampled_ > 0) {
       data.add_note(std::to_string(resampled_) +
                     " strides resampled to the 150-point phase grid (periodic cubic spline for "
@@ -451,8 +452,7 @@ Dataset parse_csv(std::string_view text, std::string_view name, const LoadSettin
 }
 
 Dataset read_csv(const std::filesystem::path& path, const LoadSettings& settings) {
-  if (!std::filesystem::is_regular_file(path)) throw Error(path.string() + ": no such file");
-  const std::string text = read_file(path);
+  const std::string text = read_file(path, kCsvFileKind);
   return parse_csv(text, path.string(), settings);
 }
 

@@ -28,6 +28,19 @@ void validate(const LoadSettings& s) {
   for (const auto& [id, mass] : s.subject_mass_kg) {
     check_positive("subject_mass_kg[" + id + "]", mass, 500.0);
   }
+  const PlausibilityLimits& p = s.plausibility;
+  check_positive("plausibility.angle_abs_max_deg", p.angle_abs_max_deg, 1e6);
+  check_positive("plausibility.moment_abs_max_Nm_per_kg", p.moment_abs_max_Nm_per_kg, 1e6);
+  check_positive("plausibility.vertical_grf_max_bw", p.vertical_grf_max_bw, 1e6);
+  if (!(p.vertical_grf_min_bw < p.vertical_grf_max_bw && p.vertical_grf_min_bw > -1e6)) {
+    throw_out_of_bounds("load settings", "plausibility.vertical_grf_min_bw", p.vertical_grf_min_bw,
+                        -1e6, p.vertical_grf_max_bw);
+  }
+  check_positive("plausibility.mass_max_kg", p.mass_max_kg, 1e6);
+  if (!(p.mass_min_kg > 0.0 && p.mass_min_kg < p.mass_max_kg)) {
+    throw_out_of_bounds("load settings", "plausibility.mass_min_kg", p.mass_min_kg, 0.0,
+                        p.mass_max_kg);
+  }
 }
 
 std::string_view to_string(MatSignConvention convention) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "legtune/core/error.hpp"
+#include "legtune/core/units.hpp"
 
 namespace legtune::detail {
 
@@ -57,6 +58,58 @@ std::string duration_note(std::size_t count, std::string_view why, const LoadSet
          ": estimated as T = 1.10 s * v^-0.6 for walking (estimated_stride_duration_s) and " +
          format_number(settings.sit_stand_duration_s) +
          " s per sit-stand motion; joint velocities of these strides rest on the estimate";
+}
+
+namespace {
+
+/// The plausible range of a channel in file units, its unit and the settings field that holds it.
+struct ChannelRange {
+  double lo, hi;
+  const char* unit;
+  const char* field;
+};
+
+ChannelRange plausible_range(Channel c, const PlausibilityLimits& p) {
+  if (is_angle(c))
+    return {-p.angle_abs_max_deg, p.angle_abs_max_deg, "deg", "plausibility.angle_abs_max_deg"};
+  if (is_moment(c)) {
+    return {-p.moment_abs_max_Nm_per_kg, p.moment_abs_max_Nm_per_kg, "N*m/kg",
+            "plausibility.moment_abs_max_Nm_per_kg"};
+  }
+  return {p.vertical_grf_min_bw, p.vertical_grf_max_bw, "BW", "plausibility.vertical_grf_*_bw"};
+}
+
+}  // namespace
+
+void check_plausible(const Dataset& data, const LoadSettings& settings) {
+  const PlausibilityLimits& p = settings.plausibility;
+  for (const Subject& s : data.subjects()) {
+    if (!(s.mass_kg >= p.mass_min_kg && s.mass_kg <= p.mass_max_kg)) {
+      throw Error(data.source() + ": subject " + s.id + ": mass_kg = " + format_number(s.mass_kg) +
+                  " is outside [" + format_number(p.mass_min_kg) + ", " +
+                  format_number(p.mass_max_kg) + "] (plausibility.mass_*_kg)");
+    }
+  }
+  for (const Trial& t : data.trials()) {
+    for (Channel c : kAllChannels) {
+      if (!t.has(c)) continue;
+      const ChannelRange r = plausible_range(c, p);
+      const StrideBlock& block = t.channels[index_of(c)];
+      for (Eigen::Index j = 0; j < block.cols(); ++j) {
+        for (Eigen::Index k = 0; k < block.rows(); ++k) {
+          const double v = is_angle(c) ? rad_to_deg(block(k, j)) : block(k, j);
+          if (v >= r.lo && v <= r.hi) continue;
+          throw Error(data.source() + ": " + data.subjects()[t.subject].id + " " +
+                      describe(t.task) + ": " + std::string(to_string(c)) + " = " +
+                      format_number(v) + " " + r.unit + " at stride " + std::to_string(j + 1) +
+                      ", phase point " + std::to_string(k) + " is outside [" +
+                      format_number(r.lo) + ", " + format_number(r.hi) + "] " + r.unit +
+                      " (physiologically implausible: a corrupt or mis-scaled file; the bound is " +
+                      r.field + " of the load settings)");
+        }
+      }
+    }
+  }
 }
 
 }  // namespace legtune::detail

@@ -24,6 +24,11 @@ struct ToeOffTally {
 void fill_toe_off(Trial& trial, ToeOffTally& tally);
 
 std::vector<std::string> toe_off_notes(const ToeOffTally& tally);
+/// Throws Error naming the file (data.source()), the subject and task, the channel, the stride
+/// and phase point, the value (in file units) and the bound of settings.plausibility, for the
+/// first sample or subject mass outside the plausible ranges.
+void check_plausible(const Dataset& data, const LoadSettings& settings);
+
 /// Note for `count` strides whose duration was estimated ("" if none).
 std::string duration_note(std::size_t count, std::string_view why, const LoadSettings& settings);
 

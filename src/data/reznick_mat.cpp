@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
 #include "legtune/data/sign_check.hpp"
@@ -457,7 +458,7 @@ void check_v5_complete(const std::filesystem::path& path) {
 }
 
 MatVar read_normalized(const std::filesystem::path& path) {
-  if (!std::filesystem::is_regular_file(path)) throw Error(path.string() + ": no such file");
+  require_regular_file(path, kMatFileKind);
   MatFile mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) {
     throw Error(path.string() +
@@ -658,6 +659,7 @@ Dataset read_reznick_mat(const std::filesystem::path& path, const LoadSettings& 
     strides += t.stride_count();
   }
   Dataset data(std::move(subjects), std::move(trials), ctx.file, false);
+  detail::check_plausible(data, settings);
   data.add_note("Normalized.mat read with sign convention " +
                 std::string(to_string(settings.mat_sign_convention)) +
                 " (angles deg -> rad; moments N*m/kg; vertical force = -Force(:,2,:) / (mass * " +

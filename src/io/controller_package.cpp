@@ -10,6 +10,7 @@
 #include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
 #include "legtune/io/device_settings_file.hpp"
+#include "legtune/io/json_input.hpp"
 
 namespace legtune::io {
 namespace {
@@ -21,11 +22,6 @@ std::string now_utc() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
-}
-
-std::vector<std::uint8_t> read_bytes(const std::filesystem::path& path) {
-  const std::string s = read_file(path);
-  return {s.begin(), s.end()};
 }
 
 }  // namespace
@@ -108,22 +104,83 @@ PackageSummary write_controller_package(const std::filesystem::path& dir,
   summary.manifest = package_manifest(model, info, r.payload_crc32, bytes.size(), with_c_source);
   const std::string c_text = with_c_source ? package_c_source(bytes, info) : std::string();
 
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec)
-    throw Error("write_controller_package: cannot create " + dir.string() + ": " + ec.message());
-  write_file_atomically(
-      dir / kPackageModelFile,
-      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
-  if (with_c_source) write_file_atomically(dir / kPackageCSourceFile, c_text);
-  write_file_atomically(dir / kPackageManifestFile, summary.manifest.dump(2) + "\n");
+  // One directory, one rename: a reader (the leg's library, `controller check`) sees the old
+  // package or the new one, never model.bin of one and manifest.json of the other.
+  const std::string manifest_text = summary.manifest.dump(2) + "\n";
+  std::vector<DirectoryFile> files = {
+      {kPackageModelFile,
+       std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size())},
+      {kPackageManifestFile, manifest_text}};
+  if (with_c_source) files.push_back({kPackageCSourceFile, c_text});
+  write_directory_atomically(dir, files,
+                             {kPackageModelFile, kPackageManifestFile, kPackageCSourceFile});
   return summary;
+}
+
+namespace {
+
+/// Compares the manifest with what the model's own manifest would say, leaf by leaf: a number
+/// must be the same number (an integer an integer: 9902.5 is not a byte count), a string the
+/// same string. `path` names the field in the message.
+void require_same(const nlohmann::json& expected, const nlohmann::json& actual,
+                  const std::string& path, const std::string& where) {
+  if (expected.is_object()) {
+    if (!actual.is_object())
+      throw_unexpected(where, path, "an object", std::string(actual.type_name()));
+    for (const auto& [key, value] : expected.items()) {
+      const std::string field = path.empty() ? key : path + "." + key;
+      const auto it = actual.find(key);
+      if (it == actual.end()) throw_unexpected(where, field, json_excerpt(value), "(missing)");
+      require_same(value, *it, field, where);
+    }
+    return;
+  }
+  const bool integer_expected = expected.is_number_integer();
+  const bool same_kind = integer_expected ? actual.is_number_integer()
+                         : expected.is_number() ? actual.is_number()
+                                                : actual.type() == expected.type();
+  if (!same_kind || actual != expected) {
+    throw_unexpected(where, path,
+                     json_excerpt(expected) + " (what " + kPackageModelFile + " holds)",
+                     json_excerpt(actual));
+  }
+}
+
+void require_string_field(const nlohmann::json& m, const char* key, const std::string& where) {
+  const auto it = m.find(key);
+  if (it == m.end()) throw_unexpected(where, key, "a string", "(missing)");
+  if (!it->is_string()) throw_unexpected(where, key, "a string", json_excerpt(*it));
+}
+
+}  // namespace
+
+void verify_package_manifest(const nlohmann::json& manifest, const control::ControllerModel& model,
+                             std::uint32_t model_crc32, std::size_t model_bytes,
+                             const std::string& where) {
+  if (!manifest.is_object())
+    throw_unexpected(where, "top level", "a JSON object", json_excerpt(manifest));
+  const bool with_c_source = manifest.contains("files") && manifest["files"].is_object() &&
+                             manifest["files"].contains("c_source");
+  nlohmann::json expected =
+      package_manifest(model, PackageInfo{}, model_crc32, model_bytes, with_c_source);
+  // What the model does not determine: checked for type only.
+  for (const char* key : {"profile", "source_model", "created_utc"}) {
+    expected.erase(key);
+    require_string_field(manifest, key, where);
+  }
+  // The checksum and size first: a manifest of another model is best described by them.
+  for (const char* key : {"format", "model_crc32", "model_bytes"}) {
+    require_same(nlohmann::json{{key, expected[key]}}, manifest, "", where);
+  }
+  require_same(expected, manifest, "", where);
 }
 
 LoadedPackage read_controller_package(const std::filesystem::path& dir) {
   const std::filesystem::path model_path = dir / kPackageModelFile;
   const std::filesystem::path manifest_path = dir / kPackageManifestFile;
-  const std::vector<std::uint8_t> bytes = read_bytes(model_path);
+  const std::string text = read_file(model_path, control::kModelBinaryFileKind);
+  const std::span<const std::uint8_t> bytes(reinterpret_cast<const std::uint8_t*>(text.data()),
+                                            text.size());
   LoadedPackage p;
   p.model = std::make_unique<control::ControllerModel>();
   const control::DecodeResult r = control::decode_model(bytes, *p.model);
@@ -134,26 +191,9 @@ LoadedPackage read_controller_package(const std::filesystem::path& dir) {
   p.summary.dir = dir;
   p.summary.model_crc32 = r.payload_crc32;
   p.summary.model_bytes = bytes.size();
-  try {
-    p.summary.manifest = nlohmann::json::parse(read_file(manifest_path));
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(manifest_path.string() + ": not valid JSON: " + e.what());
-  }
-  const nlohmann::json& m = p.summary.manifest;
-  if (m.value("format", "") != kPackageFormat) {
-    throw_unexpected(manifest_path.string(), "format", kPackageFormat,
-                     m.value("format", "(missing)"));
-  }
-  const std::string crc = m.value("model_crc32", "");
-  if (crc != crc32_hex(r.payload_crc32)) {
-    throw_unexpected(manifest_path.string(), "model_crc32",
-                     crc32_hex(r.payload_crc32) + " (the CRC of model.bin)",
-                     crc.empty() ? "(missing)" : crc);
-  }
-  if (m.value("model_bytes", std::size_t{0}) != bytes.size()) {
-    throw_unexpected(manifest_path.string(), "model_bytes", std::to_string(bytes.size()),
-                     m.contains("model_bytes") ? m["model_bytes"].dump() : "(missing)");
-  }
+  p.summary.manifest = load_json_file(manifest_path, kPackageManifestFileKind);
+  verify_package_manifest(p.summary.manifest, *p.model, r.payload_crc32, bytes.size(),
+                          manifest_path.string());
   return p;
 }
 
@@ -166,7 +206,7 @@ std::string describe_package(const LoadedPackage& p) {
       << "  model.bin: " << p.summary.model_bytes << " bytes, format v"
       << control::kModelFormatVersion << ", CRC-32 " << crc32_hex(p.summary.model_crc32)
       << " (matches the manifest)\n"
-      << "  profile: " << j.value("profile", "?") << ", created " << j.value("created_utc", "?")
+      << "  profile: " << j["profile"].get<std::string>() << ", created " << j["created_utc"].get<std::string>()
       << "\n"
       << "  user mass: " << m.user_mass_kg << " kg\n"
       << "  trained range: speed " << r.speed_min_mps << "–" << r.speed_max_mps << " m/s, incline "

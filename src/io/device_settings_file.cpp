@@ -5,6 +5,7 @@
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
+#include "legtune/io/json_input.hpp"
 
 namespace legtune::io {
 namespace {
@@ -72,7 +73,7 @@ double from_file(double v, Unit u) {
 }
 
 double number(const nlohmann::json& j, const std::string& where, const std::string& key) {
-  if (!j.is_number()) throw_unexpected(where, key, "a number", j.dump());
+  if (!j.is_number()) throw_unexpected(where, key, "a number", json_excerpt(j));
   return j.get<double>();
 }
 
@@ -92,7 +93,7 @@ nlohmann::json device_settings_json(const DeviceSettings& d) {
 DeviceSettings device_settings_from_json(const nlohmann::json& j, std::string_view where_view,
                                          const DeviceSettings& base) {
   const std::string where(where_view);
-  if (!j.is_object()) throw_unexpected(where, "device settings", "a JSON object", j.dump());
+  if (!j.is_object()) throw_unexpected(where, "device settings", "a JSON object", json_excerpt(j));
   DeviceSettings d = base;
   for (const auto& [key, value] : j.items()) {
     bool known = false;
@@ -100,7 +101,7 @@ DeviceSettings device_settings_from_json(const nlohmann::json& j, std::string_vi
       if (key != kJointKeys[i]) continue;
       known = true;
       if (!value.is_object())
-        throw_unexpected(where, key, "an object of joint limits", value.dump());
+        throw_unexpected(where, key, "an object of joint limits", json_excerpt(value));
       for (const auto& [jkey, jvalue] : value.items()) {
         bool found = false;
         for (const JointField& f : kJointFields) {
@@ -123,13 +124,7 @@ DeviceSettings device_settings_from_json(const nlohmann::json& j, std::string_vi
 }
 
 DeviceSettings load_device_settings(const std::filesystem::path& path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_file(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(path.string() + ": not valid JSON: " + e.what());
-  }
-  return device_settings_from_json(j, path.string());
+  return device_settings_from_json(load_json_file(path, kDeviceSettingsFileKind), path.string());
 }
 
 }  // namespace legtune::io

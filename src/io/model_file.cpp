@@ -8,6 +8,7 @@
 
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
+#include "legtune/io/json_input.hpp"
 
 namespace legtune::io {
 namespace {
@@ -23,15 +24,15 @@ const json& member(const json& j, const std::string& key, const std::string& whe
 
 double number(const json& j, const std::string& key, const std::string& where) {
   const json& v = member(j, key, where);
-  if (!v.is_number()) throw_unexpected(where, key, "a number", v.dump());
+  if (!v.is_number()) throw_unexpected(where, key, "a number", json_excerpt(v));
   const double x = v.get<double>();
-  if (!std::isfinite(x)) throw_unexpected(where, key, "a finite number", v.dump());
+  if (!std::isfinite(x)) throw_unexpected(where, key, "a finite number", json_excerpt(v));
   return x;
 }
 
 int integer(const json& j, const std::string& key, const std::string& where, int lo, int hi) {
   const json& v = member(j, key, where);
-  if (!v.is_number_integer()) throw_unexpected(where, key, "an integer", v.dump());
+  if (!v.is_number_integer()) throw_unexpected(where, key, "an integer", json_excerpt(v));
   const auto x = v.get<long long>();
   if (x < lo || x > hi) throw_out_of_bounds(where, key, static_cast<double>(x), lo, hi);
   return static_cast<int>(x);
@@ -48,7 +49,7 @@ std::vector<double> numbers(const json& j, const std::string& key, const std::st
   std::vector<double> out;
   for (const json& x : v) {
     if (!x.is_number() || !std::isfinite(x.get<double>())) {
-      throw_unexpected(where, key, "finite numbers", x.dump());
+      throw_unexpected(where, key, "finite numbers", json_excerpt(x));
     }
     out.push_back(x.get<double>());
   }
@@ -58,14 +59,14 @@ std::vector<double> numbers(const json& j, const std::string& key, const std::st
 void require_basis(const json& j, std::string_view basis, const std::string& where) {
   const json& b = member(j, "basis", where);
   if (!b.is_string() || b.get<std::string>() != basis) {
-    throw_unexpected(where, "basis", std::string(basis), b.dump());
+    throw_unexpected(where, "basis", std::string(basis), json_excerpt(b));
   }
 }
 
 Joint joint_of(const json& j, const std::string& where, Joint expected) {
   const json& v = member(j, "joint", where);
   if (!v.is_string() || parse_joint(v.get<std::string>()) != expected) {
-    throw_unexpected(where, "joint", std::string(to_string(expected)), v.dump());
+    throw_unexpected(where, "joint", std::string(to_string(expected)), json_excerpt(v));
   }
   return expected;
 }
@@ -181,7 +182,7 @@ SitStandJointModel sit_stand_from(const json& j, Joint joint) {
   }
   m.velocity_direction = number(j, "velocity_direction", where);
   const json& vd = member(j, "velocity_dependent", where);
-  if (!vd.is_boolean()) throw_unexpected(where, "velocity_dependent", "true or false", vd.dump());
+  if (!vd.is_boolean()) throw_unexpected(where, "velocity_dependent", "true or false", json_excerpt(vd));
   m.velocity_dependent = vd.get<bool>();
   m.stiffness_min = number(j, "stiffness_min_Nm_per_rad_kg", where);
   m.damping_min = number(j, "damping_min_Nms_per_rad_kg", where);
@@ -248,21 +249,19 @@ std::string model_file_text(const ModelFile& f) {
 
 ModelFile parse_model_file(std::string_view text, std::string_view where_) {
   const std::string where(where_);
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error(where + ": not a valid JSON model file (" + e.what() + ")");
-  }
+  const json j = parse_json(text, where);
   if (!j.is_object()) throw_unexpected(where, "top level", "a JSON object", j.type_name());
   const json& format = member(j, "format", where);
   if (!format.is_string() || format.get<std::string>() != kModelFormat) {
-    throw_unexpected(where, "format", std::string(kModelFormat), format.dump());
+    throw_unexpected(where, "format", std::string(kModelFormat), json_excerpt(format));
   }
   const json& version = member(j, "version", where);
   if (!version.is_number_integer())
     throw_unexpected(where, "version", "an integer", version.dump());
-  if (version.get<long long>() > kModelFormatVersion || version.get<long long>() < 1) {
+  const bool huge = version.is_number_unsigned() &&
+                    version.get<std::uint64_t>() > std::uint64_t{kModelFormatVersion};
+  if (huge || version.get<std::int64_t>() > kModelFormatVersion ||
+      version.get<std::int64_t>() < 1) {
     throw Error(where + ": version = " + version.dump() + " is not supported (this legtune reads " +
                 "versions 1 to " + std::to_string(kModelFormatVersion) +
                 "; a newer file needs a newer legtune)");
@@ -270,7 +269,7 @@ ModelFile parse_model_file(std::string_view text, std::string_view where_) {
   const json& stored = member(j, kChecksumKey, where);
   const std::string actual = checksum_of(j);
   if (!stored.is_string() || stored.get<std::string>() != actual) {
-    throw Error(where + ": checksum mismatch (" + kChecksumKey + " = " + stored.dump() +
+    throw Error(where + ": checksum mismatch (" + kChecksumKey + " = " + json_excerpt(stored) +
                 ", content hashes to \"" + actual + "\"): the file was altered or is corrupt");
   }
   ModelFile f;
@@ -279,7 +278,7 @@ ModelFile parse_model_file(std::string_view text, std::string_view where_) {
   f.profile = member(j, "profile", where);
   f.fit_summary = member(j, "fit_summary", where);
   const json& created = member(j, "created_utc", where);
-  if (!created.is_string()) throw_unexpected(where, "created_utc", "a string", created.dump());
+  if (!created.is_string()) throw_unexpected(where, "created_utc", "a string", json_excerpt(created));
   f.created_utc = created.get<std::string>();
   if (j.contains("dataset") && j["dataset"].is_string())
     f.dataset = j["dataset"].get<std::string>();
@@ -291,7 +290,7 @@ void save_model_file(const std::filesystem::path& path, const ModelFile& file) {
 }
 
 ModelFile load_model_file(const std::filesystem::path& path) {
-  return parse_model_file(read_file(path), path.string());
+  return parse_model_file(read_file(path, kModelFileKind), path.string());
 }
 
 std::string utc_now_iso8601() {

@@ -1,11 +1,12 @@
 #include "legtune/io/profile_file.hpp"
 
-#include <set>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
+#include "legtune/io/json_input.hpp"
 
 namespace legtune::io {
 
@@ -16,9 +17,7 @@ using tuning::kParameters;
 using tuning::Profile;
 
 std::string json_type_and_value(const json& j) {
-  std::string text = j.dump();
-  if (text.size() > 40) text = text.substr(0, 40) + "...";
-  return std::string(j.type_name()) + " " + text;
+  return std::string(j.type_name()) + " " + json_excerpt(j);
 }
 
 void reject_unknown_keys(const json& object, std::string_view where,
@@ -62,9 +61,12 @@ void check_header(const json& j, std::string_view where) {
   const json& version = require(j, where, "version", "the integer 1");
   if (!version.is_number_integer())
     throw_unexpected(where, "version", "the integer 1", json_type_and_value(version));
-  const auto v = version.get<long long>();
+  // An unsigned value beyond long long (18446744073709551615) must not wrap to a negative one.
+  const bool huge = version.is_number_unsigned() &&
+                    version.get<std::uint64_t>() > std::uint64_t{kProfileVersion};
+  const auto v = huge ? std::int64_t{kProfileVersion} + 1 : version.get<std::int64_t>();
   if (v > kProfileVersion) {
-    throw Error(std::string(where) + ": version = " + std::to_string(v) +
+    throw Error(std::string(where) + ": version = " + version.dump() +
                 " is newer than this program reads (at most " + std::to_string(kProfileVersion) +
                 "): update legtune");
   }
@@ -138,29 +140,8 @@ void save_profile(const std::filesystem::path& path, const Profile& profile) {
 }
 
 Profile load_profile(const std::filesystem::path& path) {
-  const std::string where = path.string();
-  const std::string text = read_file(path);
-  // nlohmann keeps the last of duplicated keys; a profile with two values for one key is
-  // ambiguous, so it is rejected (nothing is chosen silently).
-  std::vector<std::set<std::string>> keys_per_object;
-  std::string duplicate;
-  auto track_keys = [&](int /*depth*/, json::parse_event_t event, json& parsed) {
-    if (event == json::parse_event_t::object_start) keys_per_object.emplace_back();
-    if (event == json::parse_event_t::object_end) keys_per_object.pop_back();
-    if (event == json::parse_event_t::key &&
-        !keys_per_object.back().insert(parsed.get<std::string>()).second && duplicate.empty())
-      duplicate = parsed.get<std::string>();
-    return true;
-  };
-  json j;
-  try {
-    j = json::parse(text, track_keys);
-  } catch (const json::parse_error& e) {
-    throw Error(where + ": not valid JSON: " + e.what());
-  }
-  if (!duplicate.empty())
-    throw Error(where + ": key '" + duplicate + "' appears twice in one object");
-  return profile_from_json(j, where);
+  // Duplicate keys, nesting and unrepresentable numbers are refused by parse_json.
+  return profile_from_json(load_json_file(path, kProfileFileKind), path.string());
 }
 
 }  // namespace legtune::io

@@ -18,9 +18,24 @@ const ParameterInfo& known_parameter(std::string_view key) {
   return *info;
 }
 
+void validate_text(std::string_view where, std::string_view field, const std::string& text,
+                   std::size_t min_bytes, std::size_t max_bytes, bool allow_newlines) {
+  if (text.size() < min_bytes || text.size() > max_bytes) {
+    throw Error(std::string(where) + ": " + std::string(field) + " = " + quoted_text(text) +
+                " has " + std::to_string(text.size()) + " bytes, outside [" +
+                std::to_string(min_bytes) + ", " + std::to_string(max_bytes) + "]");
+  }
+  if (const std::string problem = text_problem(text, allow_newlines); !problem.empty()) {
+    throw Error(std::string(where) + ": " + std::string(field) + " = " + quoted_text(text) + ": " +
+                problem + " (expected UTF-8 text without control characters)");
+  }
+}
+
 }  // namespace
 
 void validate(const Profile& profile, std::string_view where) {
+  validate_text(where, "name", profile.name, 1, kMaxProfileNameBytes, false);
+  validate_text(where, "notes", profile.notes, 0, kMaxProfileNotesBytes, true);
   validate(profile.parameters, where);
   const auto& p = profile.parameters;
   if (!profile.advanced.split_sit_stand && p.stand_to_sit_pct != p.sit_to_stand_pct) {

@@ -1,6 +1,9 @@
 #pragma once
+#include <cstddef>
 #include <filesystem>
+#include <string>
 #include <string_view>
+#include <vector>
 
 namespace legtune {
 
@@ -9,7 +12,43 @@ namespace legtune {
 /// the temporary is removed, the target is untouched, and an Error naming the path is thrown.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
-/// Reads a whole file; throws Error naming the path if it cannot be opened.
-std::string read_file(const std::filesystem::path& path);
+/// One file of a directory written by write_directory_atomically.
+struct DirectoryFile {
+  std::string name;  ///< a plain file name, no '/'
+  std::string_view content;
+};
+
+/// Writes a directory of files so that a reader of `dir` sees either the old directory or the
+/// whole new one, never a mix: the files are written and flushed into a hidden temporary
+/// directory beside `dir`, which then takes its place in one rename (an atomic exchange with the
+/// old directory, which is removed afterwards). An existing `dir` is replaced only if it holds
+/// nothing but files named in `replaceable` (and their temporaries): anything else is refused, so
+/// a wrong --out never deletes a user's folder. Throws Error naming the path; on any failure the
+/// old directory is untouched.
+void write_directory_atomically(const std::filesystem::path& dir,
+                                const std::vector<DirectoryFile>& files,
+                                const std::vector<std::string>& replaceable);
+
+/// What a file is expected to be, for the one reader of files (what it is called in messages and
+/// the most bytes it may have). Each loader names its own kind beside its parser.
+struct FileKind {
+  std::string_view name = "file";
+  std::size_t max_bytes = std::size_t{256} << 20;
+};
+
+/// Reads a whole file that a user handed us. Only a regular file (or a link to one) is read: a
+/// directory, FIFO, socket or device (/dev/zero) is refused before a byte is read, without
+/// blocking, and so is a file larger than `kind.max_bytes`. Throws Error naming the path, the kind
+/// and what is wrong.
+std::string read_file(const std::filesystem::path& path, const FileKind& kind = {});
+
+/// Throws Error unless `path` is a regular file of at most `kind.max_bytes` bytes (for readers
+/// that open the file themselves, such as matio). Returns its size.
+std::size_t require_regular_file(const std::filesystem::path& path, const FileKind& kind);
+
+/// Temporaries of write_file_atomically are named ".<target name>.tmp-<pid>-<random>": hidden,
+/// never the name a loader opens. This removes those beside `path` whose writing process no
+/// longer runs (left by a killed writer); a live writer's temporary is kept.
+void remove_stale_temporaries(const std::filesystem::path& path);
 
 }  // namespace legtune

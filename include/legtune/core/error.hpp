@@ -1,4 +1,5 @@
 #pragma once
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -21,6 +22,15 @@ class Error : public std::runtime_error {
 /// Throws Error("<where>: <field>: expected <expected>, got <got>").
 [[noreturn]] void throw_unexpected(std::string_view where, std::string_view field,
                                    std::string_view expected, std::string_view got);
+
+/// `text` quoted for a message: control characters and bytes that are not UTF-8 as \xNN (so a
+/// name can never move the cursor or recolour a terminal), cut to `max_bytes` with "...".
+std::string quoted_text(std::string_view text, std::size_t max_bytes = 60);
+
+/// The first problem of `text` as UTF-8 without control characters, or "" if there is none:
+/// "byte 3 is not valid UTF-8", "byte 0 is the control character \x1b". `allow_newlines` lets
+/// \n and \t through (free text).
+std::string text_problem(std::string_view text, bool allow_newlines);
 
 /// Shortest round-trip text of a double, for messages and files.
 std::string format_number(double value);

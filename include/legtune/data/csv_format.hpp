@@ -4,6 +4,7 @@
 #include <string>
 #include <string_view>
 
+#include "legtune/core/atomic_file.hpp"
 #include "legtune/data/dataset.hpp"
 #include "legtune/data/load_settings.hpp"
 
@@ -13,6 +14,10 @@
 // an Error naming the file, the line, the column and what was expected.
 
 namespace legtune {
+
+/// The long-format CSV of the whole synthetic population (10 subjects, 17 tasks, ~30 strides) is
+/// about 80 MB; 1 GiB leaves room for larger studies.
+inline constexpr FileKind kCsvFileKind{"gait data CSV file", std::size_t{1} << 30};
 
 inline constexpr std::array<std::string_view, 16> kCsvColumns = {"subject",
                                                                  "mass_kg",

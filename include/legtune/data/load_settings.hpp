@@ -26,6 +26,23 @@ enum class NonFiniteStrides {
   kDrop,   ///< the stride is left out and a note says how many were dropped
 };
 
+/// Physiological plausibility of loaded data, in the units of the files (degrees, N*m/kg, body
+/// weights, kg). Values outside are not a person walking or rising but a corrupt or mis-scaled
+/// file (a flipped byte in compressed data decodes to 2e64 deg): the load fails with an error
+/// naming the file, trial, channel, stride, value and bound. The ranges are wide on purpose:
+/// joint angles of gait and sit-stand stay within about [-40, 130] deg, walking and sit-stand
+/// joint moments within about 3 N*m/kg, vertical ground reaction force within 1.5 BW (Winter,
+/// Biomechanics and Motor Control of Human Movement, 4th ed., 2009), so these bounds flag only
+/// what is impossible, never an unusual person. Documented in docs/data-formats.md.
+struct PlausibilityLimits {
+  double angle_abs_max_deg = 180.0;            ///< every joint and segment angle
+  double moment_abs_max_Nm_per_kg = 10.0;      ///< every joint moment
+  double vertical_grf_min_bw = -0.5;           ///< force-plate offset and noise below zero
+  double vertical_grf_max_bw = 5.0;            ///< running peaks stay under 3 BW
+  double mass_min_kg = 20.0;                   ///< the body mass of every subject
+  double mass_max_kg = 300.0;
+};
+
 struct LoadSettings {
   MatSignConvention mat_sign_convention = MatSignConvention::kAsStored;
   NonFiniteStrides non_finite_strides = NonFiniteStrides::kError;
@@ -39,9 +56,11 @@ struct LoadSettings {
   double sit_stand_duration_s = 2.0;
   /// Standard gravity, to convert force-plate newtons to body weights.
   double gravity_mps2 = 9.80665;
+  PlausibilityLimits plausibility;
 };
 
-/// Throws Error naming the field if a mass, duration or gravity is not positive and finite.
+/// Throws Error naming the field if a mass, duration or gravity is not positive and finite, or a
+/// plausibility range is empty or not finite.
 void validate(const LoadSettings& settings);
 
 std::string_view to_string(MatSignConvention convention);

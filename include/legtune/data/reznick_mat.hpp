@@ -4,6 +4,7 @@
 #include <string>
 #include <string_view>
 
+#include "legtune/core/atomic_file.hpp"
 #include "legtune/data/dataset.hpp"
 #include "legtune/data/load_settings.hpp"
 
@@ -18,6 +19,9 @@
 // loader decision (signs, masses, thigh angle, durations) is in docs/data-formats.md.
 
 namespace legtune {
+
+/// 8 GiB: a ceiling far above a gait data set of this layout, below what fills a disk or memory.
+inline constexpr FileKind kMatFileKind{"gait data MAT file", std::size_t{8} << 30};
 
 enum class MatVersion { kV5, kV73 };
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "legtune/control/controller_model.hpp"
+#include "legtune/core/atomic_file.hpp"
 
 // The leg's controller package: a directory holding
 //   model.bin       the compact binary model (control/model_binary.hpp), what the leg loads;
@@ -14,8 +15,10 @@
 //                   ranges, device limits, the user's mass (units in every key);
 //   legtune_model.c (optional) the same bytes baked into a C source for firmware builds.
 // Everything is validated and encoded in memory first; a package that fails validation is never
-// written. Each file is written atomically, the manifest last, and `controller check` compares the
-// manifest's checksum with the model file's, so an interrupted export is detected, never loaded.
+// written. The package is written as a new hidden directory that replaces the old one in one
+// rename, so a reader sees the old package or the new one, never parts of both. Readers (`legtune
+// controller check`, `replay`, the leg's library) check that every promise of the manifest about
+// the model (checksum, size, mass, device limits, ranges, grid) is what model.bin holds.
 
 namespace legtune::io {
 
@@ -48,9 +51,19 @@ struct LoadedPackage {
   PackageSummary summary;
 };
 
+inline constexpr FileKind kPackageManifestFileKind{"package manifest", std::size_t{1} << 20};
+
 /// Reads and checks a package: the model decodes (header, CRC, structure, validation) and the
-/// manifest's checksum and size match it. Throws legtune::Error saying what is wrong.
+/// manifest agrees with it (verify_package_manifest). Throws legtune::Error saying what is wrong.
 LoadedPackage read_controller_package(const std::filesystem::path& dir);
+
+/// Throws legtune::Error naming `where`, the field, the manifest's value and model.bin's unless
+/// every model-derived field of `manifest` is what package_manifest() writes for `model` (numbers
+/// equal and of the same kind: a byte count must be an integer), and profile, source_model and
+/// created_utc are strings.
+void verify_package_manifest(const nlohmann::json& manifest, const control::ControllerModel& model,
+                             std::uint32_t model_crc32, std::size_t model_bytes,
+                             const std::string& where);
 
 nlohmann::json package_manifest(const control::ControllerModel& model, const PackageInfo& info,
                                 std::uint32_t model_crc32, std::size_t model_bytes,

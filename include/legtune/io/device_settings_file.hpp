@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "legtune/control/device_settings.hpp"
+#include "legtune/core/atomic_file.hpp"
 
 // Device settings as JSON, the units in every key (angles in degrees at this edge):
 //   {"knee": {"torque_limit_Nm": 150, "angle_min_deg": -20, ...}, "ankle": {...},
@@ -14,6 +15,9 @@
 // model is compiled (control::validate), with the field, the value and the bound.
 
 namespace legtune::io {
+
+/// Device settings are a few kilobytes.
+inline constexpr FileKind kDeviceSettingsFileKind{"device settings file", std::size_t{1} << 20};
 
 nlohmann::json device_settings_json(const control::DeviceSettings& settings);
 

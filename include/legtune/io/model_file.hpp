@@ -4,6 +4,7 @@
 #include <string>
 #include <string_view>
 
+#include "legtune/core/atomic_file.hpp"
 #include "legtune/core/gait_model.hpp"
 
 // The controller model file: versioned JSON that holds everything needed to evaluate the
@@ -22,6 +23,8 @@ namespace legtune::io {
 
 inline constexpr std::string_view kModelFormat = "legtune-model";
 inline constexpr int kModelFormatVersion = 1;
+/// A model file is about 150 kB (pretty-printed, with its fit summary); 64 MiB is generous.
+inline constexpr FileKind kModelFileKind{"model file", std::size_t{64} << 20};
 /// The basis the stance coefficients are in, named in the file.
 inline constexpr std::string_view kStanceBasis = "shifted_legendre_on_stance_fraction";
 inline constexpr std::string_view kSwingBasis = "fourier_degree_10_times_bernstein_speed_incline";

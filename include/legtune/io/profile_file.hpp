@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <string_view>
 
+#include "legtune/core/atomic_file.hpp"
 #include "legtune/tuning/profile.hpp"
 
 // Profiles on disk: JSON with "format": "legtune-profile", "version": 1 (docs/tuning.md). Loading
@@ -13,6 +14,8 @@ namespace legtune::io {
 
 inline constexpr std::string_view kProfileFormat = "legtune-profile";
 inline constexpr int kProfileVersion = 1;
+/// A profile is a few hundred bytes; 1 MiB leaves room for long notes.
+inline constexpr FileKind kProfileFileKind{"profile file", std::size_t{1} << 20};
 
 /// Keys in a fixed, readable order (format and version first, parameters in table order).
 nlohmann::ordered_json profile_to_json(const tuning::Profile& profile);

@@ -1,4 +1,5 @@
 #pragma once
+#include <cstddef>
 #include <string>
 #include <string_view>
 
@@ -27,7 +28,13 @@ struct Profile {
   bool operator==(const Profile&) const = default;
 };
 
-/// validate(parameters) plus the split rule: with split_sit_stand off, stand_to_sit_pct must equal
+/// A profile name is shown in the interface, the terminal and the package manifest: 1 to 200
+/// bytes of UTF-8 without control characters. Notes are free text up to 64 KiB (newlines and tabs
+/// allowed, other control characters not).
+inline constexpr std::size_t kMaxProfileNameBytes = 200;
+inline constexpr std::size_t kMaxProfileNotesBytes = std::size_t{64} << 10;
+
+/// validate(parameters), the name and notes rules above, plus the split rule: with split_sit_stand off, stand_to_sit_pct must equal
 /// sit_to_stand_pct. Throws legtune::Error naming `where`, the key, the value and the bound.
 void validate(const Profile& profile, std::string_view where);
 

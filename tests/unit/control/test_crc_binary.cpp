@@ -58,6 +58,24 @@ TEST(ModelBinary, EveryPayloadByteFlipIsDetected) {
   }
 }
 
+// Every byte of the header matters: the checksum covers all of it except itself (the reserved
+// word included), and the other fields are checked against the file.
+TEST(ModelBinary, EveryHeaderByteFlipIsDetected) {
+  const std::vector<std::uint8_t> bytes = encode_model(testing::make_controller_model());
+  auto out = std::make_unique<ControllerModel>();
+  ASSERT_TRUE(decode_model(bytes, *out).ok());
+  for (std::size_t i = 0; i < kModelHeaderBytes; ++i) {
+    for (std::uint8_t mask : {0x01, 0x80}) {
+      std::vector<std::uint8_t> bad = bytes;
+      bad[i] ^= mask;
+      EXPECT_FALSE(decode_model(bad, *out).ok()) << "byte " << i << " mask " << int(mask);
+    }
+  }
+  std::vector<std::uint8_t> reserved = bytes;
+  reserved[17] ^= 0x04;
+  EXPECT_EQ(decode_model(reserved, *out).status, DecodeStatus::kChecksumMismatch);
+}
+
 TEST(ModelBinary, HeaderCorruptionAndTruncationAreDetected) {
   const std::vector<std::uint8_t> bytes = encode_model(testing::make_controller_model());
   auto out = std::make_unique<ControllerModel>();
@@ -67,7 +85,7 @@ TEST(ModelBinary, HeaderCorruptionAndTruncationAreDetected) {
     return decode_model(b, *out).status;
   };
   EXPECT_EQ(with(0, 'X'), DecodeStatus::kBadMagic);
-  EXPECT_EQ(with(4, 2), DecodeStatus::kUnsupportedVersion);
+  EXPECT_EQ(with(4, 1), DecodeStatus::kUnsupportedVersion);  // version 1: payload-only CRC
   EXPECT_EQ(with(8, static_cast<std::uint8_t>(bytes[8] + 1)), DecodeStatus::kSizeMismatch);
   EXPECT_EQ(with(12, static_cast<std::uint8_t>(bytes[12] ^ 1)), DecodeStatus::kChecksumMismatch);
   std::vector<std::uint8_t> cut(bytes.begin(), bytes.end() - 8);
@@ -84,7 +102,7 @@ TEST(ModelBinary, ConsistentButInvalidPayloadIsRejectedByValidation) {
   std::memcpy(&raw, &mass, 8);
   for (int i = 0; i < 8; ++i)
     bytes[kModelHeaderBytes + i] = static_cast<std::uint8_t>(raw >> (8 * i));
-  const std::uint32_t crc = crc32(std::span(bytes).subspan(kModelHeaderBytes));
+  const std::uint32_t crc = model_checksum(bytes);
   for (int i = 0; i < 4; ++i) bytes[12 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
   auto out = std::make_unique<ControllerModel>();
   const DecodeResult r = decode_model(bytes, *out);

@@ -1,0 +1,22 @@
+# libFuzzer harnesses (clang; LEGTUNE_BUILD_FUZZ=ON, which also turns on ASan + UBSan). One program
+# per parser of untrusted input. ctest runs each for a few seconds on its seed corpus
+# (tests/fuzz/corpus/<harness>/); scripts/fuzz runs them longer. New inputs the fuzzer finds go to
+# a scratch folder in the build tree, never into the seed corpus.
+set(LEGTUNE_FUZZ_SECONDS 8 CACHE STRING "seconds each harness runs under ctest")
+set(LEGTUNE_FUZZ_HARNESSES profile model_file device_settings manifest package csv mat)
+foreach(name ${LEGTUNE_FUZZ_HARNESSES})
+  set(target fuzz_${name})
+  add_executable(${target} ${target}.cpp)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${target} PRIVATE legtune::legtune PkgConfig::MATIO legtune_warnings)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  set(scratch ${CMAKE_CURRENT_BINARY_DIR}/found/${name})
+  add_test(NAME fuzz_${name}
+           COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
+                   $<TARGET_FILE:${target}> -max_total_time=${LEGTUNE_FUZZ_SECONDS}
+                   -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+                   -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/crash-${name}-
+                   ${scratch} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  set_tests_properties(fuzz_${name} PROPERTIES LABELS fuzz)
+  file(MAKE_DIRECTORY ${scratch})
+endforeach()

@@ -1,0 +1,147 @@
+// The leg's package appears whole or not at all, carries no unchecked bytes, and its manifest
+// promises only what model.bin holds.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <iterator>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "legtune/control/model_binary.hpp"
+#include "legtune/core/atomic_file.hpp"
+#include "legtune/core/error.hpp"
+#include "legtune/io/controller_package.hpp"
+#include "legtune/io/json_input.hpp"
+#include "support/cli.hpp"
+#include "support/temp_dir.hpp"
+#include "unit/control/test_models.hpp"
+
+namespace legtune {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::TempDir;
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+void write_package(const fs::path& dir, double mass_kg = 80.0) {
+  control::ControllerModel m = control::testing::make_controller_model();
+  m.user_mass_kg = mass_kg;
+  io::write_controller_package(dir, m, {}, false);
+}
+
+json manifest_of(const fs::path& dir) {
+  return io::load_json_file(dir / io::kPackageManifestFile, io::kPackageManifestFileKind);
+}
+
+void set_manifest(const fs::path& dir, const json& j) {
+  write_file_atomically(dir / io::kPackageManifestFile, j.dump(2));
+}
+
+std::string cli_check(const fs::path& dir, int& exit_code) {
+  const auto r = test::run_cli("controller check --json " + testing::shell_quoted(dir.string()), true);
+  exit_code = r.exit_code;
+  return r.output;
+}
+
+TEST(PackageIntegrity, ManifestMustPromiseWhatModelBinHolds) {
+  TempDir tmp;
+  const fs::path dir = tmp / "pkg";
+  write_package(dir);
+  ASSERT_NO_THROW(io::read_controller_package(dir));
+  const json good = manifest_of(dir);
+  struct Case {
+    const char* path;
+    json value;
+    const char* message;
+  } cases[] = {
+      {"/user_mass_kg", 9999.0, "user_mass_kg: expected 80.0 (what model.bin holds), got 9999.0"},
+      {"/device_limits/knee/torque_limit_Nm", 1e9, "device_limits.knee.torque_limit_Nm: expected"},
+      {"/model_bytes", good["model_bytes"].get<double>() + 0.5, "model_bytes: expected"},
+      {"/model_bytes", good["model_bytes"].get<double>(), "model_bytes: expected"},  // 9902.0
+      {"/format", 7, "format: expected \"legtune-controller-package\""},
+      {"/profile", 7, "profile: expected a string, got 7"},
+      {"/stance_grid/knee_order", 3, "stance_grid.knee_order"},
+  };
+  for (const Case& c : cases) {
+    json bad = good;
+    bad[json::json_pointer(c.path)] = c.value;
+    set_manifest(dir, bad);
+    const std::string e = error_of([&] { io::read_controller_package(dir); });
+    EXPECT_NE(e.find(c.message), std::string::npos) << c.path << ": " << e;
+    EXPECT_NE(e.find("manifest.json"), std::string::npos) << e;
+    int code = 0;
+    const std::string out = cli_check(dir, code);
+    EXPECT_EQ(code, 1) << c.path << ": " << out;
+    EXPECT_NE(out.find(c.message), std::string::npos) << out;
+    EXPECT_EQ(out.find("type must be"), std::string::npos) << out;  // nlohmann's bare message
+  }
+  set_manifest(dir, good);
+  int code = 0;
+  const std::string out = cli_check(dir, code);
+  EXPECT_EQ(code, 0) << out;
+  EXPECT_EQ(json::parse(out)["user_mass_kg"], 80.0);
+}
+
+TEST(PackageIntegrity, EveryHeaderByteIsChecked) {
+  TempDir tmp;
+  const fs::path dir = tmp / "pkg";
+  write_package(dir);
+  const std::string original = read_file(dir / io::kPackageModelFile);
+  for (std::size_t i : {4u, 6u, 8u, 16u, 17u, 18u, 19u}) {  // version, header size, size, reserved
+    std::string bin = original;
+    bin[i] = static_cast<char>(bin[i] ^ 0x01);
+    write_file_atomically(dir / io::kPackageModelFile, bin);
+    EXPECT_THROW(io::read_controller_package(dir), Error) << "byte " << i;
+    int code = 0;
+    cli_check(dir, code);
+    EXPECT_EQ(code, 1) << "byte " << i;
+  }
+}
+
+TEST(PackageIntegrity, ExportReplacesTheWholeDirectoryOrNothing) {
+  TempDir tmp;
+  const fs::path dir = tmp / "pkg";
+  write_package(dir, 70.0);
+  // A leftover of an old version's export and one of a killed writer (pid 0x7fffffff is unused).
+  write_file_atomically(dir / "model.bin.tmp-2147483646-1", "junk");
+  fs::create_directories(tmp / ".pkg.tmp-2147483646-7");
+  write_package(dir, 80.0);
+  EXPECT_EQ(io::read_controller_package(dir).model->user_mass_kg, 80.0);
+  EXPECT_FALSE(fs::exists(dir / "model.bin.tmp-2147483646-1"));
+  EXPECT_FALSE(fs::exists(tmp / ".pkg.tmp-2147483646-7"));  // the stale directory is cleaned up
+  const auto entries = std::distance(fs::directory_iterator(tmp.path()), fs::directory_iterator());
+  EXPECT_EQ(entries, 1);  // only pkg: no temporaries beside it
+  // With --c-source and then without: the C file does not survive from the older export.
+  io::write_controller_package(dir, control::testing::make_controller_model(), {}, true);
+  EXPECT_TRUE(fs::exists(dir / io::kPackageCSourceFile));
+  write_package(dir, 80.0);
+  EXPECT_FALSE(fs::exists(dir / io::kPackageCSourceFile));
+}
+
+TEST(PackageIntegrity, ADirectoryThatIsNotAPackageIsNeverReplaced) {
+  TempDir tmp;
+  const fs::path dir = tmp / "thesis";
+  fs::create_directories(dir);
+  write_file_atomically(dir / "chapter1.tex", "precious");
+  const std::string e = error_of([&] { write_package(dir); });
+  EXPECT_NE(e.find("chapter1.tex"), std::string::npos) << e;
+  EXPECT_EQ(read_file(dir / "chapter1.tex"), "precious");
+  EXPECT_FALSE(fs::exists(dir / io::kPackageModelFile));
+  write_file_atomically(tmp / "file", "x");
+  EXPECT_NE(error_of([&] { write_package(tmp / "file"); }).find("expected a directory"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace legtune
