@@ -138,7 +138,9 @@ class CheckingBuilder {
       if (level.value->is_array()) {
         // An open container is the array's last element; a scalar would be the next one.
         const std::size_t n = level.value->size();
-        p += "[" + std::to_string(innermost || n == 0 ? n : n - 1) + "]";
+        p.push_back('[');  // (piecewise: GCC 12 warns falsely on "[" + ... + "]")
+        p += std::to_string(innermost || n == 0 ? n : n - 1);
+        p.push_back(']');
       } else {
         const std::string& k = innermost && !last_key.empty() ? last_key : level.key;
         if (k.empty()) continue;

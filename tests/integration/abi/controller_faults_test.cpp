@@ -132,10 +132,12 @@ TEST(AbiFaults, TwentyThousandFuzzedTicksGiveFiniteBoundedOutputs) {
     leg.expect_bounded(o, "tick " + std::to_string(k));
     if (::testing::Test::HasFatalFailure()) return;
     max_torque = std::max({max_torque, std::abs(o.knee_torque_Nm), std::abs(o.ankle_torque_Nm)});
-    if (!std::isfinite(in.knee_angle_deg) || !std::isfinite(in.knee_velocity_deg_s))
+    if (!std::isfinite(in.knee_angle_deg) || !std::isfinite(in.knee_velocity_deg_s)) {
       EXPECT_EQ(o.knee_mode, static_cast<int32_t>(JointMode::kSafe)) << "tick " << k;
-    if (!std::isfinite(in.ankle_angle_deg) || !std::isfinite(in.ankle_velocity_deg_s))
+    }
+    if (!std::isfinite(in.ankle_angle_deg) || !std::isfinite(in.ankle_velocity_deg_s)) {
       EXPECT_EQ(o.ankle_mode, static_cast<int32_t>(JointMode::kSafe)) << "tick " << k;
+    }
   }
   std::printf("[ abi fuzz ] 20000 ticks, largest |torque| %.2f N*m (limits %.0f / %.0f N*m)\n",
               max_torque, leg.model->device.joints[0].torque_limit_Nm,

@@ -30,7 +30,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using testing::TempDir;
 
-struct Run {
+struct ProgramRun {
   int exit_code = -1;  ///< -1: killed
   std::string stderr_text;
 };
@@ -38,7 +38,7 @@ struct Run {
 /// Runs the program with `args`; kills it with SIGKILL after `kill_after` unless it ends first.
 /// `file_size_limit` > 0 sets RLIMIT_FSIZE in the child (SIGXFSZ ignored, so writes fail with
 /// EFBIG as on a full disk).
-Run run_program(const std::vector<std::string>& args, const fs::path& err_file,
+ProgramRun run_program(const std::vector<std::string>& args, const fs::path& err_file,
                 std::chrono::microseconds kill_after = std::chrono::microseconds::max(),
                 rlim_t file_size_limit = 0) {
   const pid_t pid = ::fork();
@@ -58,7 +58,7 @@ Run run_program(const std::vector<std::string>& args, const fs::path& err_file,
     ::execv(LEGTUNE_CLI_PATH, argv.data());
     ::_exit(127);
   }
-  Run run;
+  ProgramRun run;
   const auto deadline = kill_after == std::chrono::microseconds::max()
                             ? Clock::time_point::max()
                             : Clock::now() + kill_after;
@@ -204,7 +204,7 @@ TEST(FaultInjection, FullDiskDuringSaveIsAClearErrorAndKeepsTheOldFile) {
                  err = dir / ".err";
   ASSERT_EQ(run_program({"profile", "new", file.string()}, err).exit_code, 0);
   const std::string before = read_file(file);
-  const Run set = run_program({"profile", "set", file.string(), "notes=" + std::string(300, 'n')},
+  const ProgramRun set = run_program({"profile", "set", file.string(), "notes=" + std::string(300, 'n')},
                               err, std::chrono::microseconds::max(), 200);
   EXPECT_EQ(set.exit_code, 1);
   EXPECT_NE(set.stderr_text.find(file.string() + ": cannot write file (write: File too large)"),
@@ -215,7 +215,7 @@ TEST(FaultInjection, FullDiskDuringSaveIsAClearErrorAndKeepsTheOldFile) {
 
   ASSERT_EQ(run_program({"fit", "--out", model.string()}, err).exit_code, 0);
   const std::string model_before = read_file(model);
-  const Run fit = run_program({"fit", "--out", model.string()}, err,
+  const ProgramRun fit = run_program({"fit", "--out", model.string()}, err,
                               std::chrono::microseconds::max(), 8192);
   EXPECT_EQ(fit.exit_code, 1);
   EXPECT_NE(fit.stderr_text.find("File too large"), std::string::npos) << fit.stderr_text;
@@ -223,7 +223,7 @@ TEST(FaultInjection, FullDiskDuringSaveIsAClearErrorAndKeepsTheOldFile) {
 
   ASSERT_EQ(run_program({"export", "--model", model.string(), "--out", pkg.string()}, err).exit_code, 0);
   const std::string bin_before = read_file(pkg / "model.bin");
-  const Run exported = run_program({"export", "--model", model.string(), "--out", pkg.string(),
+  const ProgramRun exported = run_program({"export", "--model", model.string(), "--out", pkg.string(),
                                     "--mass", "90", "--c-source"},
                                    err, std::chrono::microseconds::max(), 16384);
   EXPECT_EQ(exported.exit_code, 1);

@@ -12,7 +12,7 @@
 #include "legtune/data/csv_format.hpp"
 #include "legtune/data/reznick_mat.hpp"
 #include "support/temp_dir.hpp"
-#include "unit/data/data_io_test_support.hpp"
+#include "unit/data_io/data_io_test_support.hpp"
 
 namespace legtune {
 namespace {
