@@ -148,7 +148,10 @@ class CheckingBuilder {
         p += k;
       }
     }
-    return p.empty() ? "top level" : p;
+    if (p.empty()) return "top level";
+    // A path 60,000 levels deep says nothing more than its ends.
+    if (p.size() > 120) p = p.substr(0, 60) + "..." + p.substr(p.size() - 40);
+    return p;
   }
 
   json& root_;

@@ -10,6 +10,7 @@ foreach(name ${LEGTUNE_FUZZ_HARNESSES})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${target} PRIVATE legtune::legtune PkgConfig::MATIO legtune_warnings)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(${target} PRIVATE LEGTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set(scratch ${CMAKE_CURRENT_BINARY_DIR}/found/${name})
   add_test(NAME fuzz_${name}
            COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1

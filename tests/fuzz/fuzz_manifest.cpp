@@ -3,23 +3,43 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "fuzz_support.hpp"
 #include "legtune/control/model_binary.hpp"
 #include "legtune/io/controller_package.hpp"
 #include "legtune/io/json_input.hpp"
-#include "unit/control/test_models.hpp"
+#include "legtune/core/atomic_file.hpp"
+
+namespace {
+
+/// The model of the seed package (tests/fuzz/corpus/package/model.bin), whose manifest is the
+/// manifest corpus's seed: mutations then reach every field comparison.
+struct SeedPackage {
+  std::unique_ptr<legtune::control::ControllerModel> model =
+      std::make_unique<legtune::control::ControllerModel>();
+  std::uint32_t crc = 0;
+  std::size_t bytes = 0;
+  SeedPackage() {
+    const std::string bin = legtune::read_file(std::string(LEGTUNE_SOURCE_DIR) +
+                                               "/tests/fuzz/corpus/package/model.bin");
+    const std::vector<std::uint8_t> data(bin.begin(), bin.end());
+    const legtune::control::DecodeResult r = legtune::control::decode_model(data, *model);
+    if (!r.ok()) legtune::fuzz::fail("the seed model.bin does not decode");
+    crc = r.payload_crc32;
+    bytes = data.size();
+  }
+};
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const auto model = std::make_unique<legtune::control::ControllerModel>(
-      legtune::control::testing::make_controller_model());
-  static const std::size_t bytes = legtune::control::encode_model(*model).size();
-  static const std::uint32_t crc =
-      legtune::control::model_checksum(legtune::control::encode_model(*model));
+  static const SeedPackage seed;
   legtune::fuzz::expect_only_errors([&] {
     legtune::io::verify_package_manifest(
-        legtune::io::parse_json(legtune::fuzz::as_text(data, size), "fuzz"), *model, crc, bytes,
-        "fuzz");
+        legtune::io::parse_json(legtune::fuzz::as_text(data, size), "fuzz"), *seed.model,
+        seed.crc, seed.bytes, "fuzz");
   });
   return 0;
 }

@@ -16,7 +16,7 @@
 namespace legtune {
 
 /// The long-format CSV of the whole synthetic population (10 subjects, 17 tasks, ~30 strides) is
-/// about 80 MB; 1 GiB leaves room for larger studies.
+/// 155 MB; 1 GiB leaves room for larger studies.
 inline constexpr FileKind kCsvFileKind{"gait data CSV file", std::size_t{1} << 30};
 
 inline constexpr std::array<std::string_view, 16> kCsvColumns = {"subject",
