@@ -34,8 +34,6 @@ void validate_text(std::string_view where, std::string_view field, const std::st
 }  // namespace
 
 void validate(const Profile& profile, std::string_view where) {
-  validate_text(where, "name", profile.name, 1, kMaxProfileNameBytes, false);
-  validate_text(where, "notes", profile.notes, 0, kMaxProfileNotesBytes, true);
   validate(profile.parameters, where);
   const auto& p = profile.parameters;
   if (!profile.advanced.split_sit_stand && p.stand_to_sit_pct != p.sit_to_stand_pct) {
@@ -43,6 +41,8 @@ void validate(const Profile& profile, std::string_view where) {
                 " differs from sit_to_stand_pct = " + format_number(p.sit_to_stand_pct) +
                 " while split_sit_stand is off (it must then equal sit_to_stand_pct)");
   }
+  validate_text(where, "name", profile.name, 1, kMaxProfileNameBytes, false);
+  validate_text(where, "notes", profile.notes, 0, kMaxProfileNotesBytes, true);
 }
 
 SetEffect set_value(Profile& profile, std::string_view key, double value) {

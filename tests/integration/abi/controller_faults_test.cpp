@@ -15,6 +15,7 @@
 #include <string>
 
 #include "legtune/control/controller.hpp"
+#include "legtune/control/controller_io.hpp"
 #include "legtune/control/model_binary.hpp"
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/units.hpp"
@@ -195,15 +196,19 @@ TEST(AbiFaults, PhaseJumpsAndTickJitterStayBounded) {
 TEST(AbiFaults, CorruptPackagesOfferedForHotReloadAreRefusedAndTheModelKeepsRunning) {
   Leg leg;
   control::Controller reference(*leg.model);  // same model, never offered anything
-  auto both = [&](const ControllerInputs& in, const std::string& what) {
+  // Equal status flags include kModelRamping: a refused offer never starts a ramp.
+  int mismatches = 0;
+  auto both = [&](const ControllerInputs& si, const std::string& what) {
+    const LegtuneInputs in = to_abi(si);
     control::ControllerOutputs r;
-    reference.step(in, r);
-    const LegtuneOutputs o = leg.step(to_abi(in));
-    ASSERT_EQ(o.knee_torque_Nm, r.joints[0].torque_Nm) << what;
-    ASSERT_EQ(o.ankle_torque_Nm, r.joints[1].torque_Nm) << what;
-    ASSERT_EQ(o.knee_stiffness_Nm_per_rad, r.joints[0].stiffness_Nm_per_rad) << what;
-    ASSERT_EQ(o.status_flags, static_cast<int32_t>(r.status_flags)) << what;
-    EXPECT_FALSE(has(o, StatusFlag::kModelRamping)) << what;
+    reference.step(control::inputs_from_degrees(in, si.mode_request), r);
+    const LegtuneOutputs o = leg.step(in);
+    const bool same = o.knee_torque_Nm == r.joints[0].torque_Nm &&
+                      o.ankle_torque_Nm == r.joints[1].torque_Nm &&
+                      o.knee_stiffness_Nm_per_rad == r.joints[0].stiffness_Nm_per_rad &&
+                      o.ankle_damping_Nms_per_rad == r.joints[1].damping_Nms_per_rad &&
+                      o.status_flags == static_cast<int32_t>(r.status_flags);
+    if (!same && mismatches++ == 0) ADD_FAILURE() << "outputs differ from the reference: " << what;
   };
   // What a damaged or hostile package can look like.
   const fs::path bad = leg.dir / "bad";
@@ -248,8 +253,8 @@ TEST(AbiFaults, CorruptPackagesOfferedForHotReloadAreRefusedAndTheModelKeepsRunn
     EXPECT_EQ(legtune_load_model(bad.c_str()), offer.status) << offer.what;
     EXPECT_NE(std::string(legtune_last_error()), "") << offer.what;
     for (int k = 0; k < 100; ++k) both(leg.walker.at(leg.t), offer.what);
-    if (::testing::Test::HasFatalFailure()) return;
   }
+  EXPECT_EQ(mismatches, 0);
   // The good package still loads (and then ramps to it: the flag shows).
   EXPECT_EQ(legtune_load_model(leg.pkg.c_str()), LEGTUNE_OK) << legtune_last_error();
   EXPECT_TRUE(has(leg.walk(), StatusFlag::kModelRamping));

@@ -133,13 +133,15 @@ TEST(FaultInjection, KilledProfileSaveLeavesTheOldOrTheNewProfile) {
     return std::vector<std::string>{"profile", "set", file.string(),
                                     "push_off_pct=" + std::to_string(10 + 10 * (i % 2))};
   };
+  int completed = 0;  // runs whose new value was on disk after the kill
   const int runs = kill_at_random_moments(
-      250, std::chrono::seconds(15), err, args,
+      250, std::chrono::seconds(12), err, args,
       [&](int i) {
         tuning::Profile p;
         ASSERT_NO_THROW(p = io::load_profile(file)) << "run " << i;
         const double v = p.parameters.push_off_pct;
         EXPECT_TRUE(v == 0.0 || v == 10.0 || v == 20.0) << v;
+        completed += v == 10.0 + 10.0 * (i % 2);
         EXPECT_TRUE(visible_strays(dir.path(), {"p.json"}).empty()) << "run " << i;
       },
       11);
@@ -147,7 +149,11 @@ TEST(FaultInjection, KilledProfileSaveLeavesTheOldOrTheNewProfile) {
   // The next save removes what killed writers left behind.
   ASSERT_EQ(run_program(args(1), err).exit_code, 0);
   EXPECT_EQ(all_entries(dir.path()), 2u) << "only p.json and the test's .err";
-  std::printf("[ profile set ] %d runs killed at random moments\n", runs);
+  std::printf("[ profile set ] %d runs killed at random moments: %d had written the new profile, "
+              "%d left the old one\n",
+              runs, completed, runs - completed);
+  EXPECT_GT(completed, 0);  // the kills spanned the write, not only the start-up
+  EXPECT_LT(completed, runs);
 }
 
 TEST(FaultInjection, KilledExportLeavesTheOldOrTheNewPackage) {
@@ -159,13 +165,15 @@ TEST(FaultInjection, KilledExportLeavesTheOldOrTheNewPackage) {
                                     "--mass", i % 2 ? "80" : "70"};
   };
   ASSERT_EQ(run_program(args(0), err).exit_code, 0);
+  int completed = 0;
   const int runs = kill_at_random_moments(
-      150, std::chrono::seconds(20), err, args,
+      150, std::chrono::seconds(12), err, args,
       [&](int i) {
         io::LoadedPackage p;
         ASSERT_NO_THROW(p = io::read_controller_package(pkg)) << "run " << i;
         const double mass = p.model->user_mass_kg;
         EXPECT_TRUE(mass == 70.0 || mass == 80.0) << mass;
+        completed += mass == (i % 2 ? 80.0 : 70.0);
         EXPECT_TRUE(visible_strays(dir.path(), {"model.json", "pkg"}).empty()) << "run " << i;
         EXPECT_TRUE(visible_strays(pkg, {"model.bin", "manifest.json"}).empty()) << "run " << i;
       },
@@ -173,7 +181,11 @@ TEST(FaultInjection, KilledExportLeavesTheOldOrTheNewPackage) {
   EXPECT_GE(runs, 60);
   ASSERT_EQ(run_program(args(1), err).exit_code, 0);
   EXPECT_EQ(all_entries(dir.path()), 3u) << "model.json, pkg and the test's .err";
-  std::printf("[ export ] %d runs killed at random moments\n", runs);
+  std::printf("[ export ] %d runs killed at random moments: %d had written the new package, %d "
+              "left the old one\n",
+              runs, completed, runs - completed);
+  EXPECT_GT(completed, 0);
+  EXPECT_LT(completed, runs);
 }
 
 TEST(FaultInjection, KilledFitLeavesTheOldOrTheNewModelFile) {
@@ -188,7 +200,7 @@ TEST(FaultInjection, KilledFitLeavesTheOldOrTheNewModelFile) {
     return a;
   };
   const int runs = kill_at_random_moments(
-      40, std::chrono::seconds(25), err, args,
+      40, std::chrono::seconds(15), err, args,
       [&](int i) {
         ASSERT_NO_THROW(io::load_model_file(model)) << "run " << i;
         EXPECT_TRUE(visible_strays(dir.path(), {"model.json", "p.json"}).empty()) << "run " << i;

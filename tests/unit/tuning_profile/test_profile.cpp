@@ -40,6 +40,7 @@ TEST(Profile, SetValueWithSplitOnChangesOnlyThatValue) {
 
 TEST(Profile, WithSplitOffStandToSitFollowsSitToStand) {
   Profile p;
+  p.name = "linked";  // a profile needs a name to be valid
   EXPECT_FALSE(p.advanced.split_sit_stand);
   EXPECT_EQ(set_value(p, "sit_to_stand_pct", 30.0), SetEffect::kSetAndLinked);
   EXPECT_EQ(p.parameters.stand_to_sit_pct, 30.0);
