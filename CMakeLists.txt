@@ -68,7 +68,7 @@ target_link_libraries(legtune_package PUBLIC legtune_control nlohmann_json::nloh
 
 # legtune: everything else (data, analysis, fit, tuning, io, assess).
 file(GLOB_RECURSE LEGTUNE_SOURCES CONFIGURE_DEPENDS
-  src/data/*.cpp src/plot/*.cpp src/analysis/*.cpp src/fit/*.cpp src/tuning/*.cpp src/io/*.cpp src/assess/*.cpp)
+  src/data/*.cpp src/plot/*.cpp src/analysis/*.cpp src/qp/*.cpp src/fit/*.cpp src/tuning/*.cpp src/io/*.cpp src/assess/*.cpp)
 list(TRANSFORM LEGTUNE_PACKAGE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 list(REMOVE_ITEM LEGTUNE_SOURCES ${LEGTUNE_PACKAGE_SOURCES})
 add_library(legtune STATIC ${LEGTUNE_SOURCES})
