@@ -12,7 +12,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const auto base = std::make_unique<legtune::control::ControllerModel>(
-      legtune::control::testing::make_controller_model());
+      legtune::test::make_controller_model());
   legtune::fuzz::expect_only_errors([&] {
     auto model = std::make_unique<legtune::control::ControllerModel>(*base);
     model->device = legtune::io::device_settings_from_json(

@@ -8,7 +8,7 @@
 
 // Test helpers for files: a fresh directory per test, and shell quoting for command lines.
 
-namespace legtune::testing {
+namespace legtune::test {
 
 /// A fresh directory under the system temp dir, removed at the end of the test.
 class TempDir {
@@ -50,4 +50,4 @@ inline std::string shell_quoted(std::string_view text) {
   return s;
 }
 
-}  // namespace legtune::testing
+}  // namespace legtune::test

@@ -32,7 +32,7 @@ namespace fs = std::filesystem;
 using control::ControllerInputs;
 using control::JointMode;
 using control::StatusFlag;
-using testing::TempDir;
+using test::TempDir;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -58,10 +58,10 @@ struct Leg {
   TempDir dir;
   fs::path pkg = dir / "pkg";
   std::unique_ptr<control::ControllerModel> model;
-  control::testing::SimpleWalker walker;
+  test::SimpleWalker walker;
   double t = 0.0;
   Leg() {
-    model = std::make_unique<control::ControllerModel>(control::testing::make_controller_model());
+    model = std::make_unique<control::ControllerModel>(test::make_controller_model());
     model->user_mass_kg = 80.0;
     io::write_controller_package(pkg, *model, {}, false);
     EXPECT_EQ(legtune_load_model(pkg.c_str()), LEGTUNE_OK) << legtune_last_error();

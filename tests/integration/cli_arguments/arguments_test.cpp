@@ -10,8 +10,8 @@
 namespace legtune {
 namespace {
 
-using testing::shell_quoted;
-using testing::TempDir;
+using test::shell_quoted;
+using test::TempDir;
 
 struct Fixture {
   TempDir dir;

@@ -28,7 +28,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-using testing::TempDir;
+using test::TempDir;
 
 struct ProgramRun {
   int exit_code = -1;  ///< -1: killed

@@ -14,12 +14,12 @@
 #include "legtune/data/csv_format.hpp"
 #include "legtune/data/reznick_mat.hpp"
 #include "support/temp_dir.hpp"
-#include "unit/data_io/data_io_test_support.hpp"
+#include "unit/data/loader_test_support.hpp"
 
 namespace legtune {
 namespace {
 
-using testing::TempDir;
+using test::TempDir;
 
 std::string error_of(const std::function<void()>& f) {
   try {

@@ -23,7 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using testing::TempDir;
+using test::TempDir;
 
 std::string error_of(const std::function<void()>& f) {
   try {
@@ -35,7 +35,7 @@ std::string error_of(const std::function<void()>& f) {
 }
 
 void write_package(const fs::path& dir, double mass_kg = 80.0) {
-  control::ControllerModel m = control::testing::make_controller_model();
+  control::ControllerModel m = test::make_controller_model();
   m.user_mass_kg = mass_kg;
   io::write_controller_package(dir, m, {}, false);
 }
@@ -49,7 +49,7 @@ void set_manifest(const fs::path& dir, const json& j) {
 }
 
 std::string cli_check(const fs::path& dir, int& exit_code) {
-  const auto r = test::run_cli("controller check --json " + testing::shell_quoted(dir.string()), true);
+  const auto r = test::run_cli("controller check --json " + test::shell_quoted(dir.string()), true);
   exit_code = r.exit_code;
   return r.output;
 }
@@ -123,7 +123,7 @@ TEST(PackageIntegrity, ExportReplacesTheWholeDirectoryOrNothing) {
   const auto entries = std::distance(fs::directory_iterator(tmp.path()), fs::directory_iterator());
   EXPECT_EQ(entries, 1);  // only pkg: no temporaries beside it
   // With --c-source and then without: the C file does not survive from the older export.
-  io::write_controller_package(dir, control::testing::make_controller_model(), {}, true);
+  io::write_controller_package(dir, test::make_controller_model(), {}, true);
   EXPECT_TRUE(fs::exists(dir / io::kPackageCSourceFile));
   write_package(dir, 80.0);
   EXPECT_FALSE(fs::exists(dir / io::kPackageCSourceFile));

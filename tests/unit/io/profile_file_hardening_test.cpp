@@ -16,8 +16,8 @@ namespace legtune {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::shell_quoted;
-using testing::TempDir;
+using test::shell_quoted;
+using test::TempDir;
 
 TEST(ProfileFileHardening, ReadOnlyProfileIsNotReplaced) {
   TempDir dir;

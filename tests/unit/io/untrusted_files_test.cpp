@@ -21,7 +21,7 @@
 namespace legtune {
 namespace {
 
-using testing::TempDir;
+using test::TempDir;
 
 std::string error_of(const std::function<void()>& f) {
   try {
@@ -37,7 +37,7 @@ std::string deep_array(std::size_t depth) {
 }
 
 std::string q(const std::filesystem::path& p) {
-  return testing::shell_quoted(p.string());
+  return test::shell_quoted(p.string());
 }
 
 TEST(UntrustedFiles, OnlyRegularFilesAreRead) {
