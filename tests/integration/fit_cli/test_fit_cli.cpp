@@ -152,12 +152,12 @@ TEST_F(FitCli, BadInputsFailWithClearErrors) {
   expect_fail(run("eval --model " + m + " --phase 1.0"), "--phase = 1 is outside [0, 1)");
   expect_fail(run("eval --model " + m + " --phase -0.1"), "outside [0, 1)");
   expect_fail(run("eval --model " + (dir() / "missing.json").string() + " --phase 0.1"),
-              "cannot open");
+              "missing.json: cannot read model file: No such file or directory");
   const std::string text = read(model());
   auto write = [](const fs::path& p, const std::string& s) { std::ofstream(p) << s; };
   write(dir() / "corrupt.json", text.substr(0, text.size() / 3));
   expect_fail(run("eval --model " + (dir() / "corrupt.json").string() + " --phase 0.1"),
-              "not a valid JSON");
+              "corrupt.json: not valid JSON at byte");
   json j = json::parse(text);
   j["model"]["stance"]["ankle"]["damping_Nms_per_rad_kg"][3] = 0.5;
   write(dir() / "altered.json", j.dump(2));

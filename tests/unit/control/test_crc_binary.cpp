@@ -61,7 +61,7 @@ TEST(ModelBinary, EveryPayloadByteFlipIsDetected) {
 // Every byte of the header matters: the checksum covers all of it except itself (the reserved
 // word included), and the other fields are checked against the file.
 TEST(ModelBinary, EveryHeaderByteFlipIsDetected) {
-  const std::vector<std::uint8_t> bytes = encode_model(testing::make_controller_model());
+  const std::vector<std::uint8_t> bytes = encode_model(test::make_controller_model());
   auto out = std::make_unique<ControllerModel>();
   ASSERT_TRUE(decode_model(bytes, *out).ok());
   for (std::size_t i = 0; i < kModelHeaderBytes; ++i) {
