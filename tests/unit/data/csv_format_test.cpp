@@ -199,7 +199,7 @@ void expect_csv_error(const std::string& text, std::initializer_list<std::string
 
 TEST_F(CsvBadInput, MissingFile) {
   expect_error([] { read_csv("/nonexistent/legtune/data.csv"); },
-               {"/nonexistent/legtune/data.csv", "no such file"});
+               {"/nonexistent/legtune/data.csv", "No such file or directory"});
 }
 
 TEST_F(CsvBadInput, WrongHeader) {

@@ -488,7 +488,7 @@ class MatBadInput : public test::ScratchDir {};
 
 TEST_F(MatBadInput, MissingFile) {
   test::expect_error([] { read_reznick_mat("/nonexistent/Normalized.mat"); },
-                     {"/nonexistent/Normalized.mat", "no such file"});
+                     {"/nonexistent/Normalized.mat", "No such file or directory"});
 }
 
 TEST_F(MatBadInput, NotAMatlabFile) {

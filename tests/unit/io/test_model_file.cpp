@@ -71,7 +71,7 @@ void expect_error_containing(const std::string& text, const std::string& needle)
 
 TEST(ModelFile, BadInputIsAnErrorNamingTheProblem) {
   const std::string good = model_file_text(file());
-  expect_error_containing(good.substr(0, good.size() / 2), "not a valid JSON");
+  expect_error_containing(good.substr(0, good.size() / 2), "test.json: not valid JSON at byte");
   expect_error_containing("[1, 2]", "top level");
   // Altered content: checksum mismatch.
   nlohmann::json j = nlohmann::json::parse(good);
