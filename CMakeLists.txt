@@ -48,10 +48,13 @@ target_link_libraries(legtune
   PUBLIC legtune_core legtune_control Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Boost::headers
   PRIVATE PkgConfig::MATIO legtune_warnings)
 
+# legtune_server: the tuning interface's HTTP service with the page embedded (server/).
+add_subdirectory(server)
+
 file(GLOB LEGTUNE_APP_SOURCES CONFIGURE_DEPENDS apps/legtune/*.cpp)
 add_executable(legtune_cli ${LEGTUNE_APP_SOURCES})
 set_target_properties(legtune_cli PROPERTIES OUTPUT_NAME legtune)
-target_link_libraries(legtune_cli PRIVATE legtune::legtune CLI11::CLI11 legtune_warnings)
+target_link_libraries(legtune_cli PRIVATE legtune::legtune legtune_server CLI11::CLI11 legtune_warnings)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/abi/CMakeLists.txt)
   add_subdirectory(abi)

@@ -18,6 +18,9 @@ void register_fit_commands(CLI::App& app);
 /// `export`, `controller check` and `replay` (apps/legtune/controller_commands.cpp).
 void register_controller_commands(CLI::App& app);
 
+/// `serve`: the tuning interface (apps/legtune/serve_command.cpp).
+void register_serve_command(CLI::App& app);
+
 /// Adds `--data PATH` ("synthetic" or omitted selects the embedded synthetic population).
 CLI::Option* add_data_option(CLI::App* cmd, std::string& spec);
 /// Adds the file-loader settings (--mat-signs, --default-mass-kg, --drop-non-finite-strides).

@@ -51,21 +51,12 @@ json tuning_json(const tuning::TuningSession& session, const tuning::Regeneratio
   return j;
 }
 
-json fit_summary(const json& report) {
-  json excluded = json::array();
-  for (const auto& row : report["stance"]) {
-    if (row["excluded"].get<bool>()) {
-      excluded.push_back({{"joint", row["joint"]},
-                          {"speed_mps", row["speed_mps"]},
-                          {"incline_deg", row["incline_deg"]},
-                          {"reason", row["reason"]}});
-    }
-  }
+json fit_summary(const json& report, const fit::FitReport& fit_report) {
   return {{"vaf", report["vaf"]},
           {"reference_vaf", report["reference_vaf"]},
           {"kinematic", report["kinematic"]},
           {"sit_stand", report["sit_stand"]},
-          {"excluded", excluded},
+          {"excluded", io::excluded_tasks_json(fit_report)},
           {"fit_ms", report["fit_ms"]}};
 }
 
@@ -102,7 +93,7 @@ void run_fit(const FitOptions& o) {
   file.model = session.model();
   file.settings = io::settings_json(settings);
   file.profile = profile ? json(io::profile_to_json(*profile)) : json(nullptr);
-  file.fit_summary = fit_summary(report_j);
+  file.fit_summary = fit_summary(report_j, report);
   file.dataset = data.source();
   file.created_utc = io::utc_now_iso8601();
   // Both files are complete in memory before either is written; each is written atomically.

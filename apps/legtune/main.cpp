@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   legtune::cli::register_assess_command(app);
   legtune::cli::register_fit_commands(app);
   legtune::cli::register_controller_commands(app);
+  legtune::cli::register_serve_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -241,7 +241,7 @@ SitStandJointView view(const CompiledSitStand& m) noexcept {
 
 ValidationIssue validate(const ControllerModel& model) noexcept {
   Checker c;
-  c.in_range(model.user_mass_kg, 20.0, 250.0, "user_mass_kg");
+  c.in_range(model.user_mass_kg, kMinUserMassKg, kMaxUserMassKg, "user_mass_kg");
   check_device(c, model.device);
   for (int j = 0; j < 2; ++j) {
     const auto jj = static_cast<std::size_t>(j);

@@ -165,6 +165,17 @@ void QpSolver::WorkspaceDeleter::operator()(Workspace* w) const {
 
 QpSolver::QpSolver(QpSettings settings) : settings_(settings), workspace_(new Workspace{}) {}
 
+QpSolver::QpSolver(const QpSolver& other)
+    : settings_(other.settings_), workspace_(new Workspace(*other.workspace_)) {}
+
+QpSolver& QpSolver::operator=(const QpSolver& other) {
+  if (this != &other) {
+    settings_ = other.settings_;
+    workspace_.reset(new Workspace(*other.workspace_));
+  }
+  return *this;
+}
+
 void QpSolver::reserve(int variables, int equalities, int inequalities) {
   workspace_->resize(variables, equalities, inequalities);
 }

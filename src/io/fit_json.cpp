@@ -47,6 +47,25 @@ json settings_json(const fit::ModelFitSettings& s) {
   return j;
 }
 
+json excluded_tasks_json(const fit::FitReport& report) {
+  json excluded = json::array();
+  for (const auto& row : report.stance) {
+    if (!row.excluded()) continue;
+    excluded.push_back({{"joint", to_string(row.joint)},
+                        {"speed_mps", row.task.speed_mps},
+                        {"incline_deg", row.task.incline_deg},
+                        {"reason", row.result.reason}});
+  }
+  return excluded;
+}
+
+json fit_gauges_json(const fit::FitReport& r) {
+  return {{"vaf",
+           {{"walking", {{"knee", r.stance_vaf[0]}, {"ankle", r.stance_vaf[1]}}},
+            {"sit_stand", {{"knee", r.sit_stand[0].vaf}, {"ankle", r.sit_stand[1].vaf}}}}},
+          {"excluded", excluded_tasks_json(r)}};
+}
+
 json report_json(const fit::FitReport& r) {
   json j;
   j["stance"] = json::array();

@@ -1,5 +1,6 @@
 #include "legtune/tuning/parameters.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -28,20 +29,34 @@ std::string_view parameter_keys_text() {
   return text;
 }
 
-void validate(const ClinicalParameters& parameters, std::string_view where) {
+std::optional<ParameterViolation> find_violation(const ClinicalParameters& parameters) {
   for (const auto& info : kParameters) {
     const double v = value_of(parameters, info);
-    if (!std::isfinite(v) || v < info.lower || v > info.upper)
-      throw_out_of_bounds(where, info.key, v, info.lower, info.upper);
+    if (!std::isfinite(v) || v < info.lower || v > info.upper) {
+      return ParameterViolation{info.key, v, info.lower, info.upper,
+                                std::string(info.key) + " = " + format_number(v) +
+                                    " is outside [" + format_number(info.lower) + ", " +
+                                    format_number(info.upper) + "]"};
+    }
   }
-  const double separation = std::abs(parameters.sit_to_stand_pct - parameters.stand_to_sit_pct);
+  const double sit = parameters.sit_to_stand_pct, stand = parameters.stand_to_sit_pct;
+  const double separation = std::abs(sit - stand);
   if (separation > kMaxSitStandSeparationPct) {
-    throw Error(std::string(where) + ": stand_to_sit_pct = " +
-                format_number(parameters.stand_to_sit_pct) + " is " + format_number(separation) +
-                " points from sit_to_stand_pct = " + format_number(parameters.sit_to_stand_pct) +
-                ": |sit_to_stand_pct - stand_to_sit_pct| must be at most " +
-                format_number(kMaxSitStandSeparationPct));
+    const auto& info = parameter_info(ParameterId::kStandToSit);
+    return ParameterViolation{
+        info.key, stand, std::max(info.lower, sit - kMaxSitStandSeparationPct),
+        std::min(info.upper, sit + kMaxSitStandSeparationPct),
+        "stand_to_sit_pct = " + format_number(stand) + " is " + format_number(separation) +
+            " points from sit_to_stand_pct = " + format_number(sit) +
+            ": |sit_to_stand_pct - stand_to_sit_pct| must be at most " +
+            format_number(kMaxSitStandSeparationPct)};
   }
+  return std::nullopt;
+}
+
+void validate(const ClinicalParameters& parameters, std::string_view where) {
+  if (const auto violation = find_violation(parameters))
+    throw Error(std::string(where) + ": " + violation->message);
 }
 
 }  // namespace legtune::tuning

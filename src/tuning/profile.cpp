@@ -20,14 +20,23 @@ const ParameterInfo& known_parameter(std::string_view key) {
 
 }  // namespace
 
-void validate(const Profile& profile, std::string_view where) {
-  validate(profile.parameters, where);
+std::optional<ParameterViolation> find_violation(const Profile& profile) {
+  if (auto violation = find_violation(profile.parameters)) return violation;
   const auto& p = profile.parameters;
   if (!profile.advanced.split_sit_stand && p.stand_to_sit_pct != p.sit_to_stand_pct) {
-    throw Error(std::string(where) + ": stand_to_sit_pct = " + format_number(p.stand_to_sit_pct) +
-                " differs from sit_to_stand_pct = " + format_number(p.sit_to_stand_pct) +
-                " while split_sit_stand is off (it must then equal sit_to_stand_pct)");
+    return ParameterViolation{
+        parameter_info(ParameterId::kStandToSit).key, p.stand_to_sit_pct, p.sit_to_stand_pct,
+        p.sit_to_stand_pct,
+        "stand_to_sit_pct = " + format_number(p.stand_to_sit_pct) +
+            " differs from sit_to_stand_pct = " + format_number(p.sit_to_stand_pct) +
+            " while split_sit_stand is off (it must then equal sit_to_stand_pct)"};
   }
+  return std::nullopt;
+}
+
+void validate(const Profile& profile, std::string_view where) {
+  if (const auto violation = find_violation(profile))
+    throw Error(std::string(where) + ": " + violation->message);
 }
 
 SetEffect set_value(Profile& profile, std::string_view key, double value) {

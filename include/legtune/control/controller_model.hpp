@@ -54,6 +54,11 @@ struct CompiledSitStand {
   double stiffness_min = 0.0, damping_min = 0.0, damping_max = 1e9;
 };
 
+/// The user's mass the controller accepts, kg (a validated bound of every compiled model; the
+/// tuning interface checks a patient's mass against it when the patient is created).
+inline constexpr double kMinUserMassKg = 20.0;
+inline constexpr double kMaxUserMassKg = 250.0;
+
 /// Everything the leg needs to run: the per-kg model, the user's mass that scales it to absolute
 /// values, and the device settings it was validated with.
 struct ControllerModel {

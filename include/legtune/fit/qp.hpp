@@ -78,6 +78,15 @@ class DualActiveSet;  // the method itself, in qp.cpp
 class QpSolver {
  public:
   explicit QpSolver(QpSettings settings = {});
+  /// A copy has the same settings and its own copy of the workspace (scratch buffers, sized as
+  /// the original's, so it solves without allocating either); copies solve independently. This
+  /// makes a whole fit (and a tuning session) copyable: the tuning interface copies the fitted
+  /// baseline session per patient instead of rebuilding it from the data.
+  QpSolver(const QpSolver& other);
+  QpSolver& operator=(const QpSolver& other);
+  QpSolver(QpSolver&&) noexcept = default;
+  QpSolver& operator=(QpSolver&&) noexcept = default;
+  ~QpSolver() = default;
   void reserve(int variables, int equalities, int inequalities);
   /// Solves; `warm_active_set` (inequality indices, e.g. a previous result's active_set) seeds the
   /// active set. Writes into `result` (its vectors are resized only when sizes change). When the

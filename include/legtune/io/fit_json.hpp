@@ -10,6 +10,13 @@
 namespace legtune::io {
 
 nlohmann::json settings_json(const fit::ModelFitSettings& settings);
+/// The walking tasks whose stance fit was not accepted: [{"joint","speed_mps","incline_deg",
+/// "reason"}] (left out of the model, bridged by their neighbours).
+nlohmann::json excluded_tasks_json(const fit::FitReport& report);
+/// The fit gauges the tuning interface shows: {"vaf": {"walking": {"knee","ankle"}, "sit_stand":
+/// {"knee","ankle"}}, "excluded": [...]}. Walking VAF is the mean stance VAF over the accepted
+/// tasks; VAF as fractions.
+nlohmann::json fit_gauges_json(const fit::FitReport& report);
 /// The report: stance[] rows, vaf, kinematic, sit_stand, fit_ms, plus the continuity nodes.
 nlohmann::json report_json(const fit::FitReport& report);
 

@@ -1,6 +1,8 @@
 #pragma once
 #include <array>
+#include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 
 // The five clinical tuning parameters (issue 5, DESIGN §2), in clinical units as the clinician
@@ -93,6 +95,19 @@ inline double value_of(const ClinicalParameters& p, const ParameterInfo& info) {
 inline double& value_of(ClinicalParameters& p, const ParameterInfo& info) {
   return p.*(info.member);
 }
+
+/// The first rule a set of values breaks, as data: the key at fault, its value and the interval it
+/// must lie in (the table's bounds, or for the separation rule the interval around
+/// sit_to_stand_pct), and the message validate() throws (without its `where` prefix).
+struct ParameterViolation {
+  std::string_view key;
+  double value = 0.0;
+  double lower = 0.0, upper = 0.0;
+  std::string message;  ///< "<key> = <value> is outside [<lower>, <upper>]", or the rule broken
+};
+
+/// nullopt when every value is finite, within its bounds and the separation rule holds.
+std::optional<ParameterViolation> find_violation(const ClinicalParameters& parameters);
 
 /// Throws legtune::Error naming `where`, the key, the value and the bound for the first value
 /// that is not finite, outside its bounds, or breaks the sit-stand separation rule.

@@ -1,4 +1,5 @@
 #pragma once
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -26,6 +27,10 @@ struct Profile {
 
   bool operator==(const Profile&) const = default;
 };
+
+/// find_violation(parameters) plus the split rule: with split_sit_stand off, a stand_to_sit_pct
+/// that differs from sit_to_stand_pct is a violation whose interval is that one value.
+std::optional<ParameterViolation> find_violation(const Profile& profile);
 
 /// validate(parameters) plus the split rule: with split_sit_stand off, stand_to_sit_pct must equal
 /// sit_to_stand_pct. Throws legtune::Error naming `where`, the key, the value and the bound.

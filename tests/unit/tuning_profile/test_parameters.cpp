@@ -96,6 +96,30 @@ TEST(Parameters, SitStandSeparationAtMostSixty) {
   expect_error([&] { validate(p, "test"); }, {"61", "at most 60"});
 }
 
+TEST(Parameters, ViolationAsDataNamesKeyValueAndInterval) {
+  ClinicalParameters p;
+  EXPECT_FALSE(find_violation(p).has_value());
+  p.push_off_pct = 61.0;
+  auto v = find_violation(p);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_EQ(v->key, "push_off_pct");
+  EXPECT_EQ(v->value, 61.0);
+  EXPECT_EQ(v->lower, -50.0);
+  EXPECT_EQ(v->upper, 60.0);
+  EXPECT_EQ(v->message, "push_off_pct = 61 is outside [-50, 60]");
+  // Separation: stand_to_sit_pct must lie within 60 points of sit_to_stand_pct = 40, i.e. in
+  // [-20, 100] clipped to its own bounds [-50, 60].
+  p = {};
+  p.sit_to_stand_pct = 40.0;
+  p.stand_to_sit_pct = -21.0;
+  v = find_violation(p);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_EQ(v->key, "stand_to_sit_pct");
+  EXPECT_EQ(v->value, -21.0);
+  EXPECT_EQ(v->lower, -20.0);
+  EXPECT_EQ(v->upper, 60.0);
+}
+
 TEST(Parameters, KeysText) {
   const std::string_view text = parameter_keys_text();
   for (const auto& info : kParameters) EXPECT_NE(text.find(info.key), std::string_view::npos);

@@ -29,6 +29,25 @@ json sample_json() {
   return json(io::profile_to_json(sample_profile()));
 }
 
+TEST(Profile, SplitRuleViolationIsTheOneAllowedValue) {
+  Profile p;
+  EXPECT_FALSE(find_violation(p).has_value());
+  p.parameters.sit_to_stand_pct = 10.0;
+  p.parameters.stand_to_sit_pct = 5.0;  // split off: must equal 10
+  auto v = find_violation(p);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_EQ(v->key, "stand_to_sit_pct");
+  EXPECT_EQ(v->value, 5.0);
+  EXPECT_EQ(v->lower, 10.0);
+  EXPECT_EQ(v->upper, 10.0);
+  p.advanced.split_sit_stand = true;
+  EXPECT_FALSE(find_violation(p).has_value());
+  p.parameters.push_off_pct = -51.0;  // the table's bounds come first
+  v = find_violation(p);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_EQ(v->key, "push_off_pct");
+}
+
 TEST(Profile, SetValueWithSplitOnChangesOnlyThatValue) {
   Profile p;
   p.advanced.split_sit_stand = true;

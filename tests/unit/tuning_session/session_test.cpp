@@ -173,6 +173,22 @@ TEST(TuningSession, IncrementalRegenerationEqualsAFitFromScratch) {
   incremental.apply(ClinicalParameters{});
 }
 
+TEST(TuningSession, ACopyTunesIndependentlyOfItsOriginal) {
+  // The tuning interface copies the fitted baseline session per patient.
+  const TuningSession original(population());
+  const GaitModel baseline = original.model();
+  TuningSession copy = original;
+  ClinicalParameters p;
+  p.push_off_pct = 40;
+  p.stance_flexion_resistance_pct = -20;
+  copy.apply(p);
+  expect_same_model(original.model(), baseline);  // the original is untouched
+  EXPECT_EQ(original.parameters(), ClinicalParameters{});
+  TuningSession scratch(population());
+  scratch.apply(p);
+  expect_same_model(copy.model(), scratch.model());  // the copy refits as a fresh session does
+}
+
 TEST(TuningSession, CarriesTheLevelGroundContributionToEveryTask) {
   TuningSession& session = shared_session();
   ClinicalParameters p;

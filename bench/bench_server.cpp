@@ -1,0 +1,106 @@
+#include <benchmark/benchmark.h>
+#include "http.hpp"
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <thread>
+#include <vector>
+
+#include "server.hpp"
+
+// The tuning interface's round trips over loopback, from request to parsed response (gauges and
+// plot data included), against a real in-process server with its clinic records on disk:
+//   Generate: one parameter changed, refitted, recorded (one SQLite transaction), answered.
+//   Preview: the same refit, not recorded (what a moving slider sends).
+// Target (issue 9): generate p95 < 30 ms. p50/p95 are reported as counters (milliseconds).
+
+namespace {
+
+using legtune::server::Server;
+using legtune::server::ServerOptions;
+using nlohmann::json;
+
+struct Fixture {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                              ("legtune-bench-server-" + std::to_string(::getpid()));
+  std::unique_ptr<Server> server;
+  int port = 0;
+  long long patient = 0;
+
+  Fixture() {
+    std::filesystem::remove_all(dir);
+    ServerOptions o;
+    o.port = 0;
+    o.db = dir / "clinic.db";
+    o.export_dir = dir / "exports";
+    server = std::make_unique<Server>(o);
+    port = server->start_in_background();
+    httplib::Client c("127.0.0.1", port);
+    for (int i = 0; i < 1200; ++i) {
+      auto r = c.Get("/api/status");
+      if (r && json::parse(r->body)["state"] == "ready") break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    auto r = c.Post("/api/patients", R"({"name":"bench","mass_kg":75})", "application/json");
+    patient = json::parse(r->body)["id"].get<long long>();
+  }
+  ~Fixture() {
+    server->stop();
+    std::filesystem::remove_all(dir);
+  }
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+  return v[std::min(i, v.size() - 1)];
+}
+
+void round_trip(benchmark::State& state, const char* endpoint) {
+  Fixture& f = fixture();
+  httplib::Client c("127.0.0.1", f.port);
+  c.set_keep_alive(true);
+  const std::string path = "/api/patients/" + std::to_string(f.patient) + endpoint;
+  std::vector<double> ms;
+  std::size_t bytes = 0;
+  int k = 0;
+  for (auto _ : state) {
+    // Alternate the value so every request really refits the ankle stance pieces.
+    const json body{{"parameters", {{"push_off_pct", (k++ % 2) != 0 ? 20.0 : 25.0}}}};
+    const auto start = std::chrono::steady_clock::now();
+    auto r = c.Post(path.c_str(), body.dump(), "application/json");
+    const json reply = json::parse(r->body);
+    benchmark::DoNotOptimize(reply);
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    state.SetIterationTime(elapsed);
+    ms.push_back(1e3 * elapsed);
+    bytes = r->body.size();
+    if (r->status != 200) state.SkipWithError("request failed");
+  }
+  state.counters["p50_ms"] = percentile(ms, 0.50);
+  state.counters["p95_ms"] = percentile(ms, 0.95);
+  state.counters["response_kB"] = static_cast<double>(bytes) / 1024.0;
+}
+
+void BM_GenerateRoundTrip(benchmark::State& state) {
+  round_trip(state, "/generate");
+}
+void BM_PreviewRoundTrip(benchmark::State& state) {
+  round_trip(state, "/preview");
+}
+
+BENCHMARK(BM_GenerateRoundTrip)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(300);
+BENCHMARK(BM_PreviewRoundTrip)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(300);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,489 @@
+#include "clinic_db.hpp"
+
+#include <chrono>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+
+#include "legtune/core/error.hpp"
+#include "legtune/io/model_file.hpp"
+#include "legtune/io/profile_file.hpp"
+
+namespace legtune::server {
+
+namespace {
+
+using nlohmann::json;
+
+// Schema migrations, in order: migration i takes user_version i to i + 1. Never edit one that has
+// shipped; append a new one.
+constexpr const char* kMigrations[] = {
+    R"sql(
+CREATE TABLE patients (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL,
+  mass_kg REAL NOT NULL,
+  side TEXT NOT NULL,
+  notes TEXT NOT NULL,
+  created_utc TEXT NOT NULL);
+CREATE TABLE sessions (
+  id INTEGER PRIMARY KEY,
+  patient_id INTEGER NOT NULL REFERENCES patients(id),
+  date TEXT NOT NULL,
+  clinician TEXT NOT NULL,
+  notes TEXT NOT NULL,
+  created_utc TEXT NOT NULL,
+  created_unix_s REAL NOT NULL);
+CREATE TABLE iterations (
+  patient_id INTEGER NOT NULL REFERENCES patients(id),
+  revision INTEGER NOT NULL,
+  kind TEXT NOT NULL,
+  created_utc TEXT NOT NULL,
+  created_unix_s REAL NOT NULL,
+  session_id INTEGER REFERENCES sessions(id),
+  seconds_since_previous REAL,
+  profile_json TEXT NOT NULL,
+  fit_json TEXT NOT NULL,
+  reverted_to INTEGER,
+  PRIMARY KEY (patient_id, revision));
+CREATE TABLE profiles (
+  patient_id INTEGER NOT NULL REFERENCES patients(id),
+  name TEXT NOT NULL,
+  profile_json TEXT NOT NULL,
+  created_utc TEXT NOT NULL,
+  PRIMARY KEY (patient_id, name));
+CREATE TABLE exports (
+  id INTEGER PRIMARY KEY,
+  patient_id INTEGER NOT NULL REFERENCES patients(id),
+  revision INTEGER NOT NULL,
+  kind TEXT NOT NULL,
+  name TEXT NOT NULL,
+  path TEXT NOT NULL,
+  crc32 TEXT NOT NULL,
+  created_utc TEXT NOT NULL);
+CREATE TABLE assessments (
+  id INTEGER PRIMARY KEY,
+  patient_id INTEGER NOT NULL REFERENCES patients(id),
+  profile_a TEXT NOT NULL,
+  profile_b TEXT NOT NULL,
+  profile_a_json TEXT NOT NULL,
+  profile_b_json TEXT NOT NULL,
+  created_utc TEXT NOT NULL,
+  revealed_utc TEXT);
+CREATE TABLE assessment_trials (
+  assessment_id INTEGER NOT NULL REFERENCES assessments(id),
+  trial INTEGER NOT NULL,
+  condition_order TEXT NOT NULL CHECK (condition_order IN ('AB', 'BA')),
+  preference TEXT NOT NULL,
+  measures_json TEXT NOT NULL,
+  recorded_utc TEXT NOT NULL,
+  PRIMARY KEY (assessment_id, trial));
+)sql",
+};
+
+constexpr int kSchemaVersion = static_cast<int>(std::size(kMigrations));
+
+double unix_seconds_now() {
+  using namespace std::chrono;
+  return duration<double>(system_clock::now().time_since_epoch()).count();
+}
+
+std::string profile_text(const tuning::Profile& profile) {
+  return json(io::profile_to_json(profile)).dump();
+}
+
+tuning::Profile profile_of(const std::string& text) {
+  return io::profile_from_json(json::parse(text), "clinic records");
+}
+
+IterationKind iteration_kind(const std::string& text) {
+  if (text == "revert") return IterationKind::kRevert;
+  if (text == "profile") return IterationKind::kProfile;
+  return IterationKind::kGenerate;
+}
+
+IterationRecord read_iteration(const sql::Statement& q) {
+  IterationRecord r;
+  r.patient_id = q.integer(0);
+  r.revision = static_cast<int>(q.integer(1));
+  r.kind = iteration_kind(q.text(2));
+  r.created_utc = q.text(3);
+  r.session_id = q.optional_integer(4);
+  r.seconds_since_previous = q.optional_real(5);
+  r.profile = profile_of(q.text(6));
+  r.fit_json = q.text(7);
+  if (const auto to = q.optional_integer(8)) r.reverted_to = static_cast<int>(*to);
+  return r;
+}
+
+PatientRecord read_patient(const sql::Statement& q) {
+  return {q.integer(0), q.text(1), q.real(2), q.text(3), q.text(4), q.text(5)};
+}
+
+}  // namespace
+
+std::string_view to_string(IterationKind kind) {
+  switch (kind) {
+    case IterationKind::kRevert:
+      return "revert";
+    case IterationKind::kProfile:
+      return "profile";
+    case IterationKind::kGenerate:
+      break;
+  }
+  return "generate";
+}
+
+std::filesystem::path default_clinic_db_path() {
+  if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg != nullptr && *xdg != '\0')
+    return std::filesystem::path(xdg) / "legtune" / "clinic.db";
+  const char* home = std::getenv("HOME");
+  if (home == nullptr || *home == '\0')
+    throw Error("serve: neither XDG_DATA_HOME nor HOME is set: give --db FILE");
+  return std::filesystem::path(home) / ".local" / "share" / "legtune" / "clinic.db";
+}
+
+static std::string prepared_path(const std::filesystem::path& path) {
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  return path.string();
+}
+
+ClinicDb::ClinicDb(const std::filesystem::path& path) : path_(path), db_(prepared_path(path)) {
+  db_.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON");
+  migrate();
+}
+
+int ClinicDb::schema_version() {
+  return kSchemaVersion;
+}
+
+void ClinicDb::migrate() {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_, "PRAGMA user_version");
+  q.step();
+  int version = static_cast<int>(q.integer(0));
+  if (version > kSchemaVersion) {
+    throw Error("clinic records " + path_.string() + ": schema version " + std::to_string(version) +
+                " is newer than this legtune's (" + std::to_string(kSchemaVersion) +
+                "): update legtune");
+  }
+  for (; version < kSchemaVersion; ++version) {
+    sql::Transaction t(db_);
+    db_.exec(kMigrations[version]);
+    db_.exec("PRAGMA user_version = " + std::to_string(version + 1));
+    t.commit();
+  }
+}
+
+PatientRecord ClinicDb::add_patient(const PatientRecord& patient) {
+  std::lock_guard lock(mutex_);
+  sql::Transaction t(db_);
+  PatientRecord r = patient;
+  r.created_utc = io::utc_now_iso8601();
+  sql::Statement(db_,
+                 "INSERT INTO patients (name, mass_kg, side, notes, created_utc) "
+                 "VALUES (?, ?, ?, ?, ?)")
+      .bind(1, r.name)
+      .bind(2, r.mass_kg)
+      .bind(3, r.side)
+      .bind(4, r.notes)
+      .bind(5, r.created_utc)
+      .run();
+  r.id = db_.last_insert_id();
+  t.commit();
+  return r;
+}
+
+std::vector<PatientRecord> ClinicDb::patients() {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_,
+                   "SELECT id, name, mass_kg, side, notes, created_utc FROM patients ORDER BY id");
+  std::vector<PatientRecord> out;
+  while (q.step()) out.push_back(read_patient(q));
+  return out;
+}
+
+std::optional<PatientRecord> ClinicDb::patient(Id id) {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_,
+                   "SELECT id, name, mass_kg, side, notes, created_utc FROM patients WHERE id = ?");
+  q.bind(1, id);
+  if (!q.step()) return std::nullopt;
+  return read_patient(q);
+}
+
+SessionRecord ClinicDb::add_session(const SessionRecord& session) {
+  std::lock_guard lock(mutex_);
+  sql::Transaction t(db_);
+  SessionRecord r = session;
+  r.created_utc = io::utc_now_iso8601();
+  sql::Statement(db_,
+                 "INSERT INTO sessions (patient_id, date, clinician, notes, created_utc, "
+                 "created_unix_s) VALUES (?, ?, ?, ?, ?, ?)")
+      .bind(1, r.patient_id)
+      .bind(2, r.date)
+      .bind(3, r.clinician)
+      .bind(4, r.notes)
+      .bind(5, r.created_utc)
+      .bind(6, unix_seconds_now())
+      .run();
+  r.id = db_.last_insert_id();
+  t.commit();
+  return r;
+}
+
+std::vector<SessionRecord> ClinicDb::sessions(Id patient_id) {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_,
+                   "SELECT s.id, s.patient_id, s.date, s.clinician, s.notes, s.created_utc, "
+                   "(SELECT COUNT(*) FROM iterations i WHERE i.session_id = s.id) "
+                   "FROM sessions s WHERE s.patient_id = ? ORDER BY s.id");
+  q.bind(1, patient_id);
+  std::vector<SessionRecord> out;
+  while (q.step()) {
+    out.push_back({q.integer(0), q.integer(1), q.text(2), q.text(3), q.text(4), q.text(5),
+                   static_cast<int>(q.integer(6))});
+  }
+  return out;
+}
+
+int ClinicDb::current_revision(Id patient_id) {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_, "SELECT COALESCE(MAX(revision), 0) FROM iterations WHERE patient_id = ?");
+  q.bind(1, patient_id);
+  q.step();
+  return static_cast<int>(q.integer(0));
+}
+
+IterationRecord ClinicDb::add_iteration(IterationRecord r) {
+  std::lock_guard lock(mutex_);
+  sql::Transaction t(db_);
+  const double now = unix_seconds_now();
+  sql::Statement last(db_,
+                      "SELECT revision, created_unix_s FROM iterations WHERE patient_id = ? "
+                      "ORDER BY revision DESC LIMIT 1");
+  last.bind(1, r.patient_id);
+  const bool has_previous = last.step();
+  const int current = has_previous ? static_cast<int>(last.integer(0)) : 0;
+  if (r.revision != current + 1) {
+    throw Error("clinic records: iteration " + std::to_string(r.revision) + " of patient " +
+                std::to_string(r.patient_id) + " does not follow revision " +
+                std::to_string(current));
+  }
+  std::optional<double> previous_s;
+  if (has_previous) previous_s = last.real(1);
+  sql::Statement session(db_,
+                         "SELECT id, created_unix_s FROM sessions WHERE patient_id = ? "
+                         "ORDER BY id DESC LIMIT 1");
+  session.bind(1, r.patient_id);
+  if (session.step()) {
+    r.session_id = session.integer(0);
+    // The first iteration of a session counts from the session's start.
+    if (!previous_s || *previous_s < session.real(1)) previous_s = session.real(1);
+  }
+  r.seconds_since_previous =
+      previous_s ? std::optional(std::max(0.0, now - *previous_s)) : std::nullopt;
+  r.created_utc = io::utc_now_iso8601();
+  sql::Statement(db_,
+                 "INSERT INTO iterations (patient_id, revision, kind, created_utc, created_unix_s, "
+                 "session_id, seconds_since_previous, profile_json, fit_json, reverted_to) "
+                 "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+      .bind(1, r.patient_id)
+      .bind(2, r.revision)
+      .bind(3, to_string(r.kind))
+      .bind(4, r.created_utc)
+      .bind(5, now)
+      .bind(6, r.session_id)
+      .bind(7, r.seconds_since_previous)
+      .bind(8, profile_text(r.profile))
+      .bind(9, r.fit_json)
+      .bind(10, r.reverted_to)
+      .run();
+  t.commit();
+  return r;
+}
+
+std::vector<IterationRecord> ClinicDb::iterations(Id patient_id) {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_,
+                   "SELECT patient_id, revision, kind, created_utc, session_id, "
+                   "seconds_since_previous, profile_json, fit_json, reverted_to FROM iterations "
+                   "WHERE patient_id = ? ORDER BY revision");
+  q.bind(1, patient_id);
+  std::vector<IterationRecord> out;
+  while (q.step()) out.push_back(read_iteration(q));
+  return out;
+}
+
+bool ClinicDb::save_profile(Id patient_id, const tuning::Profile& profile, bool replace) {
+  std::lock_guard lock(mutex_);
+  sql::Transaction t(db_);
+  sql::Statement exists(db_, "SELECT 1 FROM profiles WHERE patient_id = ? AND name = ?");
+  exists.bind(1, patient_id).bind(2, profile.name);
+  if (exists.step() && !replace) return false;
+  sql::Statement(db_,
+                 "INSERT OR REPLACE INTO profiles (patient_id, name, profile_json, created_utc) "
+                 "VALUES (?, ?, ?, ?)")
+      .bind(1, patient_id)
+      .bind(2, profile.name)
+      .bind(3, profile_text(profile))
+      .bind(4, io::utc_now_iso8601())
+      .run();
+  t.commit();
+  return true;
+}
+
+std::vector<ProfileRecord> ClinicDb::profiles(Id patient_id) {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_,
+                   "SELECT profile_json, created_utc FROM profiles WHERE patient_id = ? "
+                   "ORDER BY created_utc, name");
+  q.bind(1, patient_id);
+  std::vector<ProfileRecord> out;
+  while (q.step()) out.push_back({profile_of(q.text(0)), q.text(1)});
+  return out;
+}
+
+std::optional<ProfileRecord> ClinicDb::profile(Id patient_id, const std::string& name) {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(
+      db_, "SELECT profile_json, created_utc FROM profiles WHERE patient_id = ? AND name = ?");
+  q.bind(1, patient_id).bind(2, name);
+  if (!q.step()) return std::nullopt;
+  return ProfileRecord{profile_of(q.text(0)), q.text(1)};
+}
+
+void ClinicDb::add_export(Id patient_id, const ExportRecord& r) {
+  std::lock_guard lock(mutex_);
+  sql::Transaction t(db_);
+  sql::Statement(db_,
+                 "INSERT INTO exports (patient_id, revision, kind, name, path, crc32, created_utc) "
+                 "VALUES (?, ?, ?, ?, ?, ?, ?)")
+      .bind(1, patient_id)
+      .bind(2, r.revision)
+      .bind(3, r.kind)
+      .bind(4, r.name)
+      .bind(5, r.path)
+      .bind(6, r.crc32)
+      .bind(7, r.created_utc)
+      .run();
+  t.commit();
+}
+
+std::vector<ExportRecord> ClinicDb::exports(Id patient_id) {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_,
+                   "SELECT path, crc32, created_utc, kind, revision, name FROM exports "
+                   "WHERE patient_id = ? ORDER BY id");
+  q.bind(1, patient_id);
+  std::vector<ExportRecord> out;
+  while (q.step()) {
+    out.push_back(
+        {q.text(0), q.text(1), q.text(2), q.text(3), static_cast<int>(q.integer(4)), q.text(5)});
+  }
+  return out;
+}
+
+AssessmentRecord ClinicDb::add_assessment(AssessmentRecord a) {
+  std::lock_guard lock(mutex_);
+  sql::Transaction t(db_);
+  a.created_utc = io::utc_now_iso8601();
+  sql::Statement(db_,
+                 "INSERT INTO assessments (patient_id, profile_a, profile_b, profile_a_json, "
+                 "profile_b_json, created_utc) VALUES (?, ?, ?, ?, ?, ?)")
+      .bind(1, a.patient_id)
+      .bind(2, a.profile_a)
+      .bind(3, a.profile_b)
+      .bind(4, profile_text(a.a))
+      .bind(5, profile_text(a.b))
+      .bind(6, a.created_utc)
+      .run();
+  a.id = db_.last_insert_id();
+  for (const TrialRecord& trial : a.trials) {
+    sql::Statement(db_,
+                   "INSERT INTO assessment_trials (assessment_id, trial, condition_order, "
+                   "preference, measures_json, recorded_utc) VALUES (?, ?, ?, ?, ?, ?)")
+        .bind(1, a.id)
+        .bind(2, trial.index)
+        .bind(3, trial.order)
+        .bind(4, trial.preference)
+        .bind(5, trial.measures_json)
+        .bind(6, trial.recorded_utc)
+        .run();
+  }
+  t.commit();
+  return a;
+}
+
+std::vector<TrialRecord> ClinicDb::trials(Id assessment_id) {
+  sql::Statement q(db_,
+                   "SELECT trial, condition_order, preference, recorded_utc, measures_json "
+                   "FROM assessment_trials WHERE assessment_id = ? ORDER BY trial");
+  q.bind(1, assessment_id);
+  std::vector<TrialRecord> out;
+  while (q.step()) {
+    out.push_back({static_cast<int>(q.integer(0)), q.text(1), q.text(2), q.text(3), q.text(4)});
+  }
+  return out;
+}
+
+std::vector<AssessmentRecord> ClinicDb::assessments(Id patient_id) {
+  std::vector<Id> ids;
+  {
+    std::lock_guard lock(mutex_);
+    sql::Statement q(db_, "SELECT id FROM assessments WHERE patient_id = ? ORDER BY id");
+    q.bind(1, patient_id);
+    while (q.step()) ids.push_back(q.integer(0));
+  }
+  std::vector<AssessmentRecord> out;
+  for (Id id : ids)
+    if (auto a = assessment(patient_id, id)) out.push_back(std::move(*a));
+  return out;
+}
+
+std::optional<AssessmentRecord> ClinicDb::assessment(Id patient_id, Id assessment_id) {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_,
+                   "SELECT id, patient_id, profile_a, profile_b, profile_a_json, profile_b_json, "
+                   "created_utc, COALESCE(revealed_utc, '') FROM assessments "
+                   "WHERE id = ? AND patient_id = ?");
+  q.bind(1, assessment_id).bind(2, patient_id);
+  if (!q.step()) return std::nullopt;
+  AssessmentRecord a;
+  a.id = q.integer(0);
+  a.patient_id = q.integer(1);
+  a.profile_a = q.text(2);
+  a.profile_b = q.text(3);
+  a.a = profile_of(q.text(4));
+  a.b = profile_of(q.text(5));
+  a.created_utc = q.text(6);
+  a.revealed_utc = q.text(7);
+  a.trials = trials(a.id);
+  return a;
+}
+
+void ClinicDb::record_trial(Id assessment_id, const TrialRecord& trial) {
+  std::lock_guard lock(mutex_);
+  sql::Transaction t(db_);
+  sql::Statement(db_,
+                 "UPDATE assessment_trials SET preference = ?, measures_json = ?, recorded_utc = ? "
+                 "WHERE assessment_id = ? AND trial = ?")
+      .bind(1, trial.preference)
+      .bind(2, trial.measures_json)
+      .bind(3, trial.recorded_utc)
+      .bind(4, assessment_id)
+      .bind(5, trial.index)
+      .run();
+  t.commit();
+}
+
+void ClinicDb::reveal(Id assessment_id, const std::string& revealed_utc) {
+  std::lock_guard lock(mutex_);
+  sql::Transaction t(db_);
+  sql::Statement(db_, "UPDATE assessments SET revealed_utc = ? WHERE id = ?")
+      .bind(1, revealed_utc)
+      .bind(2, assessment_id)
+      .run();
+  t.commit();
+}
+
+}  // namespace legtune::server

@@ -1,0 +1,127 @@
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "legtune/tuning/profile.hpp"
+#include "sqlite.hpp"
+
+// The clinic records: patients, sessions, every generated iteration, saved profiles, exports and
+// blinded assessment trials, in one SQLite file (WAL, synchronous=FULL). Every write is one
+// transaction, committed when the call returns, so a response sent after it confirms what is on
+// disk. Parameter sets are stored as profile JSON (io/profile_file), validated when read back.
+// The schema is versioned (PRAGMA user_version) and migrated forward on open.
+
+namespace legtune::server {
+
+using Id = std::int64_t;
+
+struct PatientRecord {
+  Id id = 0;
+  std::string name;
+  double mass_kg = 0.0;
+  std::string side = "unspecified";
+  std::string notes;
+  std::string created_utc;
+};
+
+struct SessionRecord {
+  Id id = 0, patient_id = 0;
+  std::string date, clinician, notes, created_utc;
+  int iterations = 0;
+};
+
+enum class IterationKind { kGenerate, kRevert, kProfile };
+std::string_view to_string(IterationKind kind);
+
+struct IterationRecord {
+  Id patient_id = 0;
+  int revision = 0;  ///< 1, 2, … per patient (0 is the baseline, never a row)
+  IterationKind kind = IterationKind::kGenerate;
+  std::string created_utc;
+  std::optional<Id> session_id;
+  std::optional<double> seconds_since_previous;
+  tuning::Profile profile;  ///< the parameters (name: the loaded profile's, if any)
+  std::string fit_json;     ///< fit gauges and timing, JSON text
+  std::optional<int> reverted_to;
+};
+
+struct ProfileRecord {
+  tuning::Profile profile;
+  std::string created_utc;
+};
+
+struct ExportRecord {
+  std::string path, crc32, created_utc, kind = "export";  ///< kind: "export" or "trial"
+  int revision = 0;
+  std::string name;  ///< the manifest's profile name (neutral for a trial)
+};
+
+struct TrialRecord {
+  int index = 0;           ///< 1-based
+  std::string order;       ///< "AB" (first = A) or "BA"
+  std::string preference;  ///< "", "first", "second", "none"
+  std::string recorded_utc;
+  std::string measures_json = "{}";  ///< {"first": {...}, "second": {...}}
+};
+
+struct AssessmentRecord {
+  Id id = 0, patient_id = 0;
+  std::string profile_a, profile_b;
+  tuning::Profile a, b;  ///< the parameter sets, fixed when the assessment was created
+  std::string created_utc, revealed_utc;
+  std::vector<TrialRecord> trials;
+};
+
+class ClinicDb {
+ public:
+  /// Opens (creating the file and its directory) and migrates. Throws Error naming the file.
+  explicit ClinicDb(const std::filesystem::path& path);
+
+  static int schema_version();  ///< the version this program writes
+  const std::filesystem::path& path() const { return path_; }
+
+  PatientRecord add_patient(const PatientRecord& patient);
+  std::vector<PatientRecord> patients();
+  std::optional<PatientRecord> patient(Id id);
+
+  SessionRecord add_session(const SessionRecord& session);
+  std::vector<SessionRecord> sessions(Id patient_id);
+
+  /// Appends the next iteration; revision must be the current one + 1 (checked in the
+  /// transaction). Fills in created_utc, session_id (the latest session) and the time since the
+  /// previous iteration (or since that session's start). Returns the stored record.
+  IterationRecord add_iteration(IterationRecord iteration);
+  std::vector<IterationRecord> iterations(Id patient_id);
+  int current_revision(Id patient_id);
+
+  /// Saves a profile (replacing one of that name when `replace`). false: the name is taken.
+  bool save_profile(Id patient_id, const tuning::Profile& profile, bool replace);
+  std::vector<ProfileRecord> profiles(Id patient_id);
+  std::optional<ProfileRecord> profile(Id patient_id, const std::string& name);
+
+  void add_export(Id patient_id, const ExportRecord& record);
+  std::vector<ExportRecord> exports(Id patient_id);
+
+  AssessmentRecord add_assessment(AssessmentRecord assessment);
+  std::vector<AssessmentRecord> assessments(Id patient_id);
+  std::optional<AssessmentRecord> assessment(Id patient_id, Id assessment_id);
+  void record_trial(Id assessment_id, const TrialRecord& trial);
+  void reveal(Id assessment_id, const std::string& revealed_utc);
+
+ private:
+  void migrate();
+  std::vector<TrialRecord> trials(Id assessment_id);
+
+  std::filesystem::path path_;
+  std::mutex mutex_;  ///< one statement sequence at a time on the shared connection
+  sql::Connection db_;
+};
+
+/// $XDG_DATA_HOME/legtune/clinic.db, or ~/.local/share/legtune/clinic.db.
+std::filesystem::path default_clinic_db_path();
+
+}  // namespace legtune::server

@@ -1,0 +1,112 @@
+#include "request_json.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "http_error.hpp"
+#include "legtune/core/error.hpp"
+
+namespace legtune::server {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr int kMaxDepth = 16;
+
+std::string name_of(std::string_view prefix, std::string_view key) {
+  return std::string(prefix) + std::string(key);
+}
+
+const json* member(const json& object, std::string_view key, bool required,
+                   std::string_view prefix) {
+  const auto it = object.find(std::string(key));
+  if (it == object.end() || it->is_null()) {
+    if (required) throw_bad_request(name_of(prefix, key), name_of(prefix, key) + " is required");
+    return nullptr;
+  }
+  return &*it;
+}
+
+}  // namespace
+
+json parse_body(const std::string& body) {
+  if (body.empty()) return json::object();
+  bool too_deep = false;
+  const json::parser_callback_t limit_depth = [&too_deep](int depth, json::parse_event_t, json&) {
+    if (depth > kMaxDepth) too_deep = true;
+    return !too_deep;
+  };
+  json j;
+  try {
+    j = json::parse(body, limit_depth);
+  } catch (const json::exception& e) {
+    throw_bad_request("body", std::string("the body is not valid JSON: ") + e.what());
+  }
+  if (too_deep) throw_bad_request("body", "the body nests deeper than 16 levels");
+  if (!j.is_object()) throw_bad_request("body", "the body must be a JSON object");
+  return j;
+}
+
+void require_known_keys(const json& object, std::initializer_list<std::string_view> allowed,
+                        std::string_view prefix) {
+  for (const auto& [key, value] : object.items()) {
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+      throw_bad_request(name_of(prefix, key), "unknown field " + name_of(prefix, key));
+  }
+}
+
+std::optional<std::string> text_field(const json& object, std::string_view key, bool required,
+                                      std::size_t max_chars, std::string_view prefix) {
+  const json* v = member(object, key, required, prefix);
+  if (v == nullptr) return std::nullopt;
+  if (!v->is_string())
+    throw_bad_request(name_of(prefix, key), name_of(prefix, key) + " must be a string");
+  std::string text = v->get<std::string>();
+  // Characters, not bytes: count the UTF-8 lead bytes.
+  const auto chars = static_cast<double>(
+      std::count_if(text.begin(), text.end(), [](char c) { return (c & 0xC0) != 0x80; }));
+  const double lower = required ? 1.0 : 0.0;
+  if (chars < lower || chars > static_cast<double>(max_chars)) {
+    throw_out_of_range(name_of(prefix, key), chars, lower, static_cast<double>(max_chars),
+                       name_of(prefix, key) + " must have " + format_number(lower) + " to " +
+                           std::to_string(max_chars) + " characters");
+  }
+  return text;
+}
+
+std::optional<double> number_field(const json& object, std::string_view key, bool required,
+                                   std::string_view prefix) {
+  const json* v = member(object, key, required, prefix);
+  if (v == nullptr) return std::nullopt;
+  if (!v->is_number() || !std::isfinite(v->get<double>()))
+    throw_bad_request(name_of(prefix, key), name_of(prefix, key) + " must be a finite number");
+  return v->get<double>();
+}
+
+std::optional<long long> integer_field(const json& object, std::string_view key, bool required,
+                                       std::string_view prefix) {
+  const json* v = member(object, key, required, prefix);
+  if (v == nullptr) return std::nullopt;
+  if (!v->is_number_integer())
+    throw_bad_request(name_of(prefix, key), name_of(prefix, key) + " must be an integer");
+  return v->get<long long>();
+}
+
+std::optional<bool> bool_field(const json& object, std::string_view key, std::string_view prefix) {
+  const json* v = member(object, key, false, prefix);
+  if (v == nullptr) return std::nullopt;
+  if (!v->is_boolean())
+    throw_bad_request(name_of(prefix, key), name_of(prefix, key) + " must be true or false");
+  return v->get<bool>();
+}
+
+void require_in_range(std::string_view field, double value, double lower, double upper) {
+  if (value < lower || value > upper) {
+    throw_out_of_range(field, value, lower, upper,
+                       std::string(field) + " = " + format_number(value) + " is outside [" +
+                           format_number(lower) + ", " + format_number(upper) + "]");
+  }
+}
+
+}  // namespace legtune::server

@@ -1,0 +1,70 @@
+#pragma once
+#include "http.hpp"
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "baseline.hpp"
+#include "clinic_db.hpp"
+#include "event_hub.hpp"
+#include "legtune/tuning/profile.hpp"
+#include "patient_sessions.hpp"
+#include "server.hpp"
+
+// What the route handlers share, and the registration of each group of routes (one file each).
+
+namespace legtune::server {
+
+struct ApiContext {
+  const ServerOptions& options;
+  ClinicDb& db;
+  Baseline& baseline;
+  PatientSessions& sessions;
+  EventHub& hub;
+  std::filesystem::path export_dir;
+};
+
+/// A handler that returns the response body; it may set res.status (default 200). HttpError
+/// becomes its status and body; any other exception a 500 with its message.
+using JsonHandler = std::function<nlohmann::json(const httplib::Request&, httplib::Response&)>;
+void get_json(httplib::Server& http, const std::string& pattern, JsonHandler handler);
+void post_json(httplib::Server& http, const std::string& pattern, JsonHandler handler);
+void send_json(httplib::Response& res, int status, const nlohmann::json& body);
+
+/// The integer of a path pattern's capture group (1-based); 404 naming `field` when it is not
+/// one.
+long long path_integer(const httplib::Request& req, int group, std::string_view field);
+/// The patient of capture group 1, or 404.
+PatientRecord require_patient(ApiContext& ctx, const httplib::Request& req);
+
+/// A saved profile of the patient, else a built-in preset of that name; 404 naming `field`.
+tuning::Profile resolve_profile(ApiContext& ctx, Id patient, const std::string& name,
+                                std::string_view field);
+
+/// Writes the controller package of the session's current model, scaled to the patient's mass,
+/// into <export dir>/patient-<id>/ (atomically, by the io library) with `profile_name` in its
+/// manifest; records it. The caller holds the patient's lock.
+ExportRecord write_patient_package(ApiContext& ctx, const PatientRecord& patient,
+                                   const tuning::TuningSession& session, int revision,
+                                   const std::string& profile_name, const std::string& kind);
+
+/// Every assessment of the patient, hidden until revealed (with the summary once revealed).
+nlohmann::json assessments_json(ApiContext& ctx, Id patient);
+
+/// Streams the events of `topic` to the client as Server-Sent Events, starting with `first`.
+void stream_events(ApiContext& ctx, httplib::Response& res, const std::string& topic,
+                   std::string first);
+
+/// The /api/status object.
+nlohmann::json status_json(const ApiContext& ctx);
+
+void register_service_routes(httplib::Server& http, ApiContext& ctx);
+void register_static_routes(httplib::Server& http);
+void register_patient_routes(httplib::Server& http, ApiContext& ctx);
+void register_tuning_routes(httplib::Server& http, ApiContext& ctx);
+void register_export_routes(httplib::Server& http, ApiContext& ctx);
+void register_assessment_routes(httplib::Server& http, ApiContext& ctx);
+
+}  // namespace legtune::server

@@ -1,0 +1,82 @@
+#include <charconv>
+
+#include "http_error.hpp"
+#include "routes.hpp"
+
+namespace legtune::server {
+
+using nlohmann::json;
+
+namespace {
+
+httplib::Server::Handler wrap(JsonHandler handler) {
+  return [handler = std::move(handler)](const httplib::Request& req, httplib::Response& res) {
+    try {
+      res.status = 200;
+      const json body = handler(req, res);
+      send_json(res, res.status, body);
+    } catch (const HttpError& e) {
+      send_json(res, e.status, e.body);
+    } catch (const std::exception& e) {
+      send_json(res, 500, {{"error", e.what()}});
+    }
+  };
+}
+
+}  // namespace
+
+void send_json(httplib::Response& res, int status, const json& body) {
+  res.status = status;
+  res.set_content(body.dump(), "application/json");
+}
+
+void get_json(httplib::Server& http, const std::string& pattern, JsonHandler handler) {
+  http.Get(pattern, wrap(std::move(handler)));
+}
+
+void post_json(httplib::Server& http, const std::string& pattern, JsonHandler handler) {
+  http.Post(pattern, wrap(std::move(handler)));
+}
+
+long long path_integer(const httplib::Request& req, int group, std::string_view field) {
+  const std::string text = req.matches[group].str();
+  long long value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size())
+    throw_not_found(field, std::string(field) + " '" + text + "' is not an id");
+  return value;
+}
+
+PatientRecord require_patient(ApiContext& ctx, const httplib::Request& req) {
+  const long long id = path_integer(req, 1, "patient_id");
+  auto patient = ctx.db.patient(id);
+  if (!patient) throw_not_found("patient_id", "no patient " + std::to_string(id));
+  return *patient;
+}
+
+void stream_events(ApiContext& ctx, httplib::Response& res, const std::string& topic,
+                   std::string first) {
+  auto subscriber = ctx.hub.subscribe(topic);
+  auto pending = std::make_shared<std::string>(std::move(first));
+  res.set_header("Cache-Control", "no-cache");
+  res.set_chunked_content_provider(
+      "text/event-stream",
+      [subscriber, pending](std::size_t, httplib::DataSink& sink) {
+        if (!pending->empty()) {
+          const bool ok = sink.write(pending->data(), pending->size());
+          pending->clear();
+          return ok;
+        }
+        const auto next = subscriber->next(std::chrono::seconds(15));
+        if (!next) {  // the server is stopping
+          sink.done();
+          return true;
+        }
+        // A comment line keeps the connection open and notices a client that left.
+        const std::string text = next->empty() ? std::string(": keep-alive\n\n") : *next;
+        return sink.write(text.data(), text.size());
+      },
+      [&hub = ctx.hub, subscriber](bool) { hub.unsubscribe(subscriber); });
+}
+
+}  // namespace legtune::server

@@ -1,0 +1,82 @@
+#include "http_error.hpp"
+#include "legtune/control/controller_model.hpp"
+#include "legtune/io/controller_package.hpp"
+#include "legtune/io/model_file.hpp"
+#include "request_json.hpp"
+#include "routes.hpp"
+#include "tuning_json.hpp"
+
+// Export to the leg, the export history, and the session report's data.
+
+namespace legtune::server {
+
+using nlohmann::json;
+
+ExportRecord write_patient_package(ApiContext& ctx, const PatientRecord& patient,
+                                   const tuning::TuningSession& session, int revision,
+                                   const std::string& profile_name, const std::string& kind) {
+  // The directory name comes from the patient's id only, never from user text.
+  const std::filesystem::path dir = ctx.export_dir / ("patient-" + std::to_string(patient.id));
+  const auto compiled = std::make_unique<control::ControllerModel>(
+      control::compile_controller_model(session.model(), patient.mass_kg));
+  io::PackageInfo info;
+  info.profile = profile_name;
+  info.created_utc = io::utc_now_iso8601();
+  const io::PackageSummary summary =
+      io::write_controller_package(dir, *compiled, info, /*with_c_source=*/false);
+  ExportRecord record;
+  record.path = std::filesystem::absolute(summary.dir).lexically_normal().string();
+  record.crc32 = io::crc32_hex(summary.model_crc32);
+  record.created_utc = info.created_utc;
+  record.kind = kind;
+  record.revision = revision;
+  record.name = profile_name;
+  ctx.db.add_export(patient.id, record);
+  return record;
+}
+
+namespace {
+
+json export_current(ApiContext& ctx, const httplib::Request& req) {
+  const PatientRecord patient = require_patient(ctx, req);
+  require_known_keys(parse_body(req.body), {});
+  ctx.baseline.require_ready();
+  auto tuning = ctx.sessions.get(patient.id);
+  std::lock_guard lock(tuning->mutex);
+  tuning->apply_recorded();  // a preview may have left other values applied
+  const std::string name = tuning->recorded.name.empty()
+                               ? "patient-" + std::to_string(patient.id) + "-revision-" +
+                                     std::to_string(tuning->revision)
+                               : tuning->recorded.name;
+  const ExportRecord record =
+      write_patient_package(ctx, patient, tuning->session, tuning->revision, name, "export");
+  json out = export_json(record);
+  ctx.hub.publish(patient_topic(patient.id), "export", out);
+  return out;
+}
+
+json exports_list(ApiContext& ctx, const PatientRecord& patient) {
+  json list = json::array();
+  for (const ExportRecord& r : ctx.db.exports(patient.id)) {
+    json j = export_json(r);
+    if (r.kind == "trial") j.erase("crc32");  // would tell blinded conditions apart
+    list.push_back(j);
+  }
+  return list;
+}
+
+}  // namespace
+
+json report_data(ApiContext& ctx, const PatientRecord& patient);
+
+void register_export_routes(httplib::Server& http, ApiContext& ctx) {
+  post_json(http, R"(/api/patients/([^/]+)/export)",
+            [&ctx](const auto& req, auto&) { return export_current(ctx, req); });
+  get_json(http, R"(/api/patients/([^/]+)/exports)", [&ctx](const auto& req, auto&) {
+    return json{{"exports", exports_list(ctx, require_patient(ctx, req))}};
+  });
+  get_json(http, R"(/api/patients/([^/]+)/report)",
+           [&ctx](const auto& req, auto&) { return report_data(ctx, require_patient(ctx, req)); });
+}
+
+}  // namespace legtune::server

@@ -1,0 +1,116 @@
+#include "http_error.hpp"
+#include "legtune/control/controller_model.hpp"
+#include "legtune/io/model_file.hpp"
+#include "request_json.hpp"
+#include "routes.hpp"
+#include "tuning_json.hpp"
+
+// Patients and their sessions (date, clinician).
+
+namespace legtune::server {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr std::size_t kMaxNameChars = 200;
+constexpr std::size_t kMaxNotesChars = 10000;
+
+json last_export_json(ApiContext& ctx, Id patient_id) {
+  const auto exports = ctx.db.exports(patient_id);
+  for (auto it = exports.rbegin(); it != exports.rend(); ++it)
+    if (it->kind == "export") return export_json(*it);
+  return nullptr;
+}
+
+json patient_summary(ApiContext& ctx, const PatientRecord& p) {
+  const int revision = ctx.db.current_revision(p.id);
+  return patient_json(p, revision, revision, last_export_json(ctx, p.id));
+}
+
+PatientRecord patient_from_body(const json& body) {
+  require_known_keys(body, {"name", "mass_kg", "side", "notes"});
+  PatientRecord p;
+  p.name = *text_field(body, "name", true, kMaxNameChars);
+  p.mass_kg = *number_field(body, "mass_kg", true);
+  require_in_range("mass_kg", p.mass_kg, control::kMinUserMassKg, control::kMaxUserMassKg);
+  p.side = text_field(body, "side", false, 20).value_or("unspecified");
+  if (p.side != "left" && p.side != "right" && p.side != "unspecified")
+    throw_bad_request("side", "side must be left, right or unspecified");
+  p.notes = text_field(body, "notes", false, kMaxNotesChars).value_or("");
+  return p;
+}
+
+json session_json(const SessionRecord& s) {
+  return {{"id", s.id},
+          {"patient_id", s.patient_id},
+          {"date", s.date},
+          {"clinician", s.clinician},
+          {"notes", s.notes},
+          {"created_utc", s.created_utc},
+          {"iterations", s.iterations}};
+}
+
+json patient_detail(ApiContext& ctx, const PatientRecord& p) {
+  json j = patient_summary(ctx, p);
+  ctx.baseline.require_ready();
+  auto tuning = ctx.sessions.get(p.id);
+  std::lock_guard lock(tuning->mutex);
+  const tuning::Regeneration regen = tuning->apply_recorded();
+  j.update(tuning_state_json(tuning->recorded, fit_json(tuning->session, regen)));
+  return j;
+}
+
+SessionRecord session_from_body(const json& body, Id patient_id) {
+  require_known_keys(body, {"date", "clinician", "notes"});
+  SessionRecord s;
+  s.patient_id = patient_id;
+  s.date = text_field(body, "date", false, 40).value_or(io::utc_now_iso8601().substr(0, 10));
+  s.clinician = *text_field(body, "clinician", true, kMaxNameChars);
+  s.notes = text_field(body, "notes", false, kMaxNotesChars).value_or("");
+  return s;
+}
+
+}  // namespace
+
+void register_patient_routes(httplib::Server& http, ApiContext& ctx) {
+  post_json(http, "/api/patients", [&ctx](const auto& req, auto& res) {
+    const PatientRecord p = ctx.db.add_patient(patient_from_body(parse_body(req.body)));
+    res.status = 201;
+    return patient_summary(ctx, p);
+  });
+  get_json(http, "/api/patients", [&ctx](const auto&, auto&) {
+    json list = json::array();
+    for (const auto& p : ctx.db.patients()) list.push_back(patient_summary(ctx, p));
+    return json{{"patients", list}};
+  });
+  get_json(http, R"(/api/patients/([^/]+))", [&ctx](const auto& req, auto&) {
+    return patient_detail(ctx, require_patient(ctx, req));
+  });
+  http.Get(R"(/api/patients/([^/]+)/events)",
+           [&ctx](const httplib::Request& req, httplib::Response& res) {
+             try {
+               const PatientRecord p = require_patient(ctx, req);
+               const json hello{{"revision", ctx.db.current_revision(p.id)}};
+               stream_events(ctx, res, patient_topic(p.id), EventHub::format("connected", hello));
+             } catch (const HttpError& e) {
+               send_json(res, e.status, e.body);
+             }
+           });
+  post_json(http, R"(/api/patients/([^/]+)/sessions)", [&ctx](const auto& req, auto& res) {
+    const PatientRecord p = require_patient(ctx, req);
+    const SessionRecord s = ctx.db.add_session(session_from_body(parse_body(req.body), p.id));
+    const json j = session_json(s);
+    ctx.hub.publish(patient_topic(p.id), "session", j);
+    res.status = 201;
+    return j;
+  });
+  get_json(http, R"(/api/patients/([^/]+)/sessions)", [&ctx](const auto& req, auto&) {
+    const PatientRecord p = require_patient(ctx, req);
+    json list = json::array();
+    for (const auto& s : ctx.db.sessions(p.id)) list.push_back(session_json(s));
+    return json{{"sessions", list}};
+  });
+}
+
+}  // namespace legtune::server

@@ -1,0 +1,50 @@
+#include "legtune/io/model_file.hpp"
+#include "routes.hpp"
+#include "tuning_json.hpp"
+
+// The session report's data: everything the printable report shows, in one response.
+
+namespace legtune::server {
+
+using nlohmann::json;
+
+json report_data(ApiContext& ctx, const PatientRecord& patient) {
+  ctx.baseline.require_ready();
+  json sessions = json::array();
+  for (const SessionRecord& s : ctx.db.sessions(patient.id)) {
+    sessions.push_back({{"id", s.id},
+                        {"date", s.date},
+                        {"clinician", s.clinician},
+                        {"notes", s.notes},
+                        {"created_utc", s.created_utc},
+                        {"iterations", s.iterations}});
+  }
+  const std::vector<IterationRecord> iterations = ctx.db.iterations(patient.id);
+  json history = iteration_history_json(iterations);
+  json final_state;
+  {
+    auto tuning = ctx.sessions.get(patient.id);
+    std::lock_guard lock(tuning->mutex);
+    const tuning::Regeneration regen = tuning->apply_recorded();
+    final_state = tuning_state_json(tuning->recorded, fit_json(tuning->session, regen));
+    final_state["revision"] = tuning->revision;
+  }
+  json exports = json::array();
+  for (const ExportRecord& r : ctx.db.exports(patient.id)) {
+    json e = export_json(r);
+    if (r.kind == "trial") e.erase("crc32");
+    exports.push_back(e);
+  }
+  const int revision = static_cast<int>(iterations.size());
+  return {{"patient", patient_json(patient, revision, revision, nullptr)},
+          {"sessions", sessions},
+          {"final", final_state},
+          {"iterations", history["iterations"]},
+          {"minutes_per_iteration", history["minutes_per_iteration"]},
+          {"exports", exports},
+          {"assessments", assessments_json(ctx, patient.id)},
+          {"generated_utc", io::utc_now_iso8601()},
+          {"data", ctx.baseline.status_json()["data"]}};
+}
+
+}  // namespace legtune::server

@@ -1,0 +1,95 @@
+#include "embedded_files.hpp"
+#include "http_error.hpp"
+#include "legtune/tuning/presets.hpp"
+#include "routes.hpp"
+
+// Health, status and its event stream, the parameter table with presets, the baseline plots.
+
+namespace legtune::server {
+
+using nlohmann::json;
+
+namespace {
+
+std::string_view parameter_group(const tuning::ParameterInfo& info) {
+  const bool sit_stand =
+      info.id == tuning::ParameterId::kSitToStand || info.id == tuning::ParameterId::kStandToSit;
+  return sit_stand ? "sit_stand" : "walking";
+}
+
+json parameters_table() {
+  json parameters = json::array();
+  for (const auto& info : tuning::kParameters) {
+    parameters.push_back({{"key", info.key},
+                          {"label", info.label},
+                          {"unit", info.unit},
+                          {"lower", info.lower},
+                          {"upper", info.upper},
+                          {"normative", info.default_value},
+                          {"help", info.help},
+                          {"group", parameter_group(info)}});
+  }
+  json presets = json::array();
+  for (const auto& preset : tuning::builtin_presets()) {
+    json values = json::object();
+    for (const auto& info : tuning::kParameters)
+      values[std::string(info.key)] = tuning::value_of(preset.parameters, info);
+    presets.push_back({{"name", preset.name},
+                       {"description", preset.description},
+                       {"values", values},
+                       {"split_sit_stand", preset.advanced.split_sit_stand}});
+  }
+  return {{"parameters", parameters},
+          {"presets", presets},
+          {"max_sit_stand_separation_pct", tuning::kMaxSitStandSeparationPct}};
+}
+
+}  // namespace
+
+json status_json(const ApiContext& ctx) {
+  json s = ctx.baseline.status_json();
+  s["version"] = LEGTUNE_VERSION;
+  s["auth"] = !ctx.options.token.empty();
+  return s;
+}
+
+void register_service_routes(httplib::Server& http, ApiContext& ctx) {
+  get_json(http, "/api/health", [](const auto&, auto&) { return json{{"status", "ok"}}; });
+  get_json(http, "/api/status", [&ctx](const auto&, auto&) { return status_json(ctx); });
+  get_json(http, "/api/parameters", [](const auto&, auto&) {
+    static const json table = parameters_table();
+    return table;
+  });
+  http.Get("/api/events", [&ctx](const httplib::Request&, httplib::Response& res) {
+    stream_events(ctx, res, "status", EventHub::format("status", status_json(ctx)));
+  });
+  http.Get("/api/plots/baseline", [&ctx](const httplib::Request& req, httplib::Response& res) {
+    try {
+      ctx.baseline.require_ready();
+    } catch (const HttpError& e) {
+      send_json(res, e.status, e.body);
+      return;
+    }
+    res.set_header("ETag", ctx.baseline.plots_etag());
+    if (req.get_header_value("If-None-Match") == ctx.baseline.plots_etag()) {
+      res.status = 304;
+      return;
+    }
+    res.set_content(ctx.baseline.plots_text(), "application/json");
+  });
+}
+
+void register_static_routes(httplib::Server& http) {
+  http.Get("/.*", [](const httplib::Request& req, httplib::Response& res) {
+    const EmbeddedFile* file = find_embedded_file(req.path);
+    if (file == nullptr) {
+      send_json(res, 404, {{"error", "no such page: " + req.path}});
+      return;
+    }
+    res.set_header("Cache-Control", "no-cache");
+    res.set_content(reinterpret_cast<const char*>(file->bytes.data()), file->bytes.size(),
+                    std::string(file->content_type));
+  });
+}
+
+}  // namespace legtune::server

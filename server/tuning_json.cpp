@@ -1,0 +1,106 @@
+#include "tuning_json.hpp"
+
+#include "http_error.hpp"
+#include "legtune/io/fit_json.hpp"
+#include "request_json.hpp"
+
+namespace legtune::server {
+
+using nlohmann::json;
+
+json parameter_values_json(const tuning::ClinicalParameters& parameters) {
+  json values = json::object();
+  for (const auto& info : tuning::kParameters)
+    values[std::string(info.key)] = tuning::value_of(parameters, info);
+  return values;
+}
+
+json fit_json(const tuning::TuningSession& session, const tuning::Regeneration& regen) {
+  json fit = io::fit_gauges_json(session.report());
+  fit["regenerated"] = regen.regenerated();
+  fit["reused"] = regen.reused();
+  fit["fit_ms"] = regen.total_ms;
+  return fit;
+}
+
+json tuning_state_json(const tuning::Profile& profile, const json& fit) {
+  json j = fit;
+  j["parameters"] = parameter_values_json(profile.parameters);
+  j["split_sit_stand"] = profile.advanced.split_sit_stand;
+  return j;
+}
+
+json iteration_json(const IterationRecord& r) {
+  json fit = json::parse(r.fit_json);
+  return {{"revision", r.revision},
+          {"kind", to_string(r.kind)},
+          {"created_utc", r.created_utc},
+          {"session_id", r.session_id ? json(*r.session_id) : json(nullptr)},
+          {"seconds_since_previous",
+           r.seconds_since_previous ? json(*r.seconds_since_previous) : json(nullptr)},
+          {"parameters", parameter_values_json(r.profile.parameters)},
+          {"split_sit_stand", r.profile.advanced.split_sit_stand},
+          {"fit", fit},
+          {"reverted_to", r.reverted_to ? json(*r.reverted_to) : json(nullptr)},
+          {"profile", r.kind == IterationKind::kProfile ? json(r.profile.name) : json(nullptr)}};
+}
+
+json iteration_history_json(const std::vector<IterationRecord>& iterations) {
+  json list = json::array();
+  double seconds = 0.0;
+  int timed = 0;
+  for (const IterationRecord& r : iterations) {
+    list.push_back(iteration_json(r));
+    if (r.seconds_since_previous) {
+      seconds += *r.seconds_since_previous;
+      ++timed;
+    }
+  }
+  return {{"iterations", list},
+          {"minutes_per_iteration", timed > 0 ? json(seconds / 60.0 / timed) : json(nullptr)}};
+}
+
+json patient_json(const PatientRecord& p, int revision, int iterations, const json& last_export) {
+  return {{"id", p.id},           {"name", p.name},           {"mass_kg", p.mass_kg},
+          {"side", p.side},       {"notes", p.notes},         {"created_utc", p.created_utc},
+          {"revision", revision}, {"iterations", iterations}, {"last_export", last_export}};
+}
+
+json export_json(const ExportRecord& r) {
+  return {{"path", r.path},
+          {"crc32", r.crc32},
+          {"created_utc", r.created_utc},
+          {"revision", r.revision},
+          {"kind", r.kind}};
+}
+
+tuning::Profile candidate_profile(const tuning::Profile& current, const json& body) {
+  tuning::Profile candidate = current;
+  if (const auto split = bool_field(body, "split_sit_stand"))
+    tuning::set_split_sit_stand(candidate, *split);
+  const auto it = body.find("parameters");
+  if (it != body.end() && !it->is_null()) {
+    if (!it->is_object()) throw_bad_request("parameters", "parameters must be an object");
+    for (const auto& [key, value] : it->items()) {
+      const tuning::ParameterInfo* info = tuning::find_parameter(key);
+      if (info == nullptr) {
+        throw_bad_request("parameters." + key,
+                          "unknown parameter " + key +
+                              " (known: " + std::string(tuning::parameter_keys_text()) + ")");
+      }
+      tuning::value_of(candidate.parameters, *info) = *number_field(*it, key, true, "parameters.");
+    }
+    // The library's linking rule: with split off, sit_to_stand_pct sets both directions.
+    if (it->contains("sit_to_stand_pct") && !it->contains("stand_to_sit_pct") &&
+        !candidate.advanced.split_sit_stand) {
+      const auto v = find_violation(candidate);
+      if (!v || v->key == "stand_to_sit_pct")
+        tuning::set_value(candidate, "sit_to_stand_pct", candidate.parameters.sit_to_stand_pct);
+    }
+  }
+  if (const auto violation = tuning::find_violation(candidate))
+    throw_violation(*violation, "parameters.");
+  return candidate;
+}
+
+}  // namespace legtune::server

@@ -1,0 +1,33 @@
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string_view>
+
+#include "clinic_db.hpp"
+#include "legtune/tuning/profile.hpp"
+#include "legtune/tuning/session.hpp"
+#include "patient_sessions.hpp"
+
+// The JSON shapes of tuning state in responses (docs/api.md): parameter sets, fit gauges,
+// iterations, patients. Values in the parameter table's units.
+
+namespace legtune::server {
+
+/// {key: value} for the five parameters, in table order.
+nlohmann::json parameter_values_json(const tuning::ClinicalParameters& parameters);
+/// The fit gauges and what the last regeneration did: {vaf, excluded, regenerated, reused, fit_ms}.
+nlohmann::json fit_json(const tuning::TuningSession& session, const tuning::Regeneration& regen);
+/// The response of generate / preview / revert / profile load (without "revision"/"iteration").
+nlohmann::json tuning_state_json(const tuning::Profile& profile, const nlohmann::json& fit);
+nlohmann::json iteration_json(const IterationRecord& iteration);
+/// {"iterations": [...], "minutes_per_iteration": mean of the timed ones, or null}.
+nlohmann::json iteration_history_json(const std::vector<IterationRecord>& iterations);
+nlohmann::json patient_json(const PatientRecord& patient, int revision, int iterations,
+                            const nlohmann::json& last_export);
+nlohmann::json export_json(const ExportRecord& record);
+
+/// A new candidate profile: `current` with the request's "parameters" and "split_sit_stand"
+/// applied (400 for unknown keys or non-numbers, 422 for any rule broken, each naming the field).
+/// With split off, setting sit_to_stand_pct sets stand_to_sit_pct too.
+tuning::Profile candidate_profile(const tuning::Profile& current, const nlohmann::json& body);
+
+}  // namespace legtune::server
