@@ -68,6 +68,7 @@ void round_trip(benchmark::State& state, const char* endpoint) {
   Fixture& f = fixture();
   httplib::Client c("127.0.0.1", f.port);
   c.set_keep_alive(true);
+  c.set_tcp_nodelay(true);
   const std::string path = "/api/patients/" + std::to_string(f.patient) + endpoint;
   std::vector<double> ms;
   std::size_t bytes = 0;

@@ -98,6 +98,8 @@ struct Server::Impl {
     http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
     http.set_payload_max_length(options.max_body_bytes);
     http.set_keep_alive_max_count(1000);
+    // Without it, Nagle and delayed ACKs stall every multi-segment reply by ~40 ms.
+    http.set_tcp_nodelay(true);
     http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
       if (options.token.empty() || req.path.rfind("/api/", 0) != 0 ||
           authorized(req, options.token)) {

@@ -18,6 +18,7 @@
 namespace legtune::server::testing {
 
 using nlohmann::json;
+using Id = long long;
 
 struct Reply {
   int status = 0;

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "api_client.hpp"
 #include "legtune/io/controller_package.hpp"
@@ -41,6 +42,14 @@ double level_ankle_push_off(const json& plots) {
   }
   ADD_FAILURE() << "no level-ground task in the plot data";
   return 0.0;
+}
+
+template <class Vector>
+double max_difference(const Vector& a, const Vector& b) {
+  EXPECT_EQ(a.count, b.count);
+  double d = 0.0;
+  for (int i = 0; i < std::min(a.count, b.count); ++i) d = std::max(d, std::abs(a.values[i] - b.values[i]));
+  return d;
 }
 
 TEST(ServerApi, HealthAndStatus) {
@@ -234,6 +243,8 @@ TEST(ServerApi, PreviewIsARealRefitThatIsNotRecorded) {
   const Id id = new_patient(c);
   const Reply export_before = c.post(patient_path(id, "/export"), json::object());
   ASSERT_EQ(export_before.status, 200) << export_before.body.dump();
+  const auto knee_stiffness_before =
+      io::read_controller_package(export_before.body["path"].get<std::string>()).model->stance[0].stiffness;
   const Reply preview = c.post(patient_path(id, "/preview"),
                                {{"parameters", {{"stance_flexion_resistance_pct", 40}}}});
   ASSERT_EQ(preview.status, 200) << preview.body.dump();
@@ -241,9 +252,17 @@ TEST(ServerApi, PreviewIsARealRefitThatIsNotRecorded) {
   EXPECT_EQ(preview.body["regenerated"], (json{"knee stance"}));
   EXPECT_EQ(c.get(patient_path(id, "/iterations")).body["iterations"].size(), 0u);
   EXPECT_EQ(c.get(patient_path(id)).body["parameters"]["stance_flexion_resistance_pct"], 0.0);
-  // Export after a preview sends the recorded model, not the previewed one.
+  // Export after a preview sends the recorded model, not the previewed one: its knee stance
+  // stiffness equals the first export's (to refit round-off; warm starts differ) and differs from
+  // the previewed model's.
   const Reply export_after = c.post(patient_path(id, "/export"), json::object());
-  EXPECT_EQ(export_after.body["crc32"], export_before.body["crc32"]);
+  const io::LoadedPackage after = io::read_controller_package(export_after.body["path"].get<std::string>());
+  c.post(patient_path(id, "/generate"), {{"parameters", {{"stance_flexion_resistance_pct", 40}}}});
+  const Reply export_previewed = c.post(patient_path(id, "/export"), json::object());
+  const io::LoadedPackage previewed =
+      io::read_controller_package(export_previewed.body["path"].get<std::string>());
+  EXPECT_LT(max_difference(after.model->stance[0].stiffness, knee_stiffness_before), 1e-6);
+  EXPECT_GT(max_difference(previewed.model->stance[0].stiffness, knee_stiffness_before), 1e-3);
 }
 
 TEST(ServerApi, RevertMakesAnEarlierIterationCurrent) {

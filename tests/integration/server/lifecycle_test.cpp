@@ -106,10 +106,10 @@ TEST(ServerLifecycle, ASecondClientSeesTheFirstsChange) {
   });
   for (int i = 0; i < 200 && !connected; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
-  ASSERT_TRUE(connected.load());
+  EXPECT_TRUE(connected.load());  // EXPECT, not ASSERT: the listener thread must be joined
   const Reply r = c.post(patient_path(id, "/generate"), {{"parameters", {{"push_off_pct", 12}}}});
-  ASSERT_EQ(r.status, 200);
-  listener.join();
+  EXPECT_EQ(r.status, 200);
+  listener.join();  // ends on the iteration event, or after the client's 20 s read timeout
   const auto at = received.find("event: iteration\ndata: ");
   ASSERT_NE(at, std::string::npos) << received;
   const auto start = at + std::string("event: iteration\ndata: ").size();
