@@ -2,3 +2,8 @@
 // loaded. Add a view by adding its import here; the order below is the routes' matching order.
 import './tuning.js';
 import './help.js';
+// Patients, history and comparison, the session report, the blinded A/B assessment.
+import './patients.js';
+import './history.js';
+import './report.js';
+import './assessment.js';

@@ -1,0 +1,187 @@
+// The printable session report: who was tuned, the final parameters and gauges, the figures
+// (baseline grey against the final tuning in colour), every iteration with the minutes since the
+// previous one (the paper's minutes-per-iteration figure), what went to the leg, and the revealed
+// blinded comparisons. Laid out as a sheet of paper: the print stylesheet (sessions.css) hides
+// the app around it and keeps tables and figures whole across page breaks.
+import * as api from './sessions-api.js';
+import { registerView } from './router.js';
+import { when, percent, signed, duration } from './ui.js';
+import { h, fill, statusLine, showError, formatTimeOfDay } from './sessions-util.js';
+import { link } from './sessions-nav.js';
+import { overlayFigures, inclineMultiples, legendKey } from './sessions-plots.js';
+import { baselineColour, tunedColour, loadUPlot } from './plots.js';
+import { GAUGES, gaugeValue, byRevision, changedKeys, excludedList, kindText } from './iterations.js';
+import { summaryTable, orderTable } from './assessment-summary.js';
+
+registerView({
+  path: '/patients/:id/report',
+  title: 'Session report',
+  mount: (section, params) => {
+    const life = { destroy: null };
+    renderReport(section, params, life);
+    return () => life.destroy && life.destroy();
+  },
+});
+
+const SIDE_TEXT = { left: 'left', right: 'right', unspecified: 'not given' };
+
+export async function renderReport(root, { id }, life = {}) {
+  const status = statusLine('report-status');
+  fill(root, h('p', { class: 'st-loading' }, 'Preparing the report…'), status);
+  let data;
+  let table;
+  try {
+    [data, table] = await Promise.all([api.report(id), api.parameters().then((r) => r.parameters)]);
+  } catch (err) {
+    showError(status, err);
+    return;
+  }
+  const figures = h('div', { class: 'st-report-figures', id: 'report-figures' });
+  const multiples = h('div', { class: 'st-multiples', id: 'report-multiples' });
+  fill(root, h('div', { class: 'st-report-page' },
+    h('nav', { class: 'st-report-tools st-no-print', 'aria-label': 'Report tools' },
+      link(`/patients/${id}`, '← Patient'),
+      h('button', { type: 'button', class: 'primary', id: 'print-report', onclick: () => window.print() }, 'Print or save as PDF')),
+    h('article', { class: 'st-report', id: 'report', 'aria-labelledby': 'report-title' },
+      header(data),
+      finalSection(data, table),
+      h('section', { class: 'st-report-section' },
+        h('h2', {}, 'Figures: baseline and final tuning'),
+        figures),
+      h('section', { class: 'st-report-section st-keep' },
+        h('h2', {}, 'Ankle torque on every trained incline (carried over from level ground)'),
+        multiples),
+      iterationSection(data, table),
+      exportSection(data),
+      assessmentSection(data)),
+    status));
+  await drawFigures(id, data, figures, multiples, life, status);
+  root.dataset.reportReady = 'true';
+}
+
+function header(data) {
+  const p = data.patient;
+  const synthetic = data.data && data.data.synthetic;
+  return h('header', { class: 'st-report-header' },
+    h('h1', { id: 'report-title' }, `Tuning session report: ${p.name}`),
+    h('dl', { class: 'st-facts st-facts-inline' },
+      h('dt', {}, 'Body mass'), h('dd', {}, `${p.mass_kg} kg`),
+      h('dt', {}, 'Prosthesis side'), h('dd', {}, SIDE_TEXT[p.side] || p.side || '—'),
+      h('dt', {}, 'Sessions'), h('dd', {}, data.sessions.length
+        ? data.sessions.map((s) => `${s.date} (${s.clinician})`).join('; ') : 'none recorded'),
+      h('dt', {}, 'Report made'), h('dd', {}, when(data.generated_utc)),
+      h('dt', {}, 'Gait data'), h('dd', {}, (data.data && data.data.source) || '—')),
+    synthetic ? h('p', { class: 'st-synthetic' }, (data.data && data.data.label) || 'Synthetic data: not for clinical use.') : null,
+    p.notes ? h('p', { class: 'st-notes-text' }, `Notes: ${p.notes}`) : null);
+}
+
+function finalSection(data, table) {
+  const final = data.final;
+  return h('section', { class: 'st-report-section st-keep', 'aria-labelledby': 'final-title' },
+    h('h2', { id: 'final-title' }, 'Final parameters'),
+    h('div', { class: 'st-report-final' },
+      h('table', { class: 'st-table', id: 'final-parameters' },
+        h('thead', {}, h('tr', {},
+          h('th', { scope: 'col' }, 'Parameter'), h('th', { scope: 'col', class: 'st-num' }, 'Final'),
+          h('th', { scope: 'col', class: 'st-num' }, 'Normative'), h('th', { scope: 'col', class: 'st-num' }, 'Range'))),
+        h('tbody', {}, table.map((info) => {
+          const v = final.parameters[info.key] ?? 0;
+          return h('tr', { class: v !== info.normative ? 'st-changed' : '', dataset: { key: info.key } },
+            h('th', { scope: 'row' }, info.label),
+            h('td', { class: 'st-num' }, signed(v, info.unit, 0)),
+            h('td', { class: 'st-num' }, signed(info.normative, info.unit, 0)),
+            h('td', { class: 'st-num' }, `${signed(info.lower, info.unit, 0)} to ${signed(info.upper, info.unit, 0)}`));
+        })),
+        h('caption', { class: 'st-caption-bottom' }, `Sit-to-stand and stand-to-sit ${final.split_sit_stand ? 'tuned separately' : 'tuned together'}.`)),
+      h('div', { class: 'st-gauges', id: 'final-gauges' },
+        h('h3', {}, 'Fit quality (VAF)'),
+        GAUGES.map((g) => gauge(g.label, gaugeValue(final, g))),
+        h('p', { class: 'st-excluded' }, `Excluded tasks: ${excludedList(final)}.`))));
+}
+
+function gauge(label, fraction) {
+  const pct = Number.isFinite(fraction) ? Math.max(0, Math.min(100, 100 * fraction)) : 0;
+  return h('div', { class: 'st-gauge' },
+    h('span', { class: 'st-gauge-label' }, label),
+    h('span', { class: 'st-gauge-bar', role: 'img', 'aria-label': `${label}: ${percent(fraction)}` },
+      h('span', { class: 'st-gauge-fill', style: { width: `${pct.toFixed(1)}%` } })),
+    h('span', { class: 'st-gauge-value' }, percent(fraction)));
+}
+
+function iterationSection(data, table) {
+  const its = byRevision(data.iterations);
+  const mpi = data.minutes_per_iteration;
+  const first = its[0];
+  const last = its[its.length - 1];
+  const span = first && last ? (Date.parse(last.created_utc) - Date.parse(first.created_utc)) / 1000 : NaN;
+  return h('section', { class: 'st-report-section', 'aria-labelledby': 'iterations-title' },
+    h('h2', { id: 'iterations-title' }, 'Iterations'),
+    h('p', { id: 'iteration-summary' }, its.length
+      ? [`${its.length} iteration${its.length === 1 ? '' : 's'}`,
+        Number.isFinite(mpi) ? `, ${mpi.toFixed(1)} minutes per iteration on average` : '',
+        Number.isFinite(span) && its.length > 1 ? `, ${duration(span)} from the first to the last` : '', '.'].join('')
+      : 'No iteration recorded.'),
+    its.length ? h('table', { class: 'st-table', id: 'report-iterations' },
+      h('thead', {}, h('tr', {},
+        h('th', { scope: 'col' }, 'Rev.'), h('th', { scope: 'col' }, 'Time'),
+        h('th', { scope: 'col', class: 'st-num' }, 'Since previous'), h('th', { scope: 'col' }, 'How'),
+        h('th', { scope: 'col' }, 'Changed'),
+        h('th', { scope: 'col', class: 'st-num' }, 'VAF walk knee / ankle'))),
+      h('tbody', {}, its.map((it, i) => {
+        const prev = i > 0 ? its[i - 1].parameters : Object.fromEntries(table.map((t) => [t.key, t.normative]));
+        const changed = table.filter((t) => changedKeys(table, prev, it.parameters).includes(t.key))
+          .map((t) => `${t.label} ${signed(it.parameters[t.key], t.unit, 0)}`);
+        return h('tr', {},
+          h('th', { scope: 'row' }, String(it.revision)),
+          h('td', { class: 'st-nowrap' }, formatTimeOfDay(it.created_utc)),
+          h('td', { class: 'st-num' }, Number.isFinite(it.seconds_since_previous) ? duration(it.seconds_since_previous) : '—'),
+          h('td', {}, kindText(it)),
+          h('td', {}, changed.join(', ') || 'nothing'),
+          h('td', { class: 'st-num' }, `${percent(gaugeValue(it.fit, GAUGES[0]))} / ${percent(gaugeValue(it.fit, GAUGES[1]))}`));
+      }))) : null);
+}
+
+function exportSection(data) {
+  const rows = data.exports || [];
+  return h('section', { class: 'st-report-section', 'aria-labelledby': 'exports-title' },
+    h('h2', { id: 'exports-title' }, 'Exports to the leg'),
+    rows.length ? h('table', { class: 'st-table', id: 'report-exports' },
+      h('thead', {}, h('tr', {},
+        h('th', { scope: 'col' }, 'Time'), h('th', { scope: 'col' }, 'What'),
+        h('th', { scope: 'col', class: 'st-num' }, 'Rev.'), h('th', { scope: 'col' }, 'CRC-32'),
+        h('th', { scope: 'col' }, 'Folder'))),
+      h('tbody', {}, rows.map((e) => h('tr', {},
+        h('td', {}, when(e.created_utc)),
+        h('td', {}, e.kind === 'trial' ? 'blinded trial' : 'model'),
+        h('td', { class: 'st-num' }, e.revision ?? '—'),
+        h('td', {}, h('code', {}, e.crc32 || '—')),
+        h('td', { class: 'st-path' }, h('code', {}, e.path)))))) : h('p', {}, 'Nothing was exported.'));
+}
+
+function assessmentSection(data) {
+  const revealed = (data.assessments || []).filter((x) => x.revealed);
+  return h('section', { class: 'st-report-section', 'aria-labelledby': 'assessments-title' },
+    h('h2', { id: 'assessments-title' }, 'Blinded comparisons'),
+    revealed.length ? revealed.map((x) => h('div', { class: 'st-keep st-report-assessment' },
+      h('h3', {}, `${x.profile_a} (A) against ${x.profile_b} (B), ${when(x.created_utc)}`),
+      summaryTable(x), orderTable(x))) : h('p', {}, 'No blinded comparison was revealed.'));
+}
+
+async function drawFigures(id, data, figures, multiples, life, status) {
+  try {
+    // The charts draw once uPlot has loaded: wait for it, so the report is whole when it says ready.
+    const [baseline, , final] = await Promise.all([
+      api.baselinePlots(),
+      loadUPlot(),
+      api.preview(id, { parameters: data.final.parameters, split_sit_stand: !!data.final.split_sit_stand }),
+    ]);
+    const base = { label: 'Baseline', plots: baseline, colour: baselineColour(), dash: [5, 4] };
+    const tuned = { label: 'Final tuning', plots: final.plots, colour: tunedColour(), width: 2 };
+    figures.before(legendKey([base, tuned]));
+    const a = overlayFigures(figures, [base, tuned], { className: 'st-report-figure', legend: false });
+    const b = inclineMultiples(multiples, base, tuned);
+    life.destroy = () => { a(); b(); };
+  } catch (err) {
+    showError(status, err);
+  }
+}

@@ -1,0 +1,47 @@
+// The endpoints of docs/api.md that the patient, history, report and assessment views use, in
+// one place, so the views read as clinical steps and each path is written once.
+import { request } from './api.js';
+
+const p = (id) => `/api/patients/${encodeURIComponent(id)}`;
+const a = (id, aid) => `${p(id)}/assessments/${encodeURIComponent(aid)}`;
+
+export const parameters = () => request('GET', '/api/parameters');
+export const baselinePlots = () => request('GET', '/api/plots/baseline');
+
+export const listPatients = () => request('GET', '/api/patients');
+/** The patient with its tuning state; waits while the service fits the baseline (503). */
+export async function getPatient(id, { attempts = 120, waitMs = 500 } = {}) {
+  for (let i = 1; ; i += 1) {
+    try {
+      return await request('GET', p(id));
+    } catch (err) {
+      if (err.status !== 503 || i >= attempts) throw err;
+      await new Promise((resolve) => setTimeout(resolve, waitMs));
+    }
+  }
+}
+export const createPatient = (body) => request('POST', '/api/patients', body);
+
+export const listSessions = (id) => request('GET', `${p(id)}/sessions`);
+export const createSession = (id, body) => request('POST', `${p(id)}/sessions`, body);
+
+export const listIterations = (id) => request('GET', `${p(id)}/iterations`);
+export const generate = (id, body) => request('POST', `${p(id)}/generate`, body);
+export const preview = (id, body) => request('POST', `${p(id)}/preview`, body);
+/** Makes iteration `toRevision` (0: the baseline) current again, as a new iteration. */
+export const revert = (id, toRevision, revision) =>
+  request('POST', `${p(id)}/revert`, { to_revision: toRevision, revision });
+
+export const listProfiles = (id) => request('GET', `${p(id)}/profiles`);
+export const saveProfile = (id, body) => request('POST', `${p(id)}/profiles`, body);
+export const exportToLeg = (id) => request('POST', `${p(id)}/export`, {});
+export const report = (id) => request('GET', `${p(id)}/report`);
+
+export const listAssessments = (id) => request('GET', `${p(id)}/assessments`);
+export const createAssessment = (id, body) => request('POST', `${p(id)}/assessments`, body);
+export const getAssessment = (id, aid) => request('GET', a(id, aid));
+/** presentation: 'first' | 'second'. */
+export const exportTrial = (id, aid, n, presentation) =>
+  request('POST', `${a(id, aid)}/trials/${n}/export`, { presentation });
+export const recordTrial = (id, aid, n, body) => request('POST', `${a(id, aid)}/trials/${n}`, body);
+export const reveal = (id, aid) => request('POST', `${a(id, aid)}/reveal`, {});
