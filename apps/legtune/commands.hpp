@@ -22,6 +22,8 @@ void register_controller_commands(CLI::App& app);
 /// floating-point options take finite numbers only ("", "nan", "1e-400" are errors), unsigned
 /// counts only digits (so "-1" does not wrap), integers only integers.
 void check_numeric_options(CLI::App& app);
+/// `serve`: the tuning interface (apps/legtune/serve_command.cpp).
+void register_serve_command(CLI::App& app);
 
 /// Adds `--data PATH` ("synthetic" or omitted selects the embedded synthetic population).
 CLI::Option* add_data_option(CLI::App* cmd, std::string& spec);

@@ -1,5 +1,6 @@
 #pragma once
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -34,7 +35,12 @@ struct Profile {
 inline constexpr std::size_t kMaxProfileNameBytes = 200;
 inline constexpr std::size_t kMaxProfileNotesBytes = std::size_t{64} << 10;
 
-/// validate(parameters), the name and notes rules above, plus the split rule: with split_sit_stand off, stand_to_sit_pct must equal
+
+/// find_violation(parameters) plus the split rule: with split_sit_stand off, a stand_to_sit_pct
+/// that differs from sit_to_stand_pct is a violation whose interval is that one value.
+std::optional<ParameterViolation> find_violation(const Profile& profile);
+
+/// validate(parameters), the split rule, then the name and notes rules above: with split_sit_stand off, stand_to_sit_pct must equal
 /// sit_to_stand_pct. Throws legtune::Error naming `where`, the key, the value and the bound.
 void validate(const Profile& profile, std::string_view where);
 

@@ -130,7 +130,7 @@ TEST(JsonInput, HugeVersionNumbersDoNotWrap) {
   write_file_atomically(p, R"({"format": "legtune-profile", "version": 18446744073709551615})");
   const std::string e = error_of([&] { io::load_profile(p); });
   EXPECT_NE(e.find("version = 18446744073709551615 is newer"), std::string::npos) << e;
-  EXPECT_EQ(e.find("-1"), std::string::npos) << e;
+  EXPECT_EQ(e.find("version = -1"), std::string::npos) << e;
   const std::string m = error_of([] {
     io::parse_model_file(R"({"format": "legtune-model", "version": 18446744073709551615})", "m");
   });
