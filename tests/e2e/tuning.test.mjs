@@ -53,12 +53,12 @@ test('the screen opens with controls built from /api/parameters and fits without
     await page.setViewportSize({ width, height });
     await page.waitForTimeout(150);
     const m = await page.evaluate(() => {
-      const c = document.querySelector('.controls');
+      const c = document.querySelector('.controls-params');
       return { doc: document.scrollingElement.scrollHeight, view: innerHeight, docW: document.scrollingElement.scrollWidth, viewW: innerWidth,
         controls: c.scrollHeight - c.clientHeight };
     });
     assert.ok(m.doc <= m.view && m.docW <= m.viewW, `page scrolls at ${width}×${height}: ${JSON.stringify(m)}`);
-    assert.ok(m.controls <= 1, `the controls scroll at ${width}×${height}: ${JSON.stringify(m)}`);
+    assert.ok(m.controls <= 1, `the parameters scroll at ${width}×${height}: ${JSON.stringify(m)}`);
   }
   await page.setViewportSize({ width: 1366, height: 768 });
 });

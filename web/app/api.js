@@ -101,13 +101,15 @@ export function subscribe(path, handlers) {
   return () => source.close();
 }
 
-/// Calls `fn` at most once per `ms` after the last call, and never while an earlier call is still
-/// running (the newest arguments win). Used for the live preview while a slider moves.
-export function debounceLatest(fn, ms) {
+/// Calls `fn` with the newest arguments at most once per `ms`, and never while an earlier call is
+/// still running; a burst of calls (a slider being dragged) thus gives a steady stream of calls
+/// with the latest values, and the last values are always sent. Used for the live preview.
+export function throttleLatest(fn, ms) {
   let timer = null;
   let running = false;
   let pending = null;
   const run = async () => {
+    timer = null;
     if (running || !pending) return;
     running = true;
     const args = pending;
@@ -116,20 +118,21 @@ export function debounceLatest(fn, ms) {
       await fn(...args);
     } finally {
       running = false;
-      if (pending) timer = setTimeout(run, 0);
+      if (pending && !timer) timer = setTimeout(run, ms);
     }
   };
   const call = (...args) => {
     pending = args;
-    clearTimeout(timer);
-    timer = setTimeout(run, ms);
+    if (!timer && !running) timer = setTimeout(run, ms);
   };
   call.flush = () => {
     clearTimeout(timer);
+    timer = null;
     return run();
   };
   call.cancel = () => {
     clearTimeout(timer);
+    timer = null;
     pending = null;
   };
   return call;

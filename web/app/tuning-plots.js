@@ -24,7 +24,7 @@ const JOINTS = [
 ];
 const IMPEDANCE = [
   ['stiffness_Nm_per_rad_kg', 'Stiffness', 'N·m/rad/kg'],
-  ['equilibrium_deg', 'Equilibrium', '°'],
+  ['equilibrium_deg', 'Equilibrium', 'Angle (°)'],
   ['damping_Nms_per_rad_kg', 'Damping', 'N·m·s/rad/kg'],
 ];
 
@@ -83,7 +83,7 @@ function build(container, store, baseline) {
     store.charts[`imp:${field}`] = { cell };
   }
   const impedancePanel = h('section', { class: 'plot-panel impedance-panel', 'aria-labelledby': 'imp-title' },
-    h('header', {}, h('h2', { id: 'imp-title' }, 'Impedance over stance'), h('span', { class: 'small muted' }, `per incline at ${store.speed} m/s`), jointPicker),
+    h('header', {}, h('h2', { id: 'imp-title' }, 'Impedance over stance'), h('span', { class: 'small muted' }, `per incline at ${baseline.impedance_speed_mps ?? store.speed} m/s`), jointPicker),
     impedanceRow);
 
   const swingCell = h('div', { class: 'plot' });
@@ -156,7 +156,7 @@ function draw(store) {
     const t = task(tuned, incline)?.knee?.swing_reference_deg;
     if (t) swing.push({ label: `tuned ${inclineText(incline)}`, values: t, colour: colourOf(incline, i), width: 1.75 });
   });
-  plot(store.charts.swing, { title: `Knee flexion at ${store.speed} m/s`, x, xRange: [0, 100], xLabel: 'Gait cycle (%)', yLabel: '°', legend: false, compact: true, series: swing });
+  plot(store.charts.swing, { title: `Knee flexion at ${store.speed} m/s`, x, xRange: [0, 100], xLabel: 'Gait cycle (%)', yLabel: 'Flexion (°)', legend: false, compact: true, series: swing });
 
   // Sit-stand knee torque, both motions.
   const sitSeries = [];

@@ -1,12 +1,14 @@
 // The main tuning screen (the paper's Clinical Tuning Interface, Fig. 5): parameter controls built
 // from GET /api/parameters, presets, profiles, Generate, Export, VAF gauges and the plots. One
 // screen per patient at #/tune/{id}; #/tune picks a patient.
-import { api, subscribe, debounceLatest, ApiError } from './api.js';
+import { api, subscribe, throttleLatest, ApiError } from './api.js';
 import { registerView, go } from './router.js';
 import { h, toast, errorText, unitText, signed, percent, clock, when } from './ui.js';
 import { renderPlots } from './tuning-plots.js';
 
-const PREVIEW_DEBOUNCE_MS = 90;
+// At most one preview request in flight, the next at least this long after: a refit takes about a
+// millisecond and the round trip a few, so a dragged slider updates the screen ~15 times a second.
+const PREVIEW_INTERVAL_MS = 60;
 
 registerView({
   path: '/tune',
@@ -103,11 +105,10 @@ function mountTuning(section, patientId) {
   // ---- loading
   (async () => {
     try {
-      const params = await api.get('/api/parameters');
+      const [params] = await Promise.all([api.get('/api/parameters'), waitUntilReady()]);
       s.table = params.parameters;
       s.presets = params.presets || [];
       s.separation = params.max_sit_stand_separation_pct ?? null;
-      await waitUntilReady();
       if (s.disposed) return;
       const normative = Object.fromEntries(s.table.map((p) => [p.key, p.normative]));
       const [state, baseline, baselineFit, sessions] = await Promise.all([
@@ -231,15 +232,17 @@ function mountTuning(section, patientId) {
     ui.exportBtn = h('button', { type: 'button', id: 'export', onclick: exportToLeg }, 'Export to leg');
     ui.exportInfo = h('div', { class: 'small num export-info', id: 'export-info', 'aria-live': 'polite' }, 'Not exported yet');
     return h('aside', { class: 'controls', 'aria-label': 'Tuning parameters' },
-      h('fieldset', { class: 'group' }, h('legend', {}, 'Walking'), ...walking.map((p) => parameterRow(p))),
-      ui.sitFieldset,
+      h('div', { class: 'controls-params' },
+        h('fieldset', { class: 'group' }, h('legend', {}, 'Walking'), ...walking.map((p) => parameterRow(p))),
+        ui.sitFieldset),
+      h('div', { class: 'controls-foot' },
       h('div', { class: 'row' }, h('label', { for: 'preset', class: 'small' }, 'Preset'), h('div', { class: 'grow' }, ui.presetSelect)),
       h('div', { class: 'row', role: 'group', 'aria-labelledby': 'profile-label' },
         h('span', { class: 'small', id: 'profile-label' }, 'Profile'),
         h('button', { type: 'button', id: 'save-profile', class: 'grow', onclick: openSave, 'aria-label': 'Save profile' }, 'Save…'),
         h('button', { type: 'button', id: 'load-profile', class: 'grow', onclick: openLoad, 'aria-label': 'Load profile' }, 'Load…')),
       h('div', { class: 'actions-block' }, ui.generate, ui.generateHint),
-      h('div', { class: 'actions-block' }, ui.exportBtn, ui.exportInfo));
+      h('div', { class: 'actions-block' }, ui.exportBtn, ui.exportInfo)));
   }
 
   /// One parameter: label, typed value with unit, bounded slider with the normative value marked.
@@ -349,7 +352,9 @@ function mountTuning(section, patientId) {
     if (bite) {
       const moved = info(bite.moved);
       const other = info(bite.other);
-      ui.splitNote.textContent = `${moved.label} is held at ${signed(bite.held, moved.unit)}: it may differ from ${other.label.toLowerCase()} (${signed(s.values[bite.other], other.unit)}) by at most ${s.separation} points, because the leg blends the two over the end of standing and the start of sitting and that blend misbehaves beyond ${s.separation} points.`;
+      ui.splitNote.replaceChildren(
+        `${moved.label} held at ${signed(bite.held, moved.unit)}: at most ${s.separation} points from ${other.label.toLowerCase()} (${signed(s.values[bite.other], other.unit)}). `,
+        h('button', { type: 'button', class: 'link small', onclick: openAdvanced }, 'Why?'));
     }
     updateDirty();
   }
@@ -372,7 +377,7 @@ function mountTuning(section, patientId) {
   }
 
   // ---- preview, generate
-  const preview = debounceLatest(async (values) => {
+  const preview = throttleLatest(async (values) => {
     if (s.disposed) return;
     try {
       const result = await api.post(`${base}/preview`, { parameters: values, split_sit_stand: s.split });
@@ -381,9 +386,24 @@ function mountTuning(section, patientId) {
     } catch (error) {
       reportError(error);
     }
-  }, PREVIEW_DEBOUNCE_MS);
+  }, PREVIEW_INTERVAL_MS);
 
-  async function generate() {
+  /// Runs one recording request (generate, profile load) and remembers it while in flight: this
+  /// tab's own change also arrives over SSE, possibly before the HTTP answer, and must not be
+  /// mistaken for another screen's.
+  function recording(run) {
+    const p = run().finally(() => {
+      if (s.inFlight === p) s.inFlight = null;
+    });
+    s.inFlight = p;
+    return p;
+  }
+
+  function generate() {
+    return recording(generateNow);
+  }
+
+  async function generateNow() {
     preview.cancel();
     ui.generate.disabled = true;
     ui.generate.textContent = 'Generating…';
@@ -560,7 +580,7 @@ function mountTuning(section, patientId) {
       const p = profiles[Number(picked.value)];
       preview.cancel();
       try {
-        recorded(await api.post(`${base}/profiles/load`, { name: p.name, revision: s.generated?.revision ?? 0 }));
+        await recording(async () => recorded(await api.post(`${base}/profiles/load`, { name: p.name, revision: s.generated?.revision ?? 0 })));
         toast(`Profile “${p.name}” loaded and recorded as iteration ${s.iterations}`, 'info');
       } catch (error) {
         if (!(error instanceof ApiError && error.status === 409)) throw error;
@@ -582,12 +602,12 @@ function mountTuning(section, patientId) {
     const A = info(a);
     const B = info(b);
     const toggle = h('input', { type: 'checkbox', id: 'split-sit-stand', checked: s.split });
-    const limit = s.separation ?? 60;
+    const limit = s.separation;
     const dialog = modal('Advanced: sit-stand', [
       h('label', { class: 'row', for: 'split-sit-stand' }, toggle, `Tune ${A.label.toLowerCase()} and ${B.label.toLowerCase()} separately`),
       h('p', { class: 'small' }, A.help),
       h('p', { class: 'small' }, B.help),
-      h('p', { class: 'small muted' }, `The two may differ by at most ${limit} percentage points. The leg blends them over the last part of standing up and the first part of sitting down, so that small changes in thigh speed do not switch abruptly between the two; beyond ${limit} points that blend misbehaves. Turning this off sets ${B.label.toLowerCase()} back to the ${A.label.toLowerCase()} value.`),
+      limit === null ? null : h('p', { class: 'small muted' }, `The two may differ by at most ${limit} percentage points. The leg blends them over the last part of standing up and the first part of sitting down, so that small changes in thigh speed do not switch abruptly between the two; beyond ${limit} points that blend misbehaves. Turning this off sets ${B.label.toLowerCase()} back to the ${A.label.toLowerCase()} value.`),
     ], 'Apply', async () => {
       s.split = toggle.checked;
       if (!s.split) s.values[b] = s.values[a];
@@ -648,7 +668,8 @@ function mountTuning(section, patientId) {
 
   // ---- live updates from other screens
   function subscribeToPatient() {
-    const onChange = (data) => {
+    const onChange = async (data) => {
+      if (s.inFlight) await s.inFlight.catch(() => {});
       const revision = data?.revision;
       if (revision === undefined || revision <= (s.generated?.revision ?? -1)) return;
       const mine = snapshot();
@@ -667,7 +688,8 @@ function mountTuning(section, patientId) {
 
   function reportError(error) {
     if (s.disposed) return;
-    if (error instanceof ApiError && error.body?.field && ui.rows[error.body.field]) showRowError(error.body.field, errorText(error));
+    const field = String(error?.body?.field || '').replace(/^parameters\./, '');
+    if (error instanceof ApiError && ui.rows[field]) showRowError(field, errorText(error));
     else toast(errorText(error), 'error');
   }
 
