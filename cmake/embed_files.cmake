@@ -11,7 +11,9 @@ function(content_type_of path out)
   if(lower MATCHES "\\.html?$")
     set(type "text/html; charset=utf-8")
   elseif(lower MATCHES "\\.m?js$")
-    set(type "text/javascript; charset=utf-8")
+    # Not text/javascript: cpp-httplib 0.11 brotli-compresses every text/* response on the fly,
+    # slowly (server/routes.hpp, kJsonContentType); with a parameter, this type is left alone.
+    set(type "application/javascript; charset=utf-8")
   elseif(lower MATCHES "\\.css$")
     set(type "text/css; charset=utf-8")
   elseif(lower MATCHES "\\.md$")

@@ -33,6 +33,12 @@ void get_json(httplib::Server& http, const std::string& pattern, JsonHandler han
 void post_json(httplib::Server& http, const std::string& pattern, JsonHandler handler);
 void send_json(httplib::Response& res, int status, const nlohmann::json& body);
 
+/// With the charset parameter on purpose: cpp-httplib 0.11 compresses every `text/*` and exact
+/// `application/json` response on the fly, with brotli at its slowest quality when the browser
+/// accepts it (0.4 s per 44 KB preview on a loaded 2-core machine, against 0.03 s uncompressed);
+/// on a loopback connection that only delays the live preview. Its test matches the type exactly.
+inline constexpr const char* kJsonContentType = "application/json; charset=utf-8";
+
 /// The integer of a path pattern's capture group (1-based); 404 naming `field` when it is not
 /// one.
 long long path_integer(const httplib::Request& req, int group, std::string_view field);

@@ -27,7 +27,7 @@ httplib::Server::Handler wrap(JsonHandler handler) {
 
 void send_json(httplib::Response& res, int status, const json& body) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  res.set_content(body.dump(), kJsonContentType);
 }
 
 void get_json(httplib::Server& http, const std::string& pattern, JsonHandler handler) {

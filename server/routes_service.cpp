@@ -75,7 +75,7 @@ void register_service_routes(httplib::Server& http, ApiContext& ctx) {
       res.status = 304;
       return;
     }
-    res.set_content(ctx.baseline.plots_text(), "application/json");
+    res.set_content(ctx.baseline.plots_text(), kJsonContentType);
   });
 }
 

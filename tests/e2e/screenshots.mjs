@@ -25,7 +25,7 @@ try {
   for (const [width, height] of [[1366, 768], [1024, 768]]) {
     const page = await openPage(browser, server, { width, height });
     await page.goto(`${server.url}/#/tune/${patient.id}`);
-    await page.waitForSelector('html[data-tuning-ready="true"]');
+    await page.waitForSelector('html[data-tuning-complete="true"]', { timeout: 30000 });
     await page.waitForTimeout(300);
     await page.screenshot({ path: join(out, `tuning-${width}x${height}.png`) });
 

@@ -36,7 +36,7 @@ const pct = (f) => `${(100 * f).toFixed(1)} %`;
 
 async function openTuning(p, id = patient.id) {
   await p.goto(`${server.url}/#/tune/${id}`);
-  await p.waitForSelector('html[data-tuning-ready="true"]', { timeout: 15000 });
+  await p.waitForSelector('html[data-tuning-complete="true"]', { timeout: 30000 });
 }
 
 test('the screen opens with controls built from /api/parameters and fits without scrolling', async () => {

@@ -1,8 +1,24 @@
 // Line plots on uPlot (bundled, served from /vendor/). One helper builds every chart of the page so
 // that they share axes styling, units in the axis labels, legends and the baseline-grey /
 // tuned-in-colour convention. Charts follow their container's size.
-// uPlot comes from /vendor/uPlot.iife.min.js (a classic script in index.html): window.uPlot.
+// uPlot comes from /vendor/uPlot.iife.min.js, a classic script defining window.uPlot. It is loaded
+// on first use (index.html preloads it), so that the controls never wait for the charts.
 const uPlot = () => window.uPlot;
+let loading = null;
+export function loadUPlot() {
+  if (window.uPlot) return Promise.resolve(window.uPlot);
+  loading ??= new Promise((resolve, reject) => {
+    const script = document.createElement('script');
+    script.src = '/vendor/uPlot.iife.min.js';
+    script.onload = () => resolve(window.uPlot);
+    script.onerror = () => {
+      loading = null;
+      reject(new Error('the chart library (uPlot) could not be loaded'));
+    };
+    document.head.append(script);
+  });
+  return loading;
+}
 
 const css = (name) => getComputedStyle(document.documentElement).getPropertyValue(name).trim();
 
@@ -59,8 +75,9 @@ export function linePlot(container, spec) {
       cursor: { drag: { x: false, y: false }, points: { size: 5 } },
       legend: { show: current.legend !== false, live: !compact },
       scales: {
-        x: { time: false, range: current.xRange ? () => current.xRange : undefined },
-        y: current.yRange ? { range: current.yRange } : { range: (u, lo, hi) => padRange(lo, hi) },
+        // Functions, so that update() with new ranges takes effect without rebuilding the chart.
+        x: { time: false, range: (u, lo, hi) => current.xRange ?? [lo, hi] },
+        y: { range: (u, lo, hi) => current.yRange ?? padRange(lo, hi) },
       },
       axes: [xAxis, yAxis],
       series: [
@@ -89,15 +106,20 @@ export function linePlot(container, spec) {
     if (next.width !== chart.width || next.height !== chart.height) chart.setSize(next);
   });
   observer.observe(container);
-  build();
+  let destroyed = false;
+  // Callers need not wait for uPlot: the chart appears once it has loaded.
+  if (window.uPlot) build();
+  else loadUPlot().then(() => !destroyed && build(), (e) => (container.textContent = e.message));
 
   return {
     update(next) {
       current = next;
+      if (!chart) return;
       if (key(next) !== layoutKey) build();
       else chart.setData(data());
     },
     destroy() {
+      destroyed = true;
       observer.disconnect();
       chart?.destroy();
       chart = null;

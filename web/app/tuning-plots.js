@@ -130,6 +130,9 @@ function draw(store) {
 
   // Impedance per incline at the impedance speed, for the chosen joint.
   const impSpeed = baseline.impedance_speed_mps ?? store.speed;
+  // Impedance exists in stance only: the x axis ends at the latest toe-off (next 10 %).
+  const toeOffs = baseline.walking.map((t) => t.toe_off_pct).filter(Number.isFinite);
+  const stanceEnd = toeOffs.length ? Math.min(100, 10 * Math.ceil(Math.max(...toeOffs) / 10)) : 100;
   for (const [field, label, unit] of IMPEDANCE) {
     const series = [];
     store.inclines.forEach((incline, i) => {
@@ -142,7 +145,7 @@ function draw(store) {
     });
     plot(store.charts[`imp:${field}`], {
       title: `${store.joint === 'ankle' ? 'Ankle' : 'Knee'} ${label.toLowerCase()}`,
-      x, xRange: [0, 100], xLabel: 'Gait cycle (%)', yLabel: unit, legend: false, compact: true, series,
+      x, xRange: [0, stanceEnd], xLabel: 'Gait cycle (%)', yLabel: unit, legend: false, compact: true, series,
     });
   }
 

@@ -3,8 +3,9 @@
 // screen per patient at #/tune/{id}; #/tune picks a patient.
 import { api, subscribe, throttleLatest, ApiError } from './api.js';
 import { registerView, go } from './router.js';
-import { h, toast, errorText, unitText, signed, percent, clock, when } from './ui.js';
+import { h, toast, errorText, unitText, signed, percent, clock, when, whenShort } from './ui.js';
 import { renderPlots } from './tuning-plots.js';
+import { loadUPlot } from './plots.js';
 
 // At most one preview request in flight, the next at least this long after: a refit takes about a
 // millisecond and the round trip a few, so a dragged slider updates the screen ~15 times a second.
@@ -110,22 +111,17 @@ function mountTuning(section, patientId) {
       s.presets = params.presets || [];
       s.separation = params.max_sit_stand_separation_pct ?? null;
       if (s.disposed) return;
-      const normative = Object.fromEntries(s.table.map((p) => [p.key, p.normative]));
-      const [state, baseline, baselineFit, sessions] = await Promise.all([
-        loadState(),
-        api.get('/api/plots/baseline'),
-        api.post(`${base}/preview`, { parameters: normative, split_sit_stand: false }),
-        api.get(`${base}/sessions`).catch(() => ({ sessions: [] })),
-      ]);
+      // Interactive first: the controls and gauges need only the patient's record; the plots
+      // (and the baseline's VAF ticks) follow as their refits arrive.
+      const patient = await api.get(base);
       if (s.disposed) return;
-      s.baselinePlots = baseline;
-      s.baselineFit = baselineFit;
-      s.sessionStart = sessionStart(sessions.sessions) ?? s.sessionStart;
+      s.patient = patient;
       build();
-      adopt(state, { quiet: true });
+      adopt(patientState(patient), { quiet: true });
       cleanups.push(subscribeToPatient());
       performance.mark('legtune-interactive');
       document.documentElement.dataset.tuningReady = 'true';
+      await loadFigures(patient);
     } catch (error) {
       if (s.disposed) return;
       section.replaceChildren(h('div', { class: 'empty' }, h('h1', {}, 'The tuning session could not open'),
@@ -139,8 +135,41 @@ function mountTuning(section, patientId) {
     const patient = await api.get(base);
     s.patient = patient;
     const fitted = await api.post(`${base}/preview`, { parameters: patient.parameters, split_sit_stand: patient.split_sit_stand });
-    return { ...fitted, revision: patient.revision, iterations: patient.iterations, last_export: patient.last_export,
-      parameters: patient.parameters, split_sit_stand: patient.split_sit_stand };
+    return { ...patientState(patient), ...fitted, revision: patient.revision, parameters: patient.parameters, split_sit_stand: patient.split_sit_stand };
+  }
+
+  /// The state in a patient record (GET /api/patients/{id}): values, revision and fit summary.
+  function patientState(patient) {
+    const fit = patient.fit || patient;
+    return {
+      revision: patient.revision, iterations: patient.iterations, last_export: patient.last_export,
+      parameters: patient.parameters, split_sit_stand: patient.split_sit_stand,
+      vaf: fit.vaf, excluded: fit.excluded, regenerated: fit.regenerated, fit_ms: fit.fit_ms,
+    };
+  }
+
+  /// The figures after the screen is usable: uPlot, the baseline's plot data and VAF, the current
+  /// model's plot data, and the session's start for the clock.
+  async function loadFigures(patient) {
+    const normative = Object.fromEntries(s.table.map((p) => [p.key, p.normative]));
+    const values = { ...patient.parameters };
+    const [, baseline, current, baselineFit] = await Promise.all([
+      loadUPlot(),
+      api.get('/api/plots/baseline'),
+      api.post(`${base}/preview`, { parameters: values, split_sit_stand: patient.split_sit_stand }),
+      api.post(`${base}/preview`, { parameters: normative, split_sit_stand: false }),
+      api.get(`${base}/sessions`).then((r) => (s.sessionStart = sessionStart(r.sessions) ?? s.sessionStart), () => {}),
+    ]);
+    if (s.disposed) return;
+    s.baselinePlots = baseline;
+    s.baselineFit = baselineFit;
+    // Unless the screen moved on meanwhile (a slider, another tab), the refit is what it shows.
+    if (!s.shown?.plots && sameValues(values, s.values)) {
+      if (s.generated && sameValues(values, s.generated.parameters)) s.generated.result = current;
+      show(current, { preview: !sameValues(values, s.generated?.parameters) });
+    } else if (s.shown) show(s.shown, { preview: !sameValues(s.values, s.generated?.parameters) });
+    performance.mark('legtune-complete');
+    document.documentElement.dataset.tuningComplete = 'true';
   }
 
   /// While the service loads the data set and fits the baseline (503), show its progress.
@@ -492,15 +521,16 @@ function mountTuning(section, patientId) {
     renderGauges(result);
     renderWarnings(result);
     ui.fitInfo.textContent = fitInfo(result, isPreview);
-    renderPlots(ui.plots, ui.plotState, s.baselinePlots, result.plots, { preview: isPreview });
+    ui.fitInfo.title = ui.fitInfo.textContent;
+    if (window.uPlot) renderPlots(ui.plots, ui.plotState, s.baselinePlots, result.plots, { preview: isPreview });
     section.classList.toggle('is-preview', !!isPreview);
   }
 
   function fitInfo(result, isPreview) {
     const parts = [];
     if (isPreview) parts.push('Preview');
-    if (Number.isFinite(result.fit_ms)) parts.push(`refit ${result.fit_ms.toFixed(1)} ms`);
-    if (result.regenerated?.length) parts.push(`regenerated: ${result.regenerated.join(', ')}`);
+    if (result.regenerated?.length)
+      parts.push(`regenerated ${result.regenerated.join(', ')}${Number.isFinite(result.fit_ms) ? ` in ${result.fit_ms.toFixed(1)} ms` : ''}`);
     return parts.join(' · ');
   }
 
@@ -522,9 +552,12 @@ function mountTuning(section, patientId) {
     const notes = [];
     const excluded = result.excluded || [];
     if (excluded.length)
-      notes.push(h('div', { class: 'notice warn', id: 'excluded-warning', role: 'alert' },
-        h('strong', {}, 'Excluded: '), excluded.map(excludedText).join('; '),
-        '. These tasks fitted poorly and use the neighbouring tasks’ model instead. ',
+      notes.push(h('div', {
+        class: 'notice warn', id: 'excluded-warning', role: 'alert',
+        title: excluded.map((e) => `${excludedText(e)}: ${e.reason || 'not accepted'}`).join('\n'),
+      },
+        h('strong', {}, `Excluded ${excluded.length === 1 ? 'task' : 'tasks'}: `), excludedSummary(excluded),
+        '. Bridged from the neighbouring tasks. ',
         h('a', { href: '#/help?section=when-a-task-is-excluded' }, 'What this means')));
     for (const w of result.warnings || []) notes.push(h('div', { class: 'notice warn' }, typeof w === 'string' ? w : w.message));
     ui.warnings.replaceChildren(...keep, ...notes);
@@ -662,8 +695,8 @@ function mountTuning(section, patientId) {
     s.lastExport = e;
     ui.exportInfo.replaceChildren(
       h('span', {}, 'Last export '), h('strong', { id: 'export-crc' }, crcText(e.crc32)),
-      h('span', { class: 'muted' }, ` · ${when(e.created_utc)}`));
-    ui.exportInfo.title = e.path || '';
+      h('span', { class: 'muted' }, ` · ${whenShort(e.created_utc)}`));
+    ui.exportInfo.title = `${when(e.created_utc)}${e.path ? `\n${e.path}` : ''}`;
   }
 
   // ---- live updates from other screens
@@ -698,6 +731,7 @@ function mountTuning(section, patientId) {
     preview.cancel();
     cleanups.forEach((c) => c());
     document.documentElement.dataset.tuningReady = '';
+    document.documentElement.dataset.tuningComplete = '';
   };
 }
 
@@ -734,6 +768,24 @@ function gauge(label, fraction, baseline, id) {
     h('div', { class: 'gauge-label' }, label),
     b === null ? null : h('div', { class: 'gauge-base num' }, `baseline ${percent(b)}`)));
   return node;
+}
+
+/// "ankle −10° decline at 0.8, 1, 1.2 m/s; knee +10° incline at 1.2 m/s": one entry per joint
+/// and incline, its speeds together.
+function excludedSummary(excluded) {
+  const groups = new Map();
+  for (const e of excluded) {
+    if (typeof e !== 'object' || e.incline_deg === undefined) {
+      groups.set(JSON.stringify(e), { text: excludedText(e) });
+      continue;
+    }
+    const key = `${e.joint}|${e.incline_deg}`;
+    if (!groups.has(key)) groups.set(key, { joint: e.joint, incline: e.incline_deg, speeds: [] });
+    groups.get(key).speeds.push(e.speed_mps);
+  }
+  return [...groups.values()]
+    .map((g) => g.text ?? `${g.joint} ${taskText({ incline_deg: g.incline })} at ${g.speeds.sort((a, b) => a - b).join(', ')} m/s`)
+    .join('; ');
 }
 
 function excludedText(e) {

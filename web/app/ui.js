@@ -91,3 +91,12 @@ export function when(isoUtc) {
   if (Number.isNaN(d.getTime())) return isoUtc || '';
   return d.toLocaleString(undefined, { dateStyle: 'medium', timeStyle: 'short' });
 }
+
+/// "00:48" today, else "14 Dec, 23:59": short enough for a status line.
+export function whenShort(isoUtc) {
+  const d = new Date(isoUtc);
+  if (Number.isNaN(d.getTime())) return isoUtc || '';
+  const time = d.toLocaleTimeString(undefined, { hour: '2-digit', minute: '2-digit', hour12: false });
+  if (d.toDateString() === new Date().toDateString()) return `today ${time}`;
+  return `${d.toLocaleDateString(undefined, { day: 'numeric', month: 'short' })}, ${time}`;
+}
