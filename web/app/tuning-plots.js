@@ -24,7 +24,7 @@ const JOINTS = [
 ];
 const IMPEDANCE = [
   ['stiffness_Nm_per_rad_kg', 'Stiffness', 'N·m/rad/kg'],
-  ['equilibrium_deg', 'Equilibrium', '°'],
+  ['equilibrium_deg', 'Equilibrium', 'Angle (°)'],
   ['damping_Nms_per_rad_kg', 'Damping', 'N·m·s/rad/kg'],
 ];
 
@@ -83,7 +83,7 @@ function build(container, store, baseline) {
     store.charts[`imp:${field}`] = { cell };
   }
   const impedancePanel = h('section', { class: 'plot-panel impedance-panel', 'aria-labelledby': 'imp-title' },
-    h('header', {}, h('h2', { id: 'imp-title' }, 'Impedance over stance'), h('span', { class: 'small muted' }, `per incline at ${store.speed} m/s`), jointPicker),
+    h('header', {}, h('h2', { id: 'imp-title' }, 'Impedance over stance'), h('span', { class: 'small muted' }, `per incline at ${baseline.impedance_speed_mps ?? store.speed} m/s`), jointPicker),
     impedanceRow);
 
   const swingCell = h('div', { class: 'plot' });
@@ -130,6 +130,9 @@ function draw(store) {
 
   // Impedance per incline at the impedance speed, for the chosen joint.
   const impSpeed = baseline.impedance_speed_mps ?? store.speed;
+  // Impedance exists in stance only: the x axis ends at the latest toe-off (next 10 %).
+  const toeOffs = baseline.walking.map((t) => t.toe_off_pct).filter(Number.isFinite);
+  const stanceEnd = toeOffs.length ? Math.min(100, 10 * Math.ceil(Math.max(...toeOffs) / 10)) : 100;
   for (const [field, label, unit] of IMPEDANCE) {
     const series = [];
     store.inclines.forEach((incline, i) => {
@@ -142,7 +145,7 @@ function draw(store) {
     });
     plot(store.charts[`imp:${field}`], {
       title: `${store.joint === 'ankle' ? 'Ankle' : 'Knee'} ${label.toLowerCase()}`,
-      x, xRange: [0, 100], xLabel: 'Gait cycle (%)', yLabel: unit, legend: false, compact: true, series,
+      x, xRange: [0, stanceEnd], xLabel: 'Gait cycle (%)', yLabel: unit, legend: false, compact: true, series,
     });
   }
 
@@ -156,7 +159,7 @@ function draw(store) {
     const t = task(tuned, incline)?.knee?.swing_reference_deg;
     if (t) swing.push({ label: `tuned ${inclineText(incline)}`, values: t, colour: colourOf(incline, i), width: 1.75 });
   });
-  plot(store.charts.swing, { title: `Knee flexion at ${store.speed} m/s`, x, xRange: [0, 100], xLabel: 'Gait cycle (%)', yLabel: '°', legend: false, compact: true, series: swing });
+  plot(store.charts.swing, { title: `Knee flexion at ${store.speed} m/s`, x, xRange: [0, 100], xLabel: 'Gait cycle (%)', yLabel: 'Flexion (°)', legend: false, compact: true, series: swing });
 
   // Sit-stand knee torque, both motions.
   const sitSeries = [];
