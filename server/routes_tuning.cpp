@@ -62,10 +62,13 @@ json commit(ApiContext& ctx, Id patient, PatientTuning& tuning, const Change& ch
   record.revision = tuning.revision + 1;
   record.kind = change.kind;
   record.profile = change.profile;
+  // A recorded profile needs a name (profiles are validated when read back): an unnamed change
+  // is named after the iteration it becomes.
+  if (record.profile.name.empty()) record.profile.name = "revision " + std::to_string(record.revision);
   record.fit_json = fit.dump();
   record.reverted_to = change.reverted_to;
   record = ctx.db.add_iteration(record);
-  tuning.recorded = change.profile;
+  tuning.recorded = record.profile;
   tuning.revision = record.revision;
   json out = tuning_state_json(tuning.recorded, fit);
   out["revision"] = tuning.revision;

@@ -243,43 +243,55 @@ TEST(GoldenFiles, ModelFileVersion1) {
   EXPECT_EQ(j["model"]["sit_stand_phase"]["thigh_standing_rad"], 0.0575);
 }
 
-TEST(GoldenFiles, BinaryModelVersion1) {
+TEST(GoldenFiles, BinaryModelVersion2) {
   const control::ControllerModel source = test::golden_controller_model();
   const std::vector<std::uint8_t> bytes = control::encode_model(source);
-  expect_golden("model_v1.bin", std::string(bytes.begin(), bytes.end()));
-  const std::string golden = file_text(kGolden / "model_v1.bin");
+  expect_golden("model_v2.bin", std::string(bytes.begin(), bytes.end()));
+  const std::string golden = file_text(kGolden / "model_v2.bin");
   const std::vector<std::uint8_t> stored(golden.begin(), golden.end());
   auto decoded = std::make_unique<control::ControllerModel>();
   const control::DecodeResult r = control::decode_model(stored, *decoded);
   ASSERT_TRUE(r.ok()) << control::describe(r.status);
   expect_same(*decoded, test::golden_gait_model(), test::kGoldenMassKg,
               test::golden_device_settings());
-  // Header fields at their documented offsets: magic, version 1, header size 20, payload size.
+  // Header fields at their documented offsets: magic, version 2, header size 20, payload size.
   ASSERT_GE(stored.size(), 20u);
   EXPECT_EQ(std::string(golden.begin(), golden.begin() + 4), "LGTC");
-  EXPECT_EQ(stored[4] | stored[5] << 8, 1);
+  EXPECT_EQ(stored[4] | stored[5] << 8, 2);
   EXPECT_EQ(stored[6] | stored[7] << 8, 20);
   const std::uint32_t payload =
       stored[8] | stored[9] << 8 | stored[10] << 16 | static_cast<std::uint32_t>(stored[11]) << 24;
   EXPECT_EQ(payload, stored.size() - 20);
 }
 
-TEST(GoldenFiles, ControllerPackageVersion1) {
+// Format version 1 (its CRC left the header's reserved bytes unchecked) is no longer read: the
+// leg must refuse it rather than trust bytes nothing verified.
+TEST(GoldenFiles, BinaryModelVersion1IsRefused) {
+  const std::string golden = file_text(kGolden / "model_v1.bin");
+  ASSERT_GE(golden.size(), 20u);
+  EXPECT_EQ(golden[4], 1);
+  const std::vector<std::uint8_t> stored(golden.begin(), golden.end());
+  auto decoded = std::make_unique<control::ControllerModel>();
+  EXPECT_EQ(control::decode_model(stored, *decoded).status,
+            control::DecodeStatus::kUnsupportedVersion);
+}
+
+TEST(GoldenFiles, ControllerPackageVersion2) {
   const control::ControllerModel source = test::golden_controller_model();
   const fs::path dir = fs::temp_directory_path() / "legtune-golden-package";
   fs::remove_all(dir);
   const io::PackageInfo info{"golden-profile", "golden_model.json", "2026-12-14T12:34:56Z"};
   (void)io::write_controller_package(dir, source, info, true);
-  expect_golden("package_v1/manifest.json", file_text(dir / io::kPackageManifestFile));
-  expect_golden("package_v1/model.bin", file_text(dir / io::kPackageModelFile));
-  expect_golden("package_v1/legtune_model.c", file_text(dir / io::kPackageCSourceFile));
+  expect_golden("package_v2/manifest.json", file_text(dir / io::kPackageManifestFile));
+  expect_golden("package_v2/model.bin", file_text(dir / io::kPackageModelFile));
+  expect_golden("package_v2/legtune_model.c", file_text(dir / io::kPackageCSourceFile));
   // The committed package loads, and what it states is what the model carries.
-  const io::LoadedPackage p = io::read_controller_package(kGolden / "package_v1");
+  const io::LoadedPackage p = io::read_controller_package(kGolden / "package_v2");
   expect_same(*p.model, test::golden_gait_model(), test::kGoldenMassKg,
               test::golden_device_settings());
   const nlohmann::json& m = p.summary.manifest;
   EXPECT_EQ(m["format"], "legtune-controller-package");
-  EXPECT_EQ(m["format_version"], 1);
+  EXPECT_EQ(m["format_version"], 2);
   EXPECT_EQ(m["profile"], "golden-profile");
   EXPECT_EQ(m["source_model"], "golden_model.json");
   EXPECT_EQ(m["created_utc"], "2026-12-14T12:34:56Z");
