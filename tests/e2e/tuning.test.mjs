@@ -151,10 +151,12 @@ test('Export writes the package and shows its checksum and time', async () => {
   assert.equal(await page.locator('#export-crc').textContent(), body.crc32);
   // Independently of the server's answer: the CRC-32 of the model file it wrote.
   const manifest = JSON.parse(readFileSync(join(body.path, 'manifest.json'), 'utf8'));
-  // model.bin: a 20-byte header, then the payload whose CRC-32 the manifest and the page show.
+  // model.bin format 2: the CRC-32 the manifest and the page show covers every byte of the file
+  // except the CRC field itself (header bytes 12-15).
   const model = readFileSync(join(body.path, manifest.files.model));
   assert.equal(model.subarray(0, 4).toString('latin1'), 'LGTC');
-  assert.equal(Number(body.crc32), crc32(model.subarray(20)), 'the checksum shown is the model payload’s CRC-32');
+  const covered = Buffer.concat([model.subarray(0, 12), model.subarray(16)]);
+  assert.equal(Number(body.crc32), crc32(covered), 'the checksum shown is the model file’s CRC-32');
   assert.equal(manifest.model_crc32, body.crc32);
   assert.match(await page.locator('#export-info').textContent(), /\d{1,2}:\d{2}/);
 });
