@@ -30,6 +30,13 @@ if(LEGTUNE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# ccache, when the machine has it, makes rebuilds in several checkouts cheap.
+find_program(LEGTUNE_CCACHE ccache)
+if(LEGTUNE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${LEGTUNE_CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${LEGTUNE_CCACHE})
+endif()
+
 add_library(legtune_warnings INTERFACE)
 target_compile_options(legtune_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
