@@ -13,6 +13,7 @@
 #include "legtune/core/units.hpp"
 #include "legtune/data/csv_format.hpp"
 #include "legtune/data/reznick_mat.hpp"
+#include "support/error_of.hpp"
 #include "support/temp_dir.hpp"
 #include "unit/data/loader_test_support.hpp"
 
@@ -21,14 +22,7 @@ namespace {
 
 using test::TempDir;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::error_of;
 
 /// The tiny population with one sample of `channel` (stride 2, phase point 10) set to `value`
 /// (SI), or subject 0's mass set to `mass_kg`.

@@ -15,6 +15,7 @@
 #include "legtune/io/controller_package.hpp"
 #include "legtune/io/json_input.hpp"
 #include "support/cli.hpp"
+#include "support/error_of.hpp"
 #include "support/temp_dir.hpp"
 #include "unit/control/test_models.hpp"
 
@@ -25,14 +26,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using test::TempDir;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::error_of;
 
 void write_package(const fs::path& dir, double mass_kg = 80.0) {
   control::ControllerModel m = test::make_controller_model();

@@ -16,6 +16,7 @@
 #include "legtune/io/model_file.hpp"
 #include "legtune/io/profile_file.hpp"
 #include "support/cli.hpp"
+#include "support/error_of.hpp"
 #include "support/temp_dir.hpp"
 
 namespace legtune {
@@ -23,14 +24,7 @@ namespace {
 
 using test::TempDir;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::error_of;
 
 std::string deep_array(std::size_t depth) {
   return std::string(depth, '[') + std::string(depth, ']');
