@@ -192,29 +192,26 @@ Curve population_mean(const Dataset& data, const Task& task, Channel channel) {
   return leave_one_out_mean(data, task, channel, data.subjects().size());
 }
 
-void stride_velocity(const Trial& trial, Channel angle, Eigen::Index stride, Curve& out) {
+void stride_velocity(const Trial& trial, Channel angle, Eigen::Index stride,
+                     Eigen::Ref<Eigen::VectorXd> out, int rows) {
   const auto x = trial.channel(angle).col(stride);
   const Eigen::Index n = static_cast<Eigen::Index>(kPhasePoints);
+  const Eigen::Index end = std::clamp<Eigen::Index>(rows, 0, n);
+  if (end == 0) return;
   // d/ds over 2 samples = (x[k+1] − x[k−1]) · 150 / 2, then divided by the duration: one factor.
   const double scale = static_cast<double>(kPhasePoints) / (2.0 * trial.stride_duration_s[stride]);
-  for (Eigen::Index k = 1; k + 1 < n; ++k) out[k] = (x[k + 1] - x[k - 1]) * scale;
-  if (trial.task.activity == Activity::kWalk) {
-    out[0] = (x[1] - x[n - 1]) * scale;
-    out[n - 1] = (x[0] - x[n - 2]) * scale;
-  } else {
-    out[0] = (-3 * x[0] + 4 * x[1] - x[2]) * scale;
-    out[n - 1] = (3 * x[n - 1] - 4 * x[n - 2] + x[n - 3]) * scale;
-  }
+  for (Eigen::Index k = 1; k < std::min(end, n - 1); ++k) out[k] = (x[k + 1] - x[k - 1]) * scale;
+  const bool periodic = trial.task.activity == Activity::kWalk;
+  out[0] = periodic ? (x[1] - x[n - 1]) * scale : (-3 * x[0] + 4 * x[1] - x[2]) * scale;
+  if (end < n) return;
+  out[n - 1] =
+      periodic ? (x[0] - x[n - 2]) * scale : (3 * x[n - 1] - 4 * x[n - 2] + x[n - 3]) * scale;
 }
 
 StrideBlock joint_velocity(const Trial& trial, Channel angle) {
   const StrideBlock& theta = trial.channel(angle);
   StrideBlock out(static_cast<Eigen::Index>(kPhasePoints), theta.cols());
-  Curve v;
-  for (Eigen::Index j = 0; j < theta.cols(); ++j) {
-    stride_velocity(trial, angle, j, v);
-    out.col(j) = v;
-  }
+  for (Eigen::Index j = 0; j < theta.cols(); ++j) stride_velocity(trial, angle, j, out.col(j));
   return out;
 }
 

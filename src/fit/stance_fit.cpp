@@ -150,6 +150,66 @@ void StanceStatistics::accumulate(const StanceStatistics& o, double sign) {
   tau2 += sign * o.tau2;
 }
 
+namespace {
+
+constexpr Eigen::Index kSamples = static_cast<Eigen::Index>(kPhasePoints);
+
+/// A few consecutive strides of one trial: their angle, velocity and moment columns (each column
+/// kSamples long, stored one after the other).
+struct StrideGroup {
+  const double *angle, *velocity, *moment;
+  Eigen::Index strides;
+};
+
+/// Fixed-size rows [k, k + B) of the per-phase sums, kept in registers while a group's strides are
+/// read: each sum is loaded and stored once per group instead of once per stride, and every stride
+/// is still added in stride order (the same sums, rounded the same way, as stride by stride).
+template <int B>
+using SumRows = Eigen::Array<double, B, 1>;
+
+template <int B>
+SumRows<B> rows_of(const double* block, Eigen::Index stride, Eigen::Index k) {
+  return Eigen::Map<const SumRows<B>>(block + stride * kSamples + k);
+}
+
+template <int B>
+void add_angle_rows(const StrideGroup& g, Eigen::Index k, Curve& sum) {
+  SumRows<B> acc = sum.segment<B>(k);
+  for (Eigen::Index j = 0; j < g.strides; ++j) acc += rows_of<B>(g.angle, j, k);
+  sum.segment<B>(k) = acc;
+}
+
+template <int B>
+void add_product_rows(const StrideGroup& g, Eigen::Index k, StanceStatistics& s) {
+  SumRows<B> sw = s.theta_dot.segment<B>(k), sqq = s.theta2.segment<B>(k),
+             sqw = s.theta_theta_dot.segment<B>(k), sww = s.theta_dot2.segment<B>(k),
+             st = s.tau.segment<B>(k), stq = s.tau_theta.segment<B>(k),
+             stw = s.tau_theta_dot.segment<B>(k), stt = s.tau2.segment<B>(k);
+  for (Eigen::Index j = 0; j < g.strides; ++j) {
+    const SumRows<B> a = rows_of<B>(g.angle, j, k), v = rows_of<B>(g.velocity, j, k),
+                     f = rows_of<B>(g.moment, j, k);
+    sw += v, sqq += a * a, sqw += a * v, sww += v * v;
+    st += f, stq += f * a, stw += f * v, stt += f * f;
+  }
+  s.theta_dot.segment<B>(k) = sw, s.theta2.segment<B>(k) = sqq;
+  s.theta_theta_dot.segment<B>(k) = sqw, s.theta_dot2.segment<B>(k) = sww;
+  s.tau.segment<B>(k) = st, s.tau_theta.segment<B>(k) = stq;
+  s.tau_theta_dot.segment<B>(k) = stw, s.tau2.segment<B>(k) = stt;
+}
+
+/// θ summed at every phase sample (the swing fit's mean trajectory), the products on the first
+/// `rows` (the stance samples, where the velocity was computed).
+void add_group_sums(const StrideGroup& g, int rows, StanceStatistics& s) {
+  constexpr int kPair = 2;  // one SSE2 register; wider blocks run out of registers
+  static_assert(kSamples % kPair == 0);
+  for (Eigen::Index k = 0; k < kSamples; k += kPair) add_angle_rows<kPair>(g, k, s.theta);
+  Eigen::Index k = 0;
+  for (; k + kPair <= rows; k += kPair) add_product_rows<kPair>(g, k, s);
+  if (k < rows) add_product_rows<1>(g, k, s);
+}
+
+}  // namespace
+
 StanceTrajectory stance_trajectory(const Dataset& data, const Trial& trial, Joint joint,
                                    int product_rows) {
   StanceTrajectory out;
@@ -157,27 +217,18 @@ StanceTrajectory stance_trajectory(const Dataset& data, const Trial& trial, Join
   const Channel angle = angle_channel(joint);
   const StrideBlock& theta = trial.channel(angle);
   const StrideBlock& moment = trial.channel(moment_channel(joint));
-  const int rows = std::clamp(product_rows, 0, static_cast<int>(kPhasePoints));
-  StanceStatistics& s = out.sums;
-  Curve w;
-  for (Eigen::Index j = 0; j < theta.cols(); ++j) {
-    stride_velocity(trial, angle, j, w);
-    const double* q = theta.col(j).data();
-    const double* t = moment.col(j).data();
-    s.theta += theta.col(j);  // every sample: the swing fit's mean trajectory
-    // One pass over the stance rows for all products (the inputs are read once).
-    for (int k = 0; k < rows; ++k) {
-      const double qk = q[k], wk = w[k], tk = t[k];
-      s.theta_dot[k] += wk;
-      s.theta2[k] += qk * qk;
-      s.theta_theta_dot[k] += qk * wk;
-      s.theta_dot2[k] += wk * wk;
-      s.tau[k] += tk;
-      s.tau_theta[k] += tk * qk;
-      s.tau_theta_dot[k] += tk * wk;
-      s.tau2[k] += tk * tk;
-    }
+  const int rows = std::clamp(product_rows, 0, static_cast<int>(kSamples));
+  // A few strides at a time: their velocities (each once, on the rows the products use) stay in
+  // L1 and the reads a handful of sequential streams, which the hardware prefetches.
+  constexpr Eigen::Index kGroup = 4;
+  Eigen::Matrix<double, kSamples, kGroup> velocity;
+  for (Eigen::Index j = 0; j < theta.cols(); j += kGroup) {
+    const Eigen::Index n = std::min(kGroup, theta.cols() - j);
+    for (Eigen::Index i = 0; i < n; ++i)
+      stride_velocity(trial, angle, j + i, velocity.col(i), rows);
+    add_group_sums({theta.col(j).data(), velocity.data(), moment.col(j).data(), n}, rows, out.sums);
   }
+  StanceStatistics& s = out.sums;
   out.strides = static_cast<double>(theta.cols());
   s.count.setConstant(out.strides);
   out.toe_off_sum = trial.toe_off_phase.sum();

@@ -120,9 +120,11 @@ Curve population_mean(const Dataset& data, const Task& task, Channel channel);
 /// divided by the stride duration. Sit-stand motions are not periodic: central differences inside,
 /// second-order one-sided differences at the two ends.
 StrideBlock joint_velocity(const Trial& trial, Channel angle);
-/// The same velocity for one stride (column `stride`), written into `out`: what the fits use to
-/// accumulate their sums stride by stride without a velocity block.
-void stride_velocity(const Trial& trial, Channel angle, Eigen::Index stride, Curve& out);
+/// The same velocity for one stride (column `stride`), written into `out` (150 samples long).
+/// Only the first `rows` samples are written (the stance fit needs its stance samples only); the
+/// others are left as they were.
+void stride_velocity(const Trial& trial, Channel angle, Eigen::Index stride,
+                     Eigen::Ref<Eigen::VectorXd> out, int rows = static_cast<int>(kPhasePoints));
 
 /// Toe-off phase of one stride from its vertical force: the first sample after the loading
 /// response (s ≥ 0.2) where the force falls below `threshold_bw`. nullopt if it never does.

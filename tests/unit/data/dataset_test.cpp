@@ -163,6 +163,22 @@ TEST(JointVelocity, OneSidedEndsForSitStandAreExactOnQuadratics) {
   }
 }
 
+TEST(JointVelocity, OneStrideOnItsFirstRowsOnly) {
+  for (const Task task : {walking_task(1.0, 0.0), sit_stand_task(Activity::kStandToSit)}) {
+    Trial t = constant_trial(0, task, 3, 0);
+    auto& knee = t.channels[index_of(Channel::kKneeAngle)];
+    for (int k = 0; k < kN; ++k) knee(k, 1) = std::sin(0.1 * k) + 0.01 * k * k;
+    t.stride_duration_s[1] = 1.3;
+    const StrideBlock all = joint_velocity(t, Channel::kKneeAngle);
+    for (int rows : {0, 1, 77, kN - 1, kN}) {
+      Eigen::VectorXd v = Eigen::VectorXd::Constant(kN, -99.0);
+      stride_velocity(t, Channel::kKneeAngle, 1, v, rows);
+      EXPECT_EQ(v.head(rows), all.col(1).head(rows)) << rows;
+      EXPECT_TRUE((v.tail(kN - rows).array() == -99.0).all()) << rows;  // left as they were
+    }
+  }
+}
+
 TEST(ToeOff, DetectedFromForceElseEstimated) {
   Eigen::VectorXd grf = Eigen::VectorXd::Zero(kN);
   for (int k = 0; k < 93; ++k) grf[k] = 1.0;

@@ -44,6 +44,30 @@ TEST(FitStatistics, TrajectorySumsEqualTheStatisticsOfCopiedStrides) {
   }
 }
 
+TEST(FitStatistics, OneTrialsSumsEqualBruteForceOnAnyNumberOfRows) {
+  // Rows odd and even, stride counts not a multiple of any blocking: each sum is the plain
+  // stride-by-stride sum of its products, zero after the rows asked for (θ on every row).
+  for (std::size_t subject : {0u, 3u}) {
+    const Trial& t = *population().find(subject, walking_task(0.8, 5.0));
+    for (Joint joint : kProsthesisJoints) {
+      const StrideBlock& q = t.channel(angle_channel(joint));
+      const StrideBlock& f = t.channel(moment_channel(joint));
+      const StrideBlock w = joint_velocity(t, angle_channel(joint));
+      for (int rows : {0, 77, 90, static_cast<int>(kPhasePoints)}) {
+        const StanceStatistics s = stance_trajectory(population(), t, joint, rows).sums;
+        for (int k = 0; k < static_cast<int>(kPhasePoints); ++k) {
+          double theta = 0, qw = 0, ff = 0;
+          for (Eigen::Index j = 0; j < q.cols(); ++j)
+            theta += q(k, j), qw += q(k, j) * w(k, j), ff += f(k, j) * f(k, j);
+          EXPECT_DOUBLE_EQ(s.theta[k], theta) << k;  // the same additions in the same order
+          EXPECT_DOUBLE_EQ(s.theta_theta_dot[k], k < rows ? qw : 0.0) << k << " of " << rows;
+          EXPECT_DOUBLE_EQ(s.tau2[k], k < rows ? ff : 0.0) << k << " of " << rows;
+        }
+      }
+    }
+  }
+}
+
 TEST(FitStatistics, SitStandNormalMatrixFromPowerSumsEqualsTheDenseProduct) {
   const SitStandPhaseMap map = sit_stand_phase_map(population());
   const SitStandFitSettings settings;
