@@ -62,19 +62,31 @@ Eigen::VectorXd legendre_row(double x, int order) {
   return Eigen::Map<Eigen::VectorXd>(b, order + 1);
 }
 
-Eigen::MatrixXd bernstein_rows(double a, double b, int order) {
+std::vector<Eigen::MatrixXd> grid_bernstein_rows(int grid_points, int order) {
   // V (Bernstein basis at the abscissae u_i = i / order) maps Bernstein coefficients to values;
-  // L maps Legendre coefficients to the same values, so V⁻¹L maps Legendre to Bernstein.
+  // L maps Legendre coefficients to the same values, so V⁻¹L maps Legendre to Bernstein. V is the
+  // same on every interval: factored once.
   const int n = order + 1;
   Eigen::MatrixXd v(n, n), l(n, n);
-  double bern[kMaxPolynomialOrder + 1];
+  double basis[kMaxPolynomialOrder + 1];
   for (int i = 0; i < n; ++i) {
-    const double u = order > 0 ? static_cast<double>(i) / order : 0.0;
-    bernstein(u, order, bern);
-    v.row(i) = Eigen::Map<Eigen::RowVectorXd>(bern, n);
-    l.row(i) = legendre_row(a + (b - a) * u, order).transpose();
+    bernstein(order > 0 ? static_cast<double>(i) / order : 0.0, order, basis);
+    v.row(i) = Eigen::Map<Eigen::RowVectorXd>(basis, n);
   }
-  return v.partialPivLu().solve(l);
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(v);
+  std::vector<Eigen::MatrixXd> out;
+  out.reserve(static_cast<std::size_t>(std::max(0, grid_points - 1)));
+  for (int g = 0; g + 1 < grid_points; ++g) {
+    const double a = static_cast<double>(g) / (grid_points - 1);
+    const double b = static_cast<double>(g + 1) / (grid_points - 1);
+    for (int i = 0; i < n; ++i) {
+      const double u = order > 0 ? static_cast<double>(i) / order : 0.0;
+      shifted_legendre(a + (b - a) * u, order, basis);
+      l.row(i) = Eigen::Map<Eigen::RowVectorXd>(basis, n);
+    }
+    out.push_back(lu.solve(l));
+  }
+  return out;
 }
 
 }  // namespace legtune::fit

@@ -46,42 +46,49 @@ Eigen::MatrixXd legendre_monomials(int order) {
   return l;
 }
 
-/// One direction's samples of both joints, 150 × repetitions flattened column-major.
-struct DirectionSamples {
-  Eigen::ArrayXd s, f;
-  std::array<Eigen::ArrayXd, 2> theta, velocity, moment;  ///< by prosthesis_index
-};
-
-void resize(DirectionSamples& x, Eigen::Index n) {
-  x.s.resize(n), x.f.resize(n);
-  for (int j = 0; j < 2; ++j) x.theta[j].resize(n), x.velocity[j].resize(n), x.moment[j].resize(n);
-}
-
 double f_of(double knee_velocity, const SitStandFitSettings& settings) {
   return std::clamp(knee_velocity / settings.saturation_velocity_rad_s, 0.0, 1.0);
 }
 
-/// Every repetition of one trial (velocities once per repetition and joint).
+/// What both joints' sums share at one repetition: the powers of its phase and f(θ̇_knee).
+struct RepetitionPhase {
+  SitStandSums::PhasePowers powers;
+  Curve f;
+};
+
+RepetitionPhase repetition_phase(const Curve& s, const Curve& knee_velocity, int order,
+                                 const SitStandFitSettings& settings) {
+  RepetitionPhase out{SitStandSums::phase_powers(s, order), Curve()};
+  for (int k = 0; k < kN; ++k) out.f[k] = f_of(knee_velocity[k], settings);
+  return out;
+}
+
+using JointDirectionSums = std::array<std::array<SitStandSums, 2>, 2>;
+
+/// Every repetition of one trial, straight from its blocks: phase and f once per repetition, each
+/// joint's velocity once (the knee's also gives f).
 void add_trial(const Trial& t, const SitStandPhaseMap& map, const SitStandFitSettings& settings,
-               DirectionSamples& x, Eigen::Index& at) {
+               std::size_t direction, JointDirectionSums& sums) {
   const StrideBlock& thigh = t.channel(Channel::kThighAngle);
-  Curve w;
-  for (Eigen::Index r = 0; r < thigh.cols(); ++r, at += kN) {
-    for (int k = 0; k < kN; ++k) x.s[at + k] = map.phase(thigh(k, r));
+  Curve s, knee_velocity, ankle_velocity;
+  for (Eigen::Index r = 0; r < thigh.cols(); ++r) {
+    for (int k = 0; k < kN; ++k) s[k] = map.phase(thigh(k, r));
+    stride_velocity(t, Channel::kKneeAngle, r, knee_velocity);
+    stride_velocity(t, Channel::kAnkleAngle, r, ankle_velocity);
+    const RepetitionPhase phase = repetition_phase(s, knee_velocity, settings.order, settings);
     for (Joint joint : kProsthesisJoints) {
       const auto j = static_cast<std::size_t>(prosthesis_index(joint));
-      stride_velocity(t, angle_channel(joint), r, w);
-      x.theta[j].segment(at, kN) = t.channel(angle_channel(joint)).col(r).array();
-      x.velocity[j].segment(at, kN) = w.array();
-      x.moment[j].segment(at, kN) = t.channel(moment_channel(joint)).col(r).array();
+      sums[j][direction].add_repetition(phase.powers, phase.f, t.channel(angle_channel(joint)).col(r),
+                                        joint == Joint::kKnee ? knee_velocity : ankle_velocity,
+                                        t.channel(moment_channel(joint)).col(r));
     }
-    for (int k = 0; k < kN; ++k) x.f[at + k] = f_of(x.velocity[0][at + k], settings);
   }
 }
 
 /// The mean over trials of each trial's mean repetition, as one repetition.
 void add_mean_of_trials(const std::vector<const Trial*>& trials, const SitStandPhaseMap& map,
-                        const SitStandFitSettings& settings, DirectionSamples& x) {
+                        const SitStandFitSettings& settings, std::size_t direction,
+                        JointDirectionSums& sums) {
   Curve thigh = Curve::Zero();
   std::array<Curve, 2> theta{Curve::Zero(), Curve::Zero()}, vel = theta, moment = theta;
   for (const Trial* t : trials) {
@@ -94,33 +101,12 @@ void add_mean_of_trials(const std::vector<const Trial*>& trials, const SitStandP
     }
   }
   const double n = static_cast<double>(trials.size());
-  resize(x, kN);
-  for (int k = 0; k < kN; ++k) {
-    x.s[k] = map.phase(thigh[k] / n);
-    x.f[k] = f_of(vel[0][k] / n, settings);
-  }
-  for (int j = 0; j < 2; ++j) {
-    x.theta[j] = theta[j].array() / n;
-    x.velocity[j] = vel[j].array() / n;
-    x.moment[j] = moment[j].array() / n;
-  }
-}
-
-DirectionSamples direction_samples(const Dataset& data, Activity a, const SitStandPhaseMap& map,
-                                   const SitStandFitSettings& settings,
-                                   const TrainingSelection& sel) {
-  const std::vector<const Trial*> trials = trials_of(data, a, sel);
-  DirectionSamples x;
-  if (sel.source == TrainingSource::kPopulationMean) {
-    add_mean_of_trials(trials, map, settings, x);
-    return x;
-  }
-  Eigen::Index n = 0;
-  for (const Trial* t : trials) n += t->channel(Channel::kThighAngle).cols() * kN;
-  resize(x, n);
-  Eigen::Index at = 0;
-  for (const Trial* t : trials) add_trial(*t, map, settings, x, at);
-  return x;
+  Curve s;
+  for (int k = 0; k < kN; ++k) s[k] = map.phase(thigh[k] / n);
+  const RepetitionPhase phase = repetition_phase(s, vel[0] / n, settings.order, settings);
+  for (std::size_t j = 0; j < 2; ++j)
+    sums[j][direction].add_repetition(phase.powers, phase.f, theta[j] / n, vel[j] / n,
+                                      moment[j] / n);
 }
 
 }  // namespace
@@ -178,42 +164,51 @@ SitStandSums::SitStandSums(int order_, bool velocity_dependent_)
     : order(order_), velocity_dependent(velocity_dependent_) {
   const int b = blocks();
   pair_moments = Eigen::MatrixXd::Zero(b * (b + 1) / 2, 2 * order + 1);
-  tau_moments = Eigen::MatrixXd::Zero(b * (order + 1), kN);
+  tau_moments = Eigen::MatrixXd::Zero(kN, b * (order + 1));
+}
+
+SitStandSums::PhasePowers SitStandSums::phase_powers(const Curve& s, int order) {
+  PhasePowers pw(kN, 2 * order + 1);
+  pw.col(0).setOnes();
+  for (int p = 1; p < pw.cols(); ++p) pw.col(p) = pw.col(p - 1).cwiseProduct(s);
+  return pw;
+}
+
+void SitStandSums::add_repetition(const PhasePowers& pw, const Curve& f,
+                                  const Eigen::Ref<const Eigen::VectorXd>& theta,
+                                  const Eigen::Ref<const Eigen::VectorXd>& velocity,
+                                  const Eigen::Ref<const Eigen::VectorXd>& moment) {
+  // Fixed-size blocks (no heap): g per sample, then all pair sums Σ g_a g_b s^p as one small
+  // matrix product.
+  using Block = PhasePowers;
+  const int b = blocks(), pairs_count = b * (b + 1) / 2;
+  Block g(kN, b), pairs(kN, pairs_count);
+  g.col(0) = -theta;
+  g.col(1).setOnes();
+  if (velocity_dependent) g.col(2) = f;
+  g.col(b - 1) = -velocity;
+  for (int a = 0, row = 0; a < b; ++a) {
+    for (int c = a; c < b; ++c, ++row) pairs.col(row) = g.col(a).cwiseProduct(g.col(c));
+  }
+  pair_moments.noalias() += pairs.transpose() * pw;
+  // Σ over repetitions of τ g_a s^p at each time sample: a contiguous column per (a, p).
+  for (int a = 0; a < b; ++a) {
+    const Curve tg = g.col(a).cwiseProduct(moment);
+    for (int p = 0; p <= order; ++p)
+      tau_moments.col(a * (order + 1) + p) += tg.cwiseProduct(pw.col(p));
+  }
+  tau1 += moment;
+  tau2 += moment.cwiseProduct(moment);
+  count.array() += 1.0;
 }
 
 void SitStandSums::add(const Eigen::ArrayXd& s, const Eigen::ArrayXd& f,
                        const Eigen::ArrayXd& theta, const Eigen::ArrayXd& velocity,
                        const Eigen::ArrayXd& moment) {
-  // One repetition at a time in fixed-size blocks (no heap): g per sample, the powers of s, then
-  // all pair sums Σ g_a g_b s^p as one small matrix product.
-  constexpr int kMaxPowers = 2 * kMaxPolynomialOrder + 1;
-  using Block = Eigen::Matrix<double, kN, Eigen::Dynamic, Eigen::ColMajor, kN, kMaxPowers>;
-  const int b = blocks(), powers = 2 * order + 1, pairs_count = b * (b + 1) / 2;
-  const Eigen::Index reps = s.size() / kN;
-  Block g(kN, b), pw(kN, powers), pairs(kN, pairs_count);
-  for (Eigen::Index r = 0; r < reps; ++r) {
+  for (Eigen::Index r = 0; r < s.size() / kN; ++r) {
     const auto seg = [r](const Eigen::ArrayXd& x) { return x.segment(r * kN, kN).matrix(); };
-    g.col(0) = -seg(theta);
-    g.col(1).setOnes();
-    if (velocity_dependent) g.col(2) = seg(f);
-    g.col(b - 1) = -seg(velocity);
-    pw.col(0).setOnes();
-    for (int p = 1; p < powers; ++p) pw.col(p) = pw.col(p - 1).cwiseProduct(seg(s));
-    for (int a = 0, row = 0; a < b; ++a) {
-      for (int c = a; c < b; ++c, ++row) pairs.col(row) = g.col(a).cwiseProduct(g.col(c));
-    }
-    pair_moments.noalias() += pairs.transpose() * pw;
-    // Σ over repetitions of τ g_a s^p at each time sample.
-    const auto t = seg(moment);
-    for (int a = 0; a < b; ++a) {
-      const Curve tg = g.col(a).cwiseProduct(t);
-      for (int p = 0; p <= order; ++p)
-        tau_moments.row(a * (order + 1) + p) += tg.cwiseProduct(pw.col(p)).transpose();
-    }
-    tau1 += t;
-    tau2 += t.cwiseProduct(t);
+    add_repetition(phase_powers(seg(s), order), seg(f), seg(theta), seg(velocity), seg(moment));
   }
-  count.array() += static_cast<double>(reps);
 }
 
 Eigen::MatrixXd SitStandSums::normal() const {
@@ -236,7 +231,10 @@ Eigen::MatrixXd SitStandSums::tau_rows() const {
   const int b = blocks(), m = order + 1;
   const Eigen::MatrixXd l = legendre_monomials(order);
   Eigen::MatrixXd out(b * m, kN);
-  for (int a = 0; a < b; ++a) out.middleRows(a * m, m) = l * tau_moments.middleRows(a * m, m);
+  for (int a = 0; a < b; ++a) {
+    const Eigen::MatrixXd moments = tau_moments.middleCols(a * m, m).transpose();
+    out.middleRows(a * m, m) = l * moments;
+  }
   return out;
 }
 
@@ -265,9 +263,12 @@ std::array<std::array<SitStandSums, 2>, 2> sit_stand_sums(const Dataset& data,
   }
   const std::array<Activity, 2> directions = {Activity::kSitToStand, Activity::kStandToSit};
   for (std::size_t d = 0; d < 2; ++d) {
-    const DirectionSamples x = direction_samples(data, directions[d], map, settings, selection);
-    for (std::size_t j = 0; j < 2; ++j)
-      out[j][d].add(x.s, x.f, x.theta[j], x.velocity[j], x.moment[j]);
+    const std::vector<const Trial*> trials = trials_of(data, directions[d], selection);
+    if (selection.source == TrainingSource::kPopulationMean) {
+      add_mean_of_trials(trials, map, settings, d, out);
+    } else {
+      for (const Trial* t : trials) add_trial(*t, map, settings, d, out);
+    }
   }
   return out;
 }
@@ -413,11 +414,7 @@ void SitStandFitCache::build_constraints(const SitStandJointBounds& b) {
   // P − θ_min·K, ...) ≥ 0 on every interval; with the grid rows (the end coefficients) the bound
   // then holds on the whole interval. The bounds are constants, so their Bernstein coefficients are
   // the constants themselves and the same right-hand sides apply.
-  std::vector<Eigen::MatrixXd> intervals;
-  for (int i = 0; i + 1 < m; ++i) {
-    intervals.push_back(bernstein_rows(static_cast<double>(i) / (m - 1),
-                                       static_cast<double>(i + 1) / (m - 1), order));
-  }
+  const std::vector<Eigen::MatrixXd> intervals = grid_bernstein_rows(m, order);
   int r = kinds * m;
   for (int kind = 0; kind < kinds; ++kind) {
     for (const Eigen::MatrixXd& bern : intervals) {

@@ -30,21 +30,37 @@ Eigen::VectorXd monomial_row(double x, int order) {
   return r;
 }
 
-/// Σ_k M_k ⊗ φ_k φ_kᵀ, M_k the 3×3 second moments of (−θ, 1, −θ̇) at sample k.
+/// Σ_k M_k ⊗ φ_k φ_kᵀ, M_k the 3×3 second moments of (−θ, 1, −θ̇) at sample k. Every block is
+/// symmetric (φ_k φ_kᵀ is), so each block sums the upper triangle of φ_k φ_kᵀ only, all its entries
+/// at once and one sample after another: the same sums, in the same order, as entry by entry.
 Eigen::MatrixXd assemble_normal(const StanceStatistics& st, const Eigen::MatrixXd& basis) {
-  const int n = static_cast<int>(basis.cols());
-  constexpr int kMax = kMaxPolynomialOrder + 1;
-  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
-  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(kKinds * n, kKinds * n);
-  Small pp(n, n);  // fixed capacity: no allocation per phase sample
+  const int n = static_cast<int>(basis.cols()), pairs = n * (n + 1) / 2;
+  Eigen::MatrixXd products(pairs, st.stance_points);  // φ_i φ_j, i ≤ j, a column per sample
   for (int k = 0; k < st.stance_points; ++k) {
-    const auto phi = basis.row(k);
-    pp.noalias() = phi.transpose() * phi;
-    const double m[kKinds][kKinds] = {{st.theta2[k], -st.theta[k], st.theta_theta_dot[k]},
-                                      {-st.theta[k], st.count[k], -st.theta_dot[k]},
-                                      {st.theta_theta_dot[k], -st.theta_dot[k], st.theta_dot2[k]}};
-    for (int a = 0; a < kKinds; ++a) {
-      for (int b = 0; b < kKinds; ++b) g.block(a * n, b * n, n, n) += m[a][b] * pp;
+    for (int i = 0, p = 0; i < n; ++i) {
+      for (int j = i; j < n; ++j, ++p) products(p, k) = basis(k, i) * basis(k, j);
+    }
+  }
+  // M's upper triangle; −θ and −θ̇ enter as +θ, +θ̇ and the block is negated (exact).
+  const Curve* moment[kKinds][kKinds] = {{&st.theta2, &st.theta, &st.theta_theta_dot},
+                                         {nullptr, &st.count, &st.theta_dot},
+                                         {nullptr, nullptr, &st.theta_dot2}};
+  const double sign[kKinds][kKinds] = {{1, -1, 1}, {0, 1, -1}, {0, 0, 1}};
+  constexpr int kMaxPairs = (kMaxPolynomialOrder + 1) * (kMaxPolynomialOrder + 2) / 2;
+  Eigen::Array<double, Eigen::Dynamic, 1, 0, kMaxPairs, 1> sum(pairs);
+  Eigen::MatrixXd g(kKinds * n, kKinds * n);
+  for (int a = 0; a < kKinds; ++a) {
+    for (int b = a; b < kKinds; ++b) {
+      const Curve& m = *moment[a][b];
+      sum.setZero();
+      for (int k = 0; k < st.stance_points; ++k) sum += m[k] * products.col(k).array();
+      for (int i = 0, p = 0; i < n; ++i) {
+        for (int j = i; j < n; ++j, ++p) {
+          const double v = sign[a][b] * sum[p];
+          g(a * n + i, b * n + j) = g(a * n + j, b * n + i) = v;
+          g(b * n + j, a * n + i) = g(b * n + i, a * n + j) = v;
+        }
+      }
     }
   }
   return g;
@@ -357,11 +373,7 @@ StanceFitCache::StanceFitCache(Joint joint, std::vector<StanceTrajectory> trajec
   sample_count_ = stats_.count.head(stats_.stance_points).sum();
   // Interior Bernstein coefficients of K and B on every grid interval (rows 1..order−1).
   const int m = settings_.constraint_grid_points;
-  interval_rows_.clear();
-  for (int i = 0; i + 1 < m; ++i) {
-    interval_rows_.push_back(bernstein_rows(static_cast<double>(i) / (m - 1),
-                                            static_cast<double>(i + 1) / (m - 1), settings_.order));
-  }
+  interval_rows_ = grid_bernstein_rows(m, settings_.order);
   solver_.reserve(kKinds * n, 0, constraint_rows());
   // The column scaling is that of every trajectory; leaving some out keeps it (a diagonal
   // preconditioner need not be exact) so the constraint rows never change with the data.
@@ -399,9 +411,9 @@ void StanceFitCache::rebuild_linear() {
   set_scaled_linear(moment_, sample_count_, scaling_, problem_);
 }
 
-void StanceFitCache::append_row(StanceConstraint kind, double x, int row) {
+void StanceFitCache::append_row(StanceConstraint kind, double x, const Eigen::VectorXd& phi,
+                                int row) {
   const int n = settings_.order + 1;
-  const Eigen::VectorXd phi = legendre_row(x, settings_.order);
   auto a = problem_.inequality_matrix.row(row);
   a.setZero();
   double rhs = 0.0;
@@ -447,8 +459,9 @@ void StanceFitCache::rebuild_constraints() {
   // The layout documented at StanceConstraint: block `kind` of m grid rows, then the Bernstein rows.
   for (int i = 0; i < m; ++i) {
     const double x = static_cast<double>(i) / (m - 1);
+    const Eigen::VectorXd phi = legendre_row(x, settings_.order);
     for (int kind = 0; kind < kStanceConstraintKinds; ++kind)
-      append_row(static_cast<StanceConstraint>(kind), x, kind * m + i);
+      append_row(static_cast<StanceConstraint>(kind), x, phi, kind * m + i);
   }
   if (!settings_.bound_between_grid_points) return;
   // Between grid points: every interior Bernstein coefficient of K − K_min, B − B_min, B_max − B

@@ -46,12 +46,13 @@ Eigen::VectorXd solve_scaled(qp::QpSolver& solver, const qp::QpProblem& problem,
 /// φ(x): the shifted-Legendre basis P̃_0..P̃_order at x ∈ [0, 1], as a column.
 Eigen::VectorXd legendre_row(double x, int order);
 
-/// The Bernstein coefficients on [a, b] ⊂ [0, 1] of a polynomial given by its shifted-Legendre
-/// coefficients c: row j of the result times c is the j-th Bernstein coefficient (j = 0..order).
-/// The end coefficients are the values at a and b; all coefficients ≥ 0 makes the polynomial ≥ 0
-/// on the whole interval (convex-hull property), which is how both impedance fits certify their
-/// bounds between constraint grid points.
-Eigen::MatrixXd bernstein_rows(double a, double b, int order);
+/// The Bernstein coefficients, on each interval [i/(m−1), (i+1)/(m−1)] of a uniform grid of m =
+/// `grid_points` points, of a polynomial given by its shifted-Legendre coefficients c: row j of
+/// matrix i times c is the j-th Bernstein coefficient (j = 0..order) on interval i. The end
+/// coefficients are the values at the interval's ends; all coefficients ≥ 0 makes the polynomial
+/// ≥ 0 on the whole interval (convex-hull property), which is how both impedance fits certify
+/// their bounds between constraint grid points.
+std::vector<Eigen::MatrixXd> grid_bernstein_rows(int grid_points, int order);
 
 /// Seconds since `start` on the steady clock (every fit reports its solve time this way).
 inline double seconds_since(std::chrono::steady_clock::time_point start) {

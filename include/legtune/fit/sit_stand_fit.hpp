@@ -111,12 +111,25 @@ struct SitStandSums {
   int order = 4;
   bool velocity_dependent = true;
   Eigen::MatrixXd pair_moments;  ///< pairs (a ≤ b, row-major) × (2n + 1): Σ g_a g_b s^p
-  Eigen::MatrixXd tau_moments;   ///< (blocks · (n + 1)) × 150: Σ over repetitions of τ g_a s^p
+  /// 150 × (blocks · (n + 1)): at each time sample, Σ over repetitions of τ g_a s^p (column
+  /// a·(n + 1) + p, contiguous for the per-repetition update).
+  Eigen::MatrixXd tau_moments;
   Curve tau1 = Curve::Zero(), tau2 = Curve::Zero(), count = Curve::Zero();
 
   SitStandSums() = default;
   SitStandSums(int order, bool velocity_dependent);
   int blocks() const { return velocity_dependent ? 4 : 3; }
+  /// One repetition's phase powers s^p, p = 0..2n, a column each (fixed capacity: no heap).
+  using PhasePowers = Eigen::Matrix<double, static_cast<int>(kPhasePoints), Eigen::Dynamic,
+                                    Eigen::ColMajor, static_cast<int>(kPhasePoints),
+                                    2 * kMaxPolynomialOrder + 1>;
+  static PhasePowers phase_powers(const Curve& s, int order);
+  /// Adds one repetition: its phase powers (phase_powers, shared by both joints), f(θ̇_knee), and
+  /// this joint's angle, velocity and moment (150 samples each).
+  void add_repetition(const PhasePowers& powers, const Curve& f,
+                      const Eigen::Ref<const Eigen::VectorXd>& theta,
+                      const Eigen::Ref<const Eigen::VectorXd>& velocity,
+                      const Eigen::Ref<const Eigen::VectorXd>& moment);
   /// Adds repetitions given sample by sample (each array 150 × repetitions, column-major): phase
   /// s, f(θ̇_knee), angle, velocity, moment.
   void add(const Eigen::ArrayXd& s, const Eigen::ArrayXd& f, const Eigen::ArrayXd& theta,

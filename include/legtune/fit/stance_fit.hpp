@@ -186,7 +186,8 @@ class StanceFitCache {
   void rebuild_hessian();
   void rebuild_linear();
   void rebuild_constraints();
-  void append_row(StanceConstraint kind, double x, int row);
+  /// Writes one grid row; `phi` = φ(x), the basis at the grid point.
+  void append_row(StanceConstraint kind, double x, const Eigen::VectorXd& phi, int row);
   void solve_kept(bool warm_start);
   void compute_metrics();
   void keep_all();
