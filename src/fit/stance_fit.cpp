@@ -199,18 +199,17 @@ template <int B>
 void add_product_rows(const StrideGroup& g, Eigen::Index k, StanceStatistics& s) {
   SumRows<B> sw = s.theta_dot.segment<B>(k), sqq = s.theta2.segment<B>(k),
              sqw = s.theta_theta_dot.segment<B>(k), sww = s.theta_dot2.segment<B>(k),
-             st = s.tau.segment<B>(k), stq = s.tau_theta.segment<B>(k),
-             stw = s.tau_theta_dot.segment<B>(k), stt = s.tau2.segment<B>(k);
+             stq = s.tau_theta.segment<B>(k), stw = s.tau_theta_dot.segment<B>(k),
+             stt = s.tau2.segment<B>(k);
   for (Eigen::Index j = 0; j < g.strides; ++j) {
     const SumRows<B> a = rows_of<B>(g.angle, j, k), v = rows_of<B>(g.velocity, j, k),
                      f = rows_of<B>(g.moment, j, k);
     sw += v, sqq += a * a, sqw += a * v, sww += v * v;
-    st += f, stq += f * a, stw += f * v, stt += f * f;
+    stq += f * a, stw += f * v, stt += f * f;
   }
   s.theta_dot.segment<B>(k) = sw, s.theta2.segment<B>(k) = sqq;
   s.theta_theta_dot.segment<B>(k) = sqw, s.theta_dot2.segment<B>(k) = sww;
-  s.tau.segment<B>(k) = st, s.tau_theta.segment<B>(k) = stq;
-  s.tau_theta_dot.segment<B>(k) = stw, s.tau2.segment<B>(k) = stt;
+  s.tau_theta.segment<B>(k) = stq, s.tau_theta_dot.segment<B>(k) = stw, s.tau2.segment<B>(k) = stt;
 }
 
 /// θ summed at every phase sample (the swing fit's mean trajectory), the products on the first
@@ -218,6 +217,10 @@ void add_product_rows(const StrideGroup& g, Eigen::Index k, StanceStatistics& s)
 void add_group_sums(const StrideGroup& g, int rows, StanceStatistics& s) {
   constexpr int kPair = 2;  // one SSE2 register; wider blocks run out of registers
   static_assert(kSamples % kPair == 0);
+  // Σ τ stride after stride first: the group's moments are then read as one sequential stream
+  // (which the hardware prefetches; read side by side they stall on memory) and are in L1 below.
+  for (Eigen::Index j = 0; j < g.strides; ++j)
+    s.tau.head(rows) += Eigen::Map<const Eigen::VectorXd>(g.moment + j * kSamples, rows);
   for (Eigen::Index k = 0; k < kSamples; k += kPair) add_angle_rows<kPair>(g, k, s.theta);
   Eigen::Index k = 0;
   for (; k + kPair <= rows; k += kPair) add_product_rows<kPair>(g, k, s);
@@ -414,8 +417,7 @@ void StanceFitCache::rebuild_linear() {
 void StanceFitCache::append_row(StanceConstraint kind, double x, const Eigen::VectorXd& phi,
                                 int row) {
   const int n = settings_.order + 1;
-  auto a = problem_.inequality_matrix.row(row);
-  a.setZero();
+  auto a = problem_.inequality_matrix.row(row);  // zero, unscaled (rebuild_constraints)
   double rhs = 0.0;
   switch (kind) {
     case StanceConstraint::kStiffnessMin:
@@ -439,7 +441,6 @@ void StanceFitCache::append_row(StanceConstraint kind, double x, const Eigen::Ve
       a.segment(0, n) = bounds_.equilibrium_max_rad * phi.transpose();
       break;
   }
-  a = (a.array() * scaling_.transpose().array()).matrix();
   problem_.inequality_rhs[row] = rhs;
 }
 
@@ -452,7 +453,7 @@ int StanceFitCache::constraint_rows() const {
 void StanceFitCache::rebuild_constraints() {
   const int m = settings_.constraint_grid_points, n = settings_.order + 1;
   tables_ = stance_constraint_tables(bounds_, m);
-  problem_.inequality_matrix.resize(constraint_rows(), kKinds * n);
+  problem_.inequality_matrix.setZero(constraint_rows(), kKinds * n);
   problem_.inequality_rhs.resize(constraint_rows());
   problem_.equality_matrix.resize(0, kKinds * n);
   problem_.equality_rhs.resize(0);
@@ -463,11 +464,17 @@ void StanceFitCache::rebuild_constraints() {
     for (int kind = 0; kind < kStanceConstraintKinds; ++kind)
       append_row(static_cast<StanceConstraint>(kind), x, phi, kind * m + i);
   }
-  if (!settings_.bound_between_grid_points) return;
+  if (settings_.bound_between_grid_points) append_bernstein_rows();
+  // In the scaled variables (coefficients = D·y): column j times D_j, once for all rows.
+  problem_.inequality_matrix = problem_.inequality_matrix * scaling_.asDiagonal();
+}
+
+void StanceFitCache::append_bernstein_rows() {
   // Between grid points: every interior Bernstein coefficient of K − K_min, B − B_min, B_max − B
   // on the interval ≥ 0. With the grid-point rows (the end coefficients) this makes the bound
   // hold on the whole interval (convex-hull property); the bounds are linear on each interval, so
   // their Bernstein coefficients are their values at the interval's Bernstein abscissae.
+  const int m = settings_.constraint_grid_points, n = settings_.order + 1;
   int row = kStanceConstraintKinds * m;
   for (int kind = 0; kind < 3; ++kind) {
     const std::vector<double>& t = kind == 0   ? tables_.stiffness_min
@@ -478,10 +485,8 @@ void StanceFitCache::rebuild_constraints() {
     for (int i = 0; i + 1 < m; ++i) {
       const double a = static_cast<double>(i) / (m - 1), b = static_cast<double>(i + 1) / (m - 1);
       for (int j = 1; j < settings_.order; ++j, ++row) {
-        auto r = problem_.inequality_matrix.row(row);
-        r.setZero();
-        r.segment(block, n) = sign * interval_rows_[static_cast<std::size_t>(i)].row(j);
-        r = (r.array() * scaling_.transpose().array()).matrix();
+        problem_.inequality_matrix.row(row).segment(block, n) =
+            sign * interval_rows_[static_cast<std::size_t>(i)].row(j);
         problem_.inequality_rhs[row] = sign * table_at(t, a + (b - a) * j / settings_.order);
       }
     }

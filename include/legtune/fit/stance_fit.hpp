@@ -186,8 +186,10 @@ class StanceFitCache {
   void rebuild_hessian();
   void rebuild_linear();
   void rebuild_constraints();
-  /// Writes one grid row; `phi` = φ(x), the basis at the grid point.
+  /// Writes one grid row (unscaled, into a zeroed row); `phi` = φ(x), the basis at the grid point.
   void append_row(StanceConstraint kind, double x, const Eigen::VectorXd& phi, int row);
+  /// The interior Bernstein rows after the grid rows (unscaled).
+  void append_bernstein_rows();
   void solve_kept(bool warm_start);
   void compute_metrics();
   void keep_all();
