@@ -53,9 +53,18 @@ struct Change {
   std::optional<int> reverted_to;
 };
 
+/// Refits the session to `parameters`; a parameter the data cannot tune (a sit-stand value on
+/// walking-only data) is the client's mistake, answered 422 naming it, not a server error.
+tuning::Regeneration apply_parameters(PatientTuning& tuning,
+                                      const tuning::ClinicalParameters& parameters) {
+  if (const auto unfitted = tuning.session.find_unfitted(parameters))
+    throw_violation(*unfitted, "parameters.");
+  return tuning.session.apply(parameters);
+}
+
 /// Refits to `change`, records it as the next iteration, tells the patient's other clients.
 json commit(ApiContext& ctx, Id patient, PatientTuning& tuning, const Change& change) {
-  const tuning::Regeneration regen = tuning.session.apply(change.profile.parameters);
+  const tuning::Regeneration regen = apply_parameters(tuning, change.profile.parameters);
   json fit = fit_json(tuning.session, regen);
   IterationRecord record;
   record.patient_id = patient;
@@ -104,7 +113,7 @@ json preview(ApiContext& ctx, const httplib::Request& req) {
   auto tuning = ctx.sessions.get(patient.id);
   std::lock_guard lock(tuning->mutex);
   const tuning::Profile candidate = candidate_profile(tuning->recorded, body);
-  const tuning::Regeneration regen = tuning->session.apply(candidate.parameters);
+  const tuning::Regeneration regen = apply_parameters(*tuning, candidate.parameters);
   json out = tuning_state_json(candidate, fit_json(tuning->session, regen));
   out["plots"] = plots_json(ctx, tuning->session);
   return out;

@@ -101,9 +101,16 @@ json left_out_trajectories_json(const fit::FitReport& report) {
 }
 
 json fit_gauges_json(const fit::FitReport& r) {
+  // An activity the data lack has no VAF: null, not a 0 that reads as a failed fit.
+  const auto vaf_pair = [](bool available, double knee, double ankle) {
+    return available ? json{{"knee", knee}, {"ankle", ankle}} : json{{"knee", nullptr}, {"ankle", nullptr}};
+  };
   return {{"vaf",
-           {{"walking", {{"knee", r.stance_vaf[0]}, {"ankle", r.stance_vaf[1]}}},
-            {"sit_stand", {{"knee", r.sit_stand[0].vaf}, {"ankle", r.sit_stand[1].vaf}}}}},
+           {{"walking", vaf_pair(r.activities.walking, r.stance_vaf[0], r.stance_vaf[1])},
+            {"sit_stand",
+             vaf_pair(r.activities.sit_stand, r.sit_stand[0].vaf, r.sit_stand[1].vaf)}}},
+          {"activities", {{"walking", r.activities.walking}, {"sit_stand", r.activities.sit_stand}}},
+          {"notes", r.notes},
           {"excluded", excluded_tasks_json(r)}};
 }
 

@@ -104,30 +104,33 @@ void TuningSession::set_training_inputs(ParameterId id, const ClinicalParameters
   }
 }
 
-void TuningSession::require_fitted(const ParameterInfo& info, double value) const {
-  for (fit::ModelPiece piece : fit::kModelPieces) {
-    if (!info.dirties.contains(piece) || fitter_.has(piece)) continue;
-    // The fitter's note for the missing activity says why and what data would make it.
-    std::string why = "the data set lacks its trials";
-    for (const std::string& note : fitter_.notes()) {
-      if ((note.rfind("sit-stand", 0) == 0) == fit::is_sit_stand_piece(piece)) why = note;
+std::optional<ParameterViolation> TuningSession::find_unfitted(const ClinicalParameters& p) const {
+  for (const ParameterInfo& info : kParameters) {
+    const double value = value_of(p, info);
+    if (value == value_of(parameters_, info)) continue;
+    for (fit::ModelPiece piece : fit::kModelPieces) {
+      if (!info.dirties.contains(piece) || fitter_.has(piece)) continue;
+      // The fitter's note for the missing activity says why and what data would make it.
+      std::string why = "the data set lacks its trials";
+      for (const std::string& note : fitter_.notes()) {
+        if ((note.rfind("sit-stand", 0) == 0) == fit::is_sit_stand_piece(piece)) why = note;
+      }
+      return ParameterViolation{
+          info.key, value, info.default_value, info.default_value,
+          std::string(info.key) + " = " + format_number(value) + " " + std::string(info.unit) +
+              " changes the " + std::string(fit::piece_name(piece)) +
+              " model, which this session does not have (" + why + "); leave it at " +
+              format_number(info.default_value) + " " + std::string(info.unit)};
     }
-    throw Error("tuning parameters: " + std::string(info.key) + " = " + format_number(value) +
-                " " + std::string(info.unit) + " changes the " +
-                std::string(fit::piece_name(piece)) + " model, which this session does not have (" +
-                why + "); leave it at " + format_number(info.default_value) + " " +
-                std::string(info.unit));
   }
+  return std::nullopt;
 }
 
 Regeneration TuningSession::apply(const ClinicalParameters& p) {
   validate(p, "tuning parameters");
   const auto start = Clock::now();
   fit::PieceSet dirty;
-  for (const ParameterInfo& info : kParameters) {
-    if (value_of(p, info) == value_of(parameters_, info)) continue;
-    require_fitted(info, value_of(p, info));
-  }
+  if (const auto unfitted = find_unfitted(p)) throw Error("tuning parameters: " + unfitted->message);
   for (const ParameterInfo& info : kParameters) {
     if (value_of(p, info) == value_of(parameters_, info)) continue;
     set_training_inputs(info.id, p);
@@ -136,6 +139,7 @@ Regeneration TuningSession::apply(const ClinicalParameters& p) {
   const auto ms = fitter_.solve(dirty, true);
   Regeneration regen;
   for (fit::ModelPiece piece : fit::kModelPieces) {
+    if (!fitter_.has(piece)) continue;  // an activity the data lack is neither re-solved nor kept
     regen.pieces.push_back(
         {piece, dirty.contains(piece), ms[static_cast<std::size_t>(piece)]});
   }

@@ -74,7 +74,7 @@ function build(container, store, baseline) {
   const torquePanel = h('section', { class: 'plot-panel torque-panel', 'aria-labelledby': 'torque-title' },
     h('header', {}, h('h2', { id: 'torque-title' }, 'Commanded torque per task'),
       h('span', { class: 'small muted' }, 'N·m/kg over the gait cycle (%), every trained incline'), speedPicker),
-    torqueGrid);
+    torqueGrid, unavailableNote('walking'));
 
   const impedanceRow = h('div', { class: 'impedance-row' });
   for (const [field] of IMPEDANCE) {
@@ -84,16 +84,16 @@ function build(container, store, baseline) {
   }
   const impedancePanel = h('section', { class: 'plot-panel impedance-panel', 'aria-labelledby': 'imp-title' },
     h('header', {}, h('h2', { id: 'imp-title' }, 'Impedance over stance'), h('span', { class: 'small muted' }, `per incline at ${baseline.impedance_speed_mps ?? store.speed} m/s`), jointPicker),
-    impedanceRow);
+    impedanceRow, unavailableNote('walking'));
 
   const swingCell = h('div', { class: 'plot' });
   const sitCell = h('div', { class: 'plot' });
   store.charts.swing = { cell: swingCell };
   store.charts.sit = { cell: sitCell };
   const swingPanel = h('section', { class: 'plot-panel swing-panel', 'aria-labelledby': 'swing-title' },
-    h('header', {}, h('h2', { id: 'swing-title' }, 'Swing knee angle')), swingCell);
+    h('header', {}, h('h2', { id: 'swing-title' }, 'Swing knee angle')), swingCell, unavailableNote('walking'));
   const sitPanel = h('section', { class: 'plot-panel sit-panel', 'aria-labelledby': 'sit-title' },
-    h('header', {}, h('h2', { id: 'sit-title' }, 'Sit-stand')), sitCell);
+    h('header', {}, h('h2', { id: 'sit-title' }, 'Sit-stand')), sitCell, unavailableNote('sit-stand'));
 
   container.replaceChildren(
     h('div', { class: 'plots-head' }, legend, store.badge),
@@ -180,6 +180,12 @@ function draw(store) {
     store.sitLegend = h('div', { class: 'plot-legend small inline' }, ...motions.map(([, label, colour]) => key(colour, label)));
     store.charts.sit.cell.before(store.sitLegend);
   }
+}
+
+/// Shown in place of a panel's plots (by the .plots element's no-walking / no-sit-stand class)
+/// when the model does not hold the activity.
+function unavailableNote(activity) {
+  return h('p', { class: `small muted unavailable-note ${activity}-note` }, `Not available: the data set has no ${activity} trials.`);
 }
 
 function plot(entry, spec) {

@@ -260,10 +260,9 @@ function mountTuning(section, patientId) {
     ui.generateHint = h('div', { class: 'small muted', id: 'generate-hint', 'aria-live': 'polite' });
     ui.exportBtn = h('button', { type: 'button', id: 'export', onclick: exportToLeg }, 'Export to leg');
     ui.exportInfo = h('div', { class: 'small num export-info', id: 'export-info', 'aria-live': 'polite' }, 'Not exported yet');
+    ui.walkFieldset = h('fieldset', { class: 'group' }, h('legend', {}, 'Walking'), ...walking.map((p) => parameterRow(p)));
     return h('aside', { class: 'controls', 'aria-label': 'Tuning parameters' },
-      h('div', { class: 'controls-params' },
-        h('fieldset', { class: 'group' }, h('legend', {}, 'Walking'), ...walking.map((p) => parameterRow(p))),
-        ui.sitFieldset),
+      h('div', { class: 'controls-params' }, ui.walkFieldset, ui.sitFieldset),
       h('div', { class: 'controls-foot' },
       h('div', { class: 'row' }, h('label', { for: 'preset', class: 'small' }, 'Preset'), h('div', { class: 'grow' }, ui.presetSelect)),
       h('div', { class: 'row', role: 'group', 'aria-labelledby': 'profile-label' },
@@ -518,6 +517,7 @@ function mountTuning(section, patientId) {
   function show(result, { preview: isPreview }) {
     s.shown = result;
     ui.iterations.textContent = String(s.iterations);
+    renderActivities(result);
     renderGauges(result);
     renderWarnings(result);
     ui.fitInfo.textContent = fitInfo(result, isPreview);
@@ -534,8 +534,36 @@ function mountTuning(section, patientId) {
     return parts.join(' · ');
   }
 
+  /// Which activities the session's model holds; a record from before activities were reported
+  /// holds both.
+  function activities(result = s.shown) {
+    const a = result?.activities || {};
+    return { walking: a.walking !== false, sit_stand: a.sit_stand !== false };
+  }
+  const available = (p) => activities()[isSitStand(p) ? 'sit_stand' : 'walking'];
+
+  /// An activity the data lack: its controls are disabled with the reason and the fix, its
+  /// gauges and plot say "not available".
+  function renderActivities(result) {
+    const a = activities(result);
+    const notes = result.notes || [];
+    const mark = (fieldset, on, prefix, id) => {
+      fieldset.disabled = !on;
+      fieldset.classList.toggle('unavailable', !on);
+      fieldset.querySelector(`#${id}`)?.remove();
+      if (on) return;
+      const why = notes.find((n) => n.startsWith(prefix)) || `${prefix}: not available`;
+      fieldset.append(h('p', { class: 'notice small', id }, `Not available: ${why.replace(/^[^:]*: not available: /, '')}.`));
+    };
+    mark(ui.walkFieldset, a.walking, 'walking', 'walking-unavailable');
+    mark(ui.sitFieldset, a.sit_stand, 'sit-stand', 'sit-stand-unavailable');
+    ui.plots.classList.toggle('no-sit-stand', !a.sit_stand);
+    ui.plots.classList.toggle('no-walking', !a.walking);
+  }
+
   function renderGauges(result) {
     const vaf = result.vaf || {};
+    const a = activities(result);
     const items = [
       ['walking', 'knee', 'Walking · knee'],
       ['walking', 'ankle', 'Walking · ankle'],
@@ -544,7 +572,8 @@ function mountTuning(section, patientId) {
     ];
     const base = s.baselineFit?.vaf || {};
     ui.gauges.replaceChildren(...items.map(([activity, joint, label]) =>
-      gauge(label, vaf[activity]?.[joint], base[activity]?.[joint], `${activity}-${joint}`)));
+      a[activity] ? gauge(label, vaf[activity]?.[joint], base[activity]?.[joint], `${activity}-${joint}`)
+        : gauge(label, null, null, `${activity}-${joint}`, 'n/a')));
   }
 
   function renderWarnings(result) {
@@ -567,8 +596,13 @@ function mountTuning(section, patientId) {
   function applyPreset(name) {
     const preset = s.presets.find((p) => p.name === name);
     if (!preset) return;
-    loadValues(preset.values, preset.split_sit_stand);
-    toast(`Preset “${name}” on the controls (preview); Generate to record it`, 'info');
+    // What the model cannot hold stays normative: the service refuses tuning a missing activity.
+    const missing = s.table.filter((p) => !available(p) && preset.values[p.key] !== p.normative);
+    const values = { ...preset.values };
+    for (const p of missing) values[p.key] = p.normative;
+    loadValues(values, missing.length ? false : preset.split_sit_stand);
+    const kept = missing.length ? `; ${missing.map((p) => p.label).join(', ')} left at normative (not available)` : '';
+    toast(`Preset “${name}” on the controls (preview)${kept}; Generate to record it`, 'info');
   }
 
   function openSave() {
@@ -740,7 +774,8 @@ function mountTuning(section, patientId) {
 /// A half-circle VAF gauge with the baseline's VAF as a grey tick. No colour bands: there is no
 /// fixed good value (the walking VAF includes scatter no model follows), the comparison that
 /// means something is against the baseline.
-function gauge(label, fraction, baseline, id) {
+/// `missing` replaces the value's text for an activity the model does not hold.
+function gauge(label, fraction, baseline, id, missing) {
   const clamp = (v) => (Number.isFinite(v) ? Math.max(0, Math.min(1, v)) : null);
   const f = clamp(fraction);
   const b = clamp(baseline);
@@ -759,12 +794,13 @@ function gauge(label, fraction, baseline, id) {
   const node = h('div', {
     class: `gauge${f === null ? ' none' : ''}`, id: `gauge-${id}`, role: 'meter', 'aria-valuemin': 0, 'aria-valuemax': 100,
     'aria-valuenow': f === null ? 0 : Math.round(1000 * f) / 10,
-    'aria-label': `VAF ${label}${b === null ? '' : `, baseline ${percent(b)}`}`,
+    'aria-label': `VAF ${label}${missing ? ': not available' : ''}${b === null ? '' : `, baseline ${percent(b)}`}`,
+    title: missing ? `${label}: not available (the data set has no trials of this activity)` : undefined,
     dataset: { vaf: f === null ? '' : String(fraction) },
   });
   node.innerHTML = svg;
   node.append(h('div', { class: 'gauge-text' },
-    h('div', { class: 'gauge-value num' }, f === null ? '–' : percent(f)),
+    h('div', { class: 'gauge-value num' }, missing ?? (f === null ? '–' : percent(f))),
     h('div', { class: 'gauge-label' }, label),
     b === null ? null : h('div', { class: 'gauge-base num' }, `baseline ${percent(b)}`)));
   return node;

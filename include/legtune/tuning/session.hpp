@@ -26,7 +26,7 @@ struct PieceUpdate {
 };
 
 struct Regeneration {
-  std::vector<PieceUpdate> pieces;  ///< every piece, in kModelPieces order
+  std::vector<PieceUpdate> pieces;  ///< every piece the model holds, in kModelPieces order
   double total_ms = 0.0;  ///< applying the parameters, re-solving, assembling the model
   std::vector<std::string> regenerated() const;  ///< names of the re-solved pieces
   std::vector<std::string> reused() const;       ///< names of the pieces kept as they were
@@ -44,8 +44,14 @@ class TuningSession {
   /// Builds every fit cache from the data and fits the untuned (baseline) model.
   explicit TuningSession(const Dataset& data, const fit::ModelFitSettings& settings = {});
 
-  /// Validates the parameters (Error naming key, value and bound), then refits what changed.
+  /// Validates the parameters (Error naming key, value and bound; or the find_unfitted message),
+  /// then refits what changed.
   Regeneration apply(const ClinicalParameters& parameters);
+  /// The first parameter that `parameters` change from the session's and that needs a model
+  /// piece the data did not allow (a sit-stand parameter of a walking-only session): its key,
+  /// value, the only value it may keep (its default, as lower = upper), and a message naming the
+  /// missing activity, why it is missing and the fix. nullopt when every change can be fitted.
+  std::optional<ParameterViolation> find_unfitted(const ClinicalParameters& parameters) const;
 
   const ClinicalParameters& parameters() const { return parameters_; }
   /// The current model (assembled by the last apply, or the baseline).
@@ -57,9 +63,6 @@ class TuningSession {
  private:
   /// Sets the training inputs (reference torques, bounds, trajectories) one parameter drives.
   void set_training_inputs(ParameterId id, const ClinicalParameters& p);
-  /// Throws Error if changing `info` to `value` needs a model piece the data did not allow
-  /// (a sit-stand parameter of a walking-only session), naming the parameter and the fix.
-  void require_fitted(const ParameterInfo& info, double value) const;
 
   fit::GaitModelFitter fitter_;
   ClinicalParameters parameters_;

@@ -106,19 +106,28 @@ std::size_t all_entries(const fs::path& dir) {
   return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
 }
 
-/// Kills `runs` runs of the command `make_args(i)` at uniform random moments in
-/// [0, 1.3 × its duration], checking `check()` after each; stops early at `budget`.
+/// How many runs to kill: at least `min` whatever the machine's speed (a sanitized build is ten
+/// times slower than a release one), and more, up to `max`, while `budget` lasts.
+struct KillRuns {
+  int min;
+  int max;
+  std::chrono::seconds budget;
+};
+
+/// Kills runs of the command `make_args(i)` at uniform random moments in [0, 1.3 × its duration],
+/// checking `check(i)` after each; returns how many were killed.
 template <class MakeArgs, class Check>
-int kill_at_random_moments(int runs, std::chrono::seconds budget, const fs::path& err,
-                           MakeArgs make_args, Check check, unsigned seed) {
+int kill_at_random_moments(KillRuns count, const fs::path& err, MakeArgs make_args, Check check,
+                           unsigned seed) {
   const auto t = duration_of(make_args(0), err);
   std::mt19937 rng(seed);
   std::uniform_int_distribution<long> moment(0, static_cast<long>(1.3 * static_cast<double>(t.count())));
   const auto start = Clock::now();
   int done = 0;
-  for (; done < runs && Clock::now() - start < budget; ++done) {
+  while (done < count.max && (done < count.min || Clock::now() - start < count.budget)) {
     run_program(make_args(done), err, std::chrono::microseconds(moment(rng)));
     check(done);
+    ++done;
     if (::testing::Test::HasFatalFailure()) break;
   }
   return done;
@@ -135,7 +144,7 @@ TEST(FaultInjection, KilledProfileSaveLeavesTheOldOrTheNewProfile) {
   };
   int completed = 0;  // runs whose new value was on disk after the kill
   const int runs = kill_at_random_moments(
-      250, std::chrono::seconds(12), err, args,
+      {.min = 40, .max = 300, .budget = std::chrono::seconds(12)}, err, args,
       [&](int i) {
         tuning::Profile p;
         ASSERT_NO_THROW(p = io::load_profile(file)) << "run " << i;
@@ -145,7 +154,7 @@ TEST(FaultInjection, KilledProfileSaveLeavesTheOldOrTheNewProfile) {
         EXPECT_TRUE(visible_strays(dir.path(), {"p.json"}).empty()) << "run " << i;
       },
       11);
-  EXPECT_GE(runs, 20);  // within the time budget: about 200 on a lightly loaded 2-core machine
+  // About 250 runs fit the budget in a release build on a lightly loaded 2-core machine.
   // The next save removes what killed writers left behind.
   ASSERT_EQ(run_program(args(1), err).exit_code, 0);
   EXPECT_EQ(all_entries(dir.path()), 2u) << "only p.json and the test's .err";
@@ -167,7 +176,7 @@ TEST(FaultInjection, KilledExportLeavesTheOldOrTheNewPackage) {
   ASSERT_EQ(run_program(args(0), err).exit_code, 0);
   int completed = 0;
   const int runs = kill_at_random_moments(
-      150, std::chrono::seconds(12), err, args,
+      {.min = 30, .max = 300, .budget = std::chrono::seconds(12)}, err, args,
       [&](int i) {
         io::LoadedPackage p;
         ASSERT_NO_THROW(p = io::read_controller_package(pkg)) << "run " << i;
@@ -178,7 +187,7 @@ TEST(FaultInjection, KilledExportLeavesTheOldOrTheNewPackage) {
         EXPECT_TRUE(visible_strays(pkg, {"model.bin", "manifest.json"}).empty()) << "run " << i;
       },
       12);
-  EXPECT_GE(runs, 20);  // about 150 on a lightly loaded 2-core machine
+  // About 150 runs fit the budget in a release build on a lightly loaded 2-core machine.
   ASSERT_EQ(run_program(args(1), err).exit_code, 0);
   EXPECT_EQ(all_entries(dir.path()), 3u) << "model.json, pkg and the test's .err";
   std::printf("[ export ] %d runs killed at random moments: %d had written the new package, %d "
@@ -200,13 +209,13 @@ TEST(FaultInjection, KilledFitLeavesTheOldOrTheNewModelFile) {
     return a;
   };
   const int runs = kill_at_random_moments(
-      40, std::chrono::seconds(15), err, args,
+      {.min = 4, .max = 40, .budget = std::chrono::seconds(15)}, err, args,
       [&](int i) {
         ASSERT_NO_THROW(io::load_model_file(model)) << "run " << i;
         EXPECT_TRUE(visible_strays(dir.path(), {"model.json", "p.json"}).empty()) << "run " << i;
       },
       13);
-  EXPECT_GE(runs, 3);  // about 14 on a lightly loaded 2-core machine
+  // About 14 runs fit the budget in a release build on a lightly loaded 2-core machine.
   std::printf("[ fit --out ] %d runs killed at random moments\n", runs);
 }
 

@@ -106,8 +106,16 @@ TEST(FitActivities, AWalkingOnlySessionTunesWalkingAndRefusesSitStandParameters)
   tuning::ClinicalParameters p;
   p.push_off_pct = 20.0;
   const tuning::Regeneration r = session.apply(p);
-  EXPECT_FALSE(r.regenerated().empty());
+  EXPECT_EQ(r.regenerated(), (std::vector<std::string>{"ankle stance"}));
+  // The pieces the model does not hold are neither re-solved nor "kept as they were".
+  EXPECT_EQ(r.reused(), (std::vector<std::string>{"knee stance", "knee swing", "ankle swing"}));
   p.sit_to_stand_pct = 10.0;
+  const auto unfitted = session.find_unfitted(p);
+  ASSERT_TRUE(unfitted.has_value());
+  EXPECT_EQ(unfitted->key, "sit_to_stand_pct");
+  EXPECT_EQ(unfitted->value, 10.0);
+  EXPECT_EQ(unfitted->lower, 0.0);
+  EXPECT_EQ(unfitted->upper, 0.0);
   try {
     (void)session.apply(p);
     ADD_FAILURE() << "applied";
