@@ -16,12 +16,16 @@ ImpedanceParams scaled(const ImpedanceParams& p, double mass_kg) noexcept {
 }
 
 /// A mode change starts a blend from the last command: none into safe mode (safety first:
-/// damping only, at once), the model ramp out of it, the transition blend otherwise.
+/// damping only, at once), the model ramp out of it, the transition blend otherwise. A mode change
+/// in the very tick a new model's ramp starts (a model without the activity the leg was in moves
+/// it to the one it holds) keeps the model ramp: a forced change of activity, possibly mid-motion,
+/// is as slow as a new model, not as quick as a switch made in quiet standing.
 void on_mode_change(JointLawState& law, JointMode mode, const DeviceSettings& d) noexcept {
   if (mode == law.mode) return;
+  const bool model_ramp_starting = law.blend.kind == BlendKind::kModelRamp && law.blend.weight == 0.0;
   if (mode == JointMode::kSafe) {
     law.blend = Blend{};
-  } else if (law.mode == JointMode::kSafe) {
+  } else if (law.mode == JointMode::kSafe || model_ramp_starting) {
     law.start_blend(BlendKind::kModelRamp, d.model_ramp_time_s);
   } else {
     law.start_blend(BlendKind::kTransition, d.transition_blend_s);

@@ -3,7 +3,10 @@
 // safely: the leg stays where it is and raises kActivityUnavailable every tick the request stands.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
+#include <vector>
 
 #include "legtune/control/controller.hpp"
 #include "legtune/control/model_binary.hpp"
@@ -97,6 +100,68 @@ TEST(ControllerActivities, SitStandOnlyModelStartsInSitStandAndRefusesWalking) {
   c.reset();
   c.step(sit_request, o);
   EXPECT_EQ(o.activity, ActivityMode::kSitStand);
+}
+
+/// Steps `c` under fixed `in` while the offered model is swapped in and ramps in, and returns the
+/// last outputs. Checks that the handover is the model ramp, not a quicker switch: the ramp flag
+/// stands for model_ramp_time_s, and no tick moves the torque by more than twice the ramp's even
+/// share (dt / T_ramp) of the whole swing of the torque (twice: the walking target moves with the
+/// phase meanwhile). The 40 ms transition blend would move it five times as fast.
+ControllerOutputs ramp_to_offered(Controller& c, const ControllerInputs& in, double ramp_s) {
+  ControllerOutputs o;
+  c.step(in, o);
+  std::vector<double> torques{o.joints[0].torque_Nm};
+  int ramping_ticks = 0;
+  for (int k = 0; k < 400; ++k) {
+    c.step(in, o);
+    torques.push_back(o.joints[0].torque_Nm);
+    ramping_ticks += has(o, StatusFlag::kModelRamping);
+  }
+  EXPECT_NEAR(ramping_ticks, ramp_s / in.dt_s, 1.0);
+  const auto [lo, hi] = std::minmax_element(torques.begin(), torques.end());
+  double largest_step = 0.0;
+  for (std::size_t k = 1; k < torques.size(); ++k) {
+    EXPECT_TRUE(std::isfinite(torques[k]));
+    largest_step = std::max(largest_step, std::abs(torques[k] - torques[k - 1]));
+  }
+  EXPECT_GT(*hi - *lo, 10.0) << "the handover should change the torque for this test to mean anything";
+  EXPECT_LE(largest_step, 2.0 * in.dt_s / ramp_s * (*hi - *lo));
+  return o;
+}
+
+TEST(ControllerActivities, HotSwapToAModelWithoutTheCurrentActivityMovesToTheOneItHoldsSmoothly) {
+  const auto full = std::make_unique<ControllerModel>(test::make_controller_model());
+  const auto walking_only =
+      std::make_unique<ControllerModel>(compile_controller_model(holding(true, false), 75.0));
+  Controller c(*full);
+  SimpleWalker walker;
+  ControllerOutputs o;
+  const ControllerInputs sit_request = standing(walker, ModeRequest::kSitStand);
+  for (int k = 0; k < 200; ++k) c.step(standing(walker, ModeRequest::kWalk), o);
+  for (int k = 0; k < 600; ++k) c.step(sit_request, o);
+  ASSERT_EQ(o.activity, ActivityMode::kSitStand);
+  ASSERT_EQ(c.offer_model(*walking_only), OfferStatus::kAccepted);
+  o = ramp_to_offered(c, sit_request, walking_only->device.model_ramp_time_s);
+  // The new model cannot sit-stand: the leg walks (stance, loaded) and says the request stands
+  // refused; the model it runs is the offered one.
+  EXPECT_EQ(o.activity, ActivityMode::kWalk);
+  EXPECT_EQ(o.joints[0].mode, JointMode::kStance);
+  EXPECT_TRUE(has(o, StatusFlag::kActivityUnavailable));
+  EXPECT_FALSE(has(o, StatusFlag::kModelRamping));
+  EXPECT_FALSE(c.active_model().activities.sit_stand);
+
+  // And the other way: walking, offered a sit-stand-only model.
+  const auto sit_only =
+      std::make_unique<ControllerModel>(compile_controller_model(holding(false, true), 75.0));
+  Controller w(*full);
+  const ControllerInputs walk_request = standing(walker, ModeRequest::kWalk);
+  for (int k = 0; k < 200; ++k) w.step(walk_request, o);
+  ASSERT_EQ(o.activity, ActivityMode::kWalk);
+  ASSERT_EQ(w.offer_model(*sit_only), OfferStatus::kAccepted);
+  o = ramp_to_offered(w, walk_request, sit_only->device.model_ramp_time_s);
+  EXPECT_EQ(o.activity, ActivityMode::kSitStand);
+  EXPECT_EQ(o.joints[0].mode, JointMode::kSitStand);
+  EXPECT_TRUE(has(o, StatusFlag::kActivityUnavailable));
 }
 
 TEST(ControllerActivities, BinaryModelCarriesTheActivitiesAndOnlyTheirPieces) {
