@@ -113,11 +113,15 @@ void run_fit(const FitOptions& o) {
                                                     : "the sit-stand model",
                            report.fit_ms);
   if (a.walking) {
+    const auto loto = [&](int j) {
+      const double r = report.swing[j].loto_rmse_rad;
+      return std::isnan(r) ? std::string("n/a (one task)") : fmt::format("{:.2f} deg", rad_to_deg(r));
+    };
     std::cout << fmt::format(
         "walking: {} tasks x 2 joints ({} excluded); stance VAF knee {:.3f} ankle {:.3f}; swing "
-        "LOTO RMSE knee {:.2f} deg ankle {:.2f} deg\n",
+        "LOTO RMSE knee {} ankle {}\n",
         fitter.walking_tasks().size(), excluded, report.stance_vaf[0], report.stance_vaf[1],
-        rad_to_deg(report.swing[0].loto_rmse_rad), rad_to_deg(report.swing[1].loto_rmse_rad));
+        loto(0), loto(1));
   }
   if (a.sit_stand) {
     std::cout << fmt::format("sit-stand: VAF knee {:.3f} ankle {:.3f}\n", report.sit_stand[0].vaf,

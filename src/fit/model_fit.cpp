@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 
 #include "legtune/core/error.hpp"
@@ -50,10 +51,46 @@ std::string missing_sit_stand(const Dataset& data, const TrainingSelection& sel)
          " trials";
 }
 
+/// The channels a fit reads: the prosthesis joints' angles and moments; sit-stand also the thigh
+/// angle, from which the leg estimates its progress through the motion.
+std::vector<Channel> channels_needed(bool sit_stand) {
+  std::vector<Channel> out;
+  for (Joint joint : kProsthesisJoints) {
+    out.push_back(angle_channel(joint));
+    out.push_back(moment_channel(joint));
+  }
+  if (sit_stand) out.push_back(Channel::kThighAngle);
+  return out;
+}
+
+/// Throws Error naming the data set, the first selected trial of an activity to be fitted that
+/// lacks a channel its fit reads, and the fix.
+void require_channels(const Dataset& data, const TrainingSelection& sel,
+                      const ModelActivities& fitted) {
+  for (const Trial& t : data.trials()) {
+    const bool sit_stand = t.task.activity != Activity::kWalk;
+    if (!(sit_stand ? fitted.sit_stand : fitted.walking)) continue;
+    const std::string& who = data.subjects()[t.subject].id;
+    if (sel.source == TrainingSource::kOneSubject && who != sel.subject_id) continue;
+    for (Channel c : channels_needed(sit_stand)) {
+      if (t.has(c)) continue;
+      std::vector<std::string> names;
+      for (Channel n : channels_needed(sit_stand)) names.emplace_back(to_string(n));
+      throw Error("model fit: the data set " + data.source() + ": trial " + who + " " +
+                  describe(t.task) + " has no " + std::string(to_string(c)) + " samples; every " +
+                  (sit_stand ? "sit-stand" : "walking") + " trial needs " +
+                  fmt::format("{}", fmt::join(names, ", ")) +
+                  " (add the channel, or leave such trials out of the data set)");
+    }
+  }
+}
+
 }  // namespace
 
 GaitModelFitter::GaitModelFitter(const Dataset& data, const ModelFitSettings& settings)
-    : settings_(settings), tasks_(selected_walking_tasks(data, settings.training)) {
+    : settings_(settings),
+      source_(data.source()),
+      tasks_(selected_walking_tasks(data, settings.training)) {
   const TrainingSelection& sel = settings.training;
   if (sel.source == TrainingSource::kOneSubject && !data.subject_index(sel.subject_id)) {
     throw Error("model fit: training subject_id = '" + sel.subject_id + "' is not in the data set " +
@@ -77,6 +114,7 @@ GaitModelFitter::GaitModelFitter(const Dataset& data, const ModelFitSettings& se
     notes_.push_back("sit-stand: not available: " + no_sit_stand +
                      "; add sit_to_stand and stand_to_sit trials to fit the sit-stand model");
   }
+  require_channels(data, sel, activities_);
   if (activities_.walking) build_walking(data);
   if (activities_.sit_stand) {
     phase_map_ = sit_stand_phase_map(data, settings.training);
@@ -176,6 +214,17 @@ StanceContinuity GaitModelFitter::stance_continuity(Joint joint) const {
     StanceNodeFit node{tasks_[t].speed_mps, tasks_[t].incline_deg, std::nullopt, c.toe_off_phase()};
     if (c.result().accepted()) node.coefficients = c.result().coefficients;
     nodes.push_back(std::move(node));
+  }
+  if (std::none_of(nodes.begin(), nodes.end(), [](const auto& n) { return n.coefficients; })) {
+    throw Error("model fit: the data set " + source_ + ": no walking task's " +
+                std::string(to_string(joint)) + " stance fit was accepted (the first, " +
+                describe(tasks_.front()) + ": " + stance(0, joint).result().reason +
+                "); the walking model needs at least one. Check the " +
+                std::string(to_string(moment_channel(joint))) +
+                " channel's units (N*m/kg) and sign convention (positive in the direction of the "
+                "positive angle); the limit, " +
+                format_number(settings_.stance.acceptance_pct(joint)) +
+                " % of the torque's range, is the paper's acceptance threshold");
   }
   // The model stores one bound table per joint (the evaluator projects onto it); the bounds are
   // per joint, so every task's cache holds the same ones (a tuning session sets them per joint).

@@ -166,10 +166,13 @@ SitStandPhaseMap sit_stand_phase_map(const Dataset& data, const TrainingSelectio
   m.thigh_seated_rad = median(seated);
   m.thigh_standing_rad = median(standing);
   if (!(std::abs(m.thigh_seated_rad - m.thigh_standing_rad) > deg_to_rad(10.0))) {
-    throw Error("sit-stand phase map: seated thigh angle " +
+    throw Error("sit-stand phase map: the data set " + data.source() +
+                ": the sit_to_stand and stand_to_sit trials' median seated thigh angle " +
                 format_number(rad_to_deg(m.thigh_seated_rad)) + " deg and standing " +
                 format_number(rad_to_deg(m.thigh_standing_rad)) +
-                " deg are less than 10 deg apart");
+                " deg are less than 10 deg apart; each motion must run from seated (thigh near "
+                "horizontal, about 90 deg) to standing (near 0 deg) or back: check the "
+                "thigh_angle column (global thigh angle, flexion positive)");
   }
   return m;
 }

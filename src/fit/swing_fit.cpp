@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
@@ -214,6 +215,10 @@ const SwingFitResult& SwingFitCache::solve() {
     result_.loto_max_rmse_rad = std::max(result_.loto_max_rmse_rad, r);
   }
   result_.loto_rmse_rad = std::sqrt(loto2 / static_cast<double>(nt));
+  if (nt < 2) {  // nothing to hold out: undefined, not a perfect 0
+    result_.loto_rmse_rad = result_.loto_max_rmse_rad = std::numeric_limits<double>::quiet_NaN();
+    result_.loto_task_rmse_rad.assign(static_cast<std::size_t>(nt), result_.loto_rmse_rad);
+  }
   result_.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result_;

@@ -91,6 +91,7 @@ class GaitModelFitter {
   void build_walking(const Dataset& data);
 
   ModelFitSettings settings_;
+  std::string source_;  ///< the data set's name, for messages
   std::vector<Task> tasks_;
   std::vector<StanceFitCache> stance_;  ///< task-major: task * 2 + joint index
   std::vector<SwingFitCache> swing_;

@@ -47,7 +47,9 @@ struct SwingFitResult {
   std::string degree_note;
   double vaf = 0.0;            ///< over all tasks' training trajectories
   double rmse_rad = 0.0;       ///< idem
-  double loto_rmse_rad = 0.0;  ///< leave-one-task-out: RMS over tasks of each held-out task's RMSE
+  /// Leave-one-task-out: RMS over tasks of each held-out task's RMSE; NaN with one task (nothing
+  /// to hold out), as are the max and the per-task values then.
+  double loto_rmse_rad = 0.0;
   double loto_max_rmse_rad = 0.0;
   std::vector<double> loto_task_rmse_rad;  ///< per task, in the cache's task order
   double solve_time_s = 0.0;

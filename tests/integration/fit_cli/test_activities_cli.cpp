@@ -55,6 +55,13 @@ TEST(ActivitiesCli, WalkingOnlyRecordingFitsWalkingAndRefusesSitStandEverywhere)
   const nlohmann::json rep = nlohmann::json::parse(report_file);
   EXPECT_EQ(rep["activities"]["sit_stand"], false);
   EXPECT_EQ(rep["sit_stand"]["available"], false);
+  // One task of about thirty strides: the stance fit still follows the strides it was given
+  // (the acceptance the method asks of such a fit: VAF at least 0.90 knee, 0.95 ankle), and the
+  // leave-one-task-out error, with no task to hold out, is said to be undefined, not 0.
+  EXPECT_GE(rep["vaf"]["knee"].get<double>(), 0.90);
+  EXPECT_GE(rep["vaf"]["ankle"].get<double>(), 0.95);
+  EXPECT_TRUE(rep["kinematic"]["knee"]["loto_rmse_deg"].is_null()) << rep["kinematic"]["knee"];
+  EXPECT_TRUE(contains(fit.output, "LOTO RMSE knee n/a (one task) ankle n/a (one task)")) << fit.output;
   // The package.
   const fs::path pkg = dir / "pkg";
   const auto exp = run("export --model " + model.string() + " --out " + pkg.string());
