@@ -175,22 +175,24 @@ double bump_sum(const Deviation& d, double u) {
   return sum;
 }
 
-/// Per-channel deviation sizes: bumps (SI units), amplitude scale (fraction), timing (phase), and
-/// how much larger than average this channel's task-specific deviations are.
+/// Per-channel deviation sizes: bumps (SI units), amplitude scale (fraction), timing (phase), how
+/// much larger than average this channel's task-specific deviations are, and how much larger again
+/// their bumps are (the knee moment's task deviations are mostly of shape, not of size or timing).
+/// The sizes are calibrated to the paper's Appendix table (docs/synthetic-population.md).
 struct DeviationSize {
-  double bumps, scale, shift, task_factor;
+  double bumps, scale, shift, task_factor, task_bump_factor = 1.0;
 };
 
 DeviationSize personal_size(Channel c) {
   switch (c) {
     case Channel::kHipAngle:
     case Channel::kKneeAngle: return {deg_to_rad(3.0), 0.06, 0.008, 1.0};
-    case Channel::kAnkleAngle: return {deg_to_rad(4.0), 0.06, 0.008, 1.0};
+    case Channel::kAnkleAngle: return {deg_to_rad(4.6), 0.07, 0.009, 1.2};
     // Ankle torque deviations are mostly carried by the angle through the stance impedance law
     // (couple_torque_to_angle), so the pooled stance fit stays within the paper's 5 % at the ankle.
     case Channel::kAnkleMoment: return {0.025, 0.03, 0.002, 1.0};
-    case Channel::kKneeMoment: return {0.09, 0.18, 0.006, 1.4};
-    case Channel::kHipMoment: return {0.12, 0.15, 0.008, 1.8};
+    case Channel::kKneeMoment: return {0.09, 0.18, 0.006, 1.4, 3.3};
+    case Channel::kHipMoment: return {0.14, 0.17, 0.009, 1.85};
     default: return {0.0, 0.0, 0.0, 1.0};
   }
 }
@@ -203,9 +205,15 @@ double task_deviation_factor(double incline_deg) { return 0.25 + 0.05 * std::abs
 constexpr double kSlopeSharedPart = 0.9;
 constexpr double kTaskOwnPart = 0.45;
 
+/// Where a moment's deviation bumps act: stance (the hip also in swing). The knee's bumps are held
+/// off its loading-response extensor peak (centre 13 %), whose individual and task variation is of
+/// size and timing (the scale and shift terms): a bump there could turn it into a flexor moment,
+/// which no walking person shows and which the loaders' sign check flags.
 double moment_window(Channel c, double u) {
   const double w = stance_window(u);
-  return c == Channel::kHipMoment ? 0.3 + 0.7 * w : w;
+  if (c == Channel::kHipMoment) return 0.3 + 0.7 * w;
+  if (c == Channel::kKneeMoment) return w * (1.0 - bump(u, 0.13, 0.08, 0.08));
+  return w;
 }
 
 struct Warp {
@@ -238,16 +246,20 @@ struct WalkContext {
   double v, g;
 };
 
-/// The value of one channel for one stride: mean, personal and task deviations.
-double deviated(Channel c, double u, const WalkContext& ctx, const Deviation& personal,
-                const Deviation& slope, const Deviation& task) {
-  const double mean = walking_mean(c, u, ctx.v, ctx.g);
-  double dev = 0.0;
-  for (const Deviation* d : {&personal, &slope, &task}) {
-    dev += d->scale * mean + walking_mean(c, u + d->shift, ctx.v, ctx.g) - mean;
-    dev += bump_sum(*d, u) * (is_moment(c) ? moment_window(c, u) : 1.0);
-  }
-  return mean + ctx.settings.individuality_scale * dev;
+/// The change one deviation makes to one channel at canonical phase u, where the mean is `mean`
+/// (before the individuality scale): amplitude scale and timing shift of the mean, plus its bumps.
+double deviation_at(Channel c, double u, double mean, const WalkContext& ctx, const Deviation& d) {
+  const double window = is_moment(c) ? moment_window(c, u) : 1.0;
+  return d.scale * mean + walking_mean(c, u + d.shift, ctx.v, ctx.g) - mean +
+         bump_sum(d, u) * window;
+}
+
+/// Weight of the ankle's impedance coupling at stance fraction x: 1 until 80 % of stance, 0 at
+/// 97 %. In push-off the ankle plantarflexes while its torque is high (it does positive work, it
+/// is no spring): an earlier or deeper plantarflexion must not turn into a dorsiflexor torque,
+/// which δτ = −K·δθ with the late-stance K would make of it.
+double push_off_taper(double stance_fraction) {
+  return 1.0 - smoothstep(stance_fraction, 0.80, 0.97);
 }
 
 void add_stride_noise(Rng& rng, double scale, Curve& x, double size) {
@@ -256,7 +268,8 @@ void add_stride_noise(Rng& rng, double scale, Curve& x, double size) {
 }
 
 /// Stance torque variation that follows the angle variation through the generator's impedance
-/// law: δτ = −K·δθ − B·δθ̇, so pooled strides carry information about K and B.
+/// law: δτ = −K·δθ − B·δθ̇, so pooled strides carry information about K and B. At the ankle the law
+/// fades out over the last fifth of stance (push-off, `push_off_taper`).
 void couple_torque_to_angle(Joint joint, const Curve& angle, const Curve& mean_angle, double T,
                             double toe_off, Curve& torque) {
   const int n = static_cast<int>(kPhasePoints);
@@ -268,7 +281,8 @@ void couple_torque_to_angle(Joint joint, const Curve& angle, const Curve& mean_a
     const double dtheta = angle[k] - mean_angle[k];
     const double ddot = ((angle[kp] - mean_angle[kp]) - (angle[km] - mean_angle[km])) / (2 * ds * T);
     const auto imp = synthetic_stance_impedance(joint, s / toe_off);
-    const double w = stance_window(s / toe_off * kCanonicalToeOff);
+    const double taper = joint == Joint::kAnkle ? push_off_taper(s / toe_off) : 1.0;
+    const double w = stance_window(s / toe_off * kCanonicalToeOff) * taper;
     torque[k] += w * (-imp.stiffness_Nm_per_rad_kg * dtheta - imp.damping_Nms_per_rad_kg * ddot);
   }
 }
@@ -288,39 +302,28 @@ struct PeriodicTable {
   }
 };
 
+using ChannelTables = std::array<PeriodicTable, kChannelCount>;
+
 struct CanonicalTables {
-  std::array<PeriodicTable, kChannelCount> mean, deviated;
+  ChannelTables mean, deviated;
 };
 
-CanonicalTables tabulate(const WalkContext& ctx, const SubjectTraits& traits,
-                         const std::array<Deviation, kChannelCount>& slope_dev,
-                         const std::array<Deviation, kChannelCount>& task_dev) {
-  CanonicalTables tables;
-  for (Channel c : kAllChannels) {
-    for (int i = 0; i < PeriodicTable::kPoints; ++i) {
-      const double u = static_cast<double>(i) / PeriodicTable::kPoints;
-      const auto slot = static_cast<std::size_t>(i);
-      tables.mean[index_of(c)].values[slot] = walking_mean(c, u, ctx.v, ctx.g);
-      tables.deviated[index_of(c)].values[slot] =
-          deviated(c, u, ctx, traits.personal[index_of(c)], slope_dev[index_of(c)],
-                   task_dev[index_of(c)]);
-    }
-  }
-  return tables;
-}
+/// One subject's walking task before its strides are drawn, tabulated on canonical phase: the
+/// normative mean, the subject's personal deviation, the deviation it shares with its other speeds
+/// at this slope, and the task's own.
+struct WalkingDraw {
+  double v = 0.0, g = 0.0;
+  int strides = 0;
+  ChannelTables mean, personal, slope, own;
+  Rng stride_rng{0};
+};
 
-Trial make_walking_trial(std::size_t subject, const SubjectTraits& traits, double v, double g,
-                         Rng rng, Rng slope_rng, const SyntheticSettings& settings) {
-  const int strides = std::max(2, settings.strides_per_walking_task - 2 +
-                                      static_cast<int>(rng.next() % 5));
-  Trial t;
-  t.subject = subject;
-  t.task = walking_task(v, g);
-  for (auto& block : t.channels) block.resize(static_cast<int>(kPhasePoints), strides);
-  t.stride_duration_s.resize(strides);
-  t.toe_off_phase.resize(strides);
-
-  const WalkContext ctx{settings, v, g};
+WalkingDraw draw_walking_task(const SubjectTraits& traits, double v, double g, Rng rng,
+                              Rng slope_rng, const SyntheticSettings& settings) {
+  WalkingDraw w;
+  w.v = v;
+  w.g = g;
+  w.strides = std::max(2, settings.strides_per_walking_task - 2 + static_cast<int>(rng.next() % 5));
   Rng task_rng = rng.fork(1);
   std::array<Deviation, kChannelCount> slope_dev, task_dev;
   const double f = task_deviation_factor(g);
@@ -328,12 +331,75 @@ Trial make_walking_trial(std::size_t subject, const SubjectTraits& traits, doubl
     const auto sz = personal_size(c);
     const double fs = f * sz.task_factor * kSlopeSharedPart;
     const double ft = f * sz.task_factor * kTaskOwnPart;
-    slope_dev[index_of(c)] = draw_deviation(slope_rng, fs * sz.bumps, fs * sz.scale, fs * sz.shift);
-    task_dev[index_of(c)] = draw_deviation(task_rng, ft * sz.bumps, ft * sz.scale, ft * sz.shift);
+    const double bumps = sz.bumps * sz.task_bump_factor;
+    slope_dev[index_of(c)] = draw_deviation(slope_rng, fs * bumps, fs * sz.scale, fs * sz.shift);
+    task_dev[index_of(c)] = draw_deviation(task_rng, ft * bumps, ft * sz.scale, ft * sz.shift);
   }
-  const CanonicalTables tables = tabulate(ctx, traits, slope_dev, task_dev);
+  const WalkContext ctx{settings, v, g};
+  for (Channel c : kAllChannels) {
+    const std::size_t ci = index_of(c);
+    for (int i = 0; i < PeriodicTable::kPoints; ++i) {
+      const double u = static_cast<double>(i) / PeriodicTable::kPoints;
+      const auto slot = static_cast<std::size_t>(i);
+      const double mean = walking_mean(c, u, v, g);
+      w.mean[ci].values[slot] = mean;
+      w.personal[ci].values[slot] = deviation_at(c, u, mean, ctx, traits.personal[ci]);
+      w.slope[ci].values[slot] = deviation_at(c, u, mean, ctx, slope_dev[ci]);
+      w.own[ci].values[slot] = deviation_at(c, u, mean, ctx, task_dev[ci]);
+    }
+  }
+  w.stride_rng = rng.fork(2);
+  return w;
+}
+
+/// Centres the slope-shared deviations of one task over the subjects. They are the subject × slope
+/// interaction, which averages to zero over the population by definition: the normative slope
+/// effects (from the literature) are the population's. Left uncentred, ten subjects' draws add a
+/// per-slope offset common to all three speeds that the fit's incline functions must chase
+/// (degree 3 over five inclines then extrapolates a held-out edge slope badly). The task's own
+/// deviations stay as drawn: their ten-subject mean is the sampling wobble of real task means.
+void centre_slope_deviations(std::vector<WalkingDraw*>& draws) {
+  if (draws.empty()) return;
+  ChannelTables mean{};
+  for (const WalkingDraw* d : draws) {
+    for (std::size_t c = 0; c < kChannelCount; ++c) {
+      for (std::size_t i = 0; i < PeriodicTable::kPoints; ++i) {
+        mean[c].values[i] += d->slope[c].values[i] / static_cast<double>(draws.size());
+      }
+    }
+  }
+  for (WalkingDraw* d : draws) {
+    for (std::size_t c = 0; c < kChannelCount; ++c) {
+      for (std::size_t i = 0; i < PeriodicTable::kPoints; ++i) {
+        d->slope[c].values[i] -= mean[c].values[i];
+      }
+    }
+  }
+}
+
+Trial make_walking_trial(std::size_t subject, const SubjectTraits& traits, WalkingDraw& draw,
+                         const SyntheticSettings& settings) {
+  const double v = draw.v, g = draw.g;
+  const int strides = draw.strides;
+  Trial t;
+  t.subject = subject;
+  t.task = walking_task(v, g);
+  for (auto& block : t.channels) block.resize(static_cast<int>(kPhasePoints), strides);
+  t.stride_duration_s.resize(strides);
+  t.toe_off_phase.resize(strides);
+
+  CanonicalTables tables;
+  const double scale = settings.individuality_scale;
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    tables.mean[c] = draw.mean[c];
+    for (std::size_t i = 0; i < PeriodicTable::kPoints; ++i) {
+      tables.deviated[c].values[i] =
+          draw.mean[c].values[i] +
+          scale * (draw.personal[c].values[i] + draw.slope[c].values[i] + draw.own[c].values[i]);
+    }
+  }
   const double noise = settings.stride_noise_scale;
-  Rng stride_rng = rng.fork(2);
+  Rng& stride_rng = draw.stride_rng;
   for (int j = 0; j < strides; ++j) {
     const double T = estimated_stride_duration_s(v) * traits.stride_time_factor *
                      (1.0 + 0.015 * noise * stride_rng.normal());
@@ -452,7 +518,9 @@ std::string subject_id(int i) {
 Dataset generate_synthetic_population(const SyntheticSettings& settings) {
   Rng root(settings.seed);
   std::vector<Subject> subjects;
-  std::vector<Trial> trials;
+  std::vector<SubjectTraits> traits_of;
+  std::vector<std::vector<WalkingDraw>> walks;  // [subject][task]
+  std::vector<Rng> subject_rng;
   for (int i = 0; i < settings.subject_count; ++i) {
     Rng rng = root.fork(1000 + static_cast<std::uint64_t>(i));
     const double spread = settings.subject_count > 1 ? i / double(settings.subject_count - 1) : 0.5;
@@ -466,16 +534,31 @@ Dataset generate_synthetic_population(const SyntheticSettings& settings) {
     traits.stride_time_factor = 1.0 + 0.05 * person.normal();
     traits.toe_off_offset = 0.008 * person.normal();
     std::uint64_t tag = 100;
+    walks.emplace_back();
     for (double v : settings.speeds_mps) {
       std::uint64_t slope_tag = 5000;
       for (double g : settings.inclines_deg) {
-        trials.push_back(make_walking_trial(static_cast<std::size_t>(i), traits, v, g,
-                                            rng.fork(++tag), rng.fork(++slope_tag), settings));
+        walks.back().push_back(
+            draw_walking_task(traits, v, g, rng.fork(++tag), rng.fork(++slope_tag), settings));
       }
     }
+    traits_of.push_back(traits);
+    subject_rng.push_back(rng);
+  }
+  const std::size_t task_count = settings.speeds_mps.size() * settings.inclines_deg.size();
+  for (std::size_t t = 0; t < task_count; ++t) {
+    std::vector<WalkingDraw*> draws;
+    for (auto& w : walks) draws.push_back(&w[t]);
+    centre_slope_deviations(draws);
+  }
+  std::vector<Trial> trials;
+  for (std::size_t i = 0; i < walks.size(); ++i) {
+    for (WalkingDraw& w : walks[i]) {
+      trials.push_back(make_walking_trial(i, traits_of[i], w, settings));
+    }
+    std::uint64_t tag = 100 + task_count;
     for (Activity a : {Activity::kSitToStand, Activity::kStandToSit}) {
-      trials.push_back(make_sit_stand_trial(static_cast<std::size_t>(i), a, rng.fork(++tag),
-                                            settings));
+      trials.push_back(make_sit_stand_trial(i, a, subject_rng[i].fork(++tag), settings));
     }
   }
   Dataset data(std::move(subjects), std::move(trials),

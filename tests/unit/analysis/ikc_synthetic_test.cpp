@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <memory>
 
@@ -35,6 +36,57 @@ TEST_F(IkcSynthetic, BaselineMethodImprovesTheFitForEveryJointKinetic) {
   // The method factor of the ANOVA is significant, as in the paper.
   EXPECT_EQ(r.statistics.anova.effects[4].source, "method");
   EXPECT_LT(r.statistics.anova.effects[4].p, 0.05);
+}
+
+// The default population is calibrated to the paper's Appendix (Reznick, Best & Gregg, table
+// "RMSE of each predicted trajectory", N·m/kg): the averages of the individualized and LOO rows,
+// the share of improved (subject, joint) cells its table gives (26 of 30) and the "76 %" of its
+// text, read as (subject, task, joint) rows. Targets (docs/synthetic-population.md): each average
+// within 10 % of the paper's, cells 87 ± 7 %, rows 76 ± 6 %.
+struct PaperAverage {
+  Joint joint;
+  double individualized, loo;
+};
+constexpr std::array<PaperAverage, 3> kPaperAverages = {
+    {{Joint::kAnkle, 0.104, 0.189}, {Joint::kKnee, 0.108, 0.132}, {Joint::kHip, 0.113, 0.163}}};
+constexpr double kAverageTolerance = 0.10;
+
+TEST_F(IkcSynthetic, AveragesWithinTenPercentOfThePapersTable) {
+  const IkcReport r = analyse_ikc(*data_);
+  for (const PaperAverage& paper : kPaperAverages) {
+    const MethodMeans& m = r.summary.all.joints[ikc_joint_slot(paper.joint)].average;
+    EXPECT_NEAR(m.individualized / paper.individualized, 1.0, kAverageTolerance)
+        << to_string(paper.joint) << " individualized " << m.individualized;
+    EXPECT_NEAR(m.untuned / paper.loo, 1.0, kAverageTolerance)
+        << to_string(paper.joint) << " LOO " << m.untuned;
+  }
+}
+
+TEST_F(IkcSynthetic, SharesImprovedInThePapersBands) {
+  const IkcReport r = analyse_ikc(*data_);
+  EXPECT_NEAR(r.summary.all.share_improved, 0.87, 0.07);
+  EXPECT_NEAR(r.summary.all.share_improved_rows, 0.76, 0.06);
+  // As AB07 in the paper: some subject gains nothing at some joint.
+  bool someone_gains_nothing = false;
+  for (const auto& subject : r.summary.all.cells) {
+    for (const MethodMeans& cell : subject) {
+      someone_gains_nothing |= cell.individualized >= cell.untuned;
+    }
+  }
+  EXPECT_TRUE(someone_gains_nothing);
+}
+
+TEST_F(IkcSynthetic, AnovaFactorsSignificantAsInThePaper) {
+  // The paper: subject, incline, joint and method significant, velocity not.
+  const IkcReport r = analyse_ikc(*data_);
+  for (const AnovaRow& e : r.statistics.anova.effects) {
+    if (e.source == "speed") {
+      EXPECT_GT(e.p, 0.05) << e.source;
+    } else {
+      EXPECT_LT(e.p, 0.05) << e.source;
+    }
+  }
+  for (const TTestResult& t : r.statistics.ttest_subjects) EXPECT_LT(t.p, 0.05);
 }
 
 TEST_F(IkcSynthetic, BaselineMethodImprovesTheFitForEveryJointKinematic) {

@@ -7,6 +7,7 @@
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/units.hpp"
 #include "legtune/data/landmarks.hpp"
+#include "legtune/data/sign_check.hpp"
 #include "legtune/data/synthetic.hpp"
 #include "support/cli.hpp"
 
@@ -126,6 +127,18 @@ TEST(Synthetic, SitStandMatchesPublishedRanges) {
             0.5);
 }
 
+// Every trial of the default population passes the loaders' plausibility checks, as recorded gait
+// would: extensor knee moment in loading response, plantarflexor ankle moment at push-off, swing
+// knee flexion positive (the generator's individual deviations stay physically plausible).
+TEST(Synthetic, LoadersSignCheckFindsNothing) {
+  const SignCheck c = check_signs(population());
+  EXPECT_EQ(c.walking_trials, 150u);
+  EXPECT_EQ(c.knee_angle_flipped, 0u);
+  EXPECT_EQ(c.ankle_moment_flipped, 0u);
+  EXPECT_EQ(c.knee_moment_flipped, 0u);
+  EXPECT_EQ(c.moment_scale_implausible, 0u);
+}
+
 /// Mean over subjects and walking tasks of the un-tuned kinetic IKC RMSE (observed IKC of the
 /// validation half against zero), the quantity the paper's LOO rows report.
 double untuned_kinetic_rmse(Joint joint) {
@@ -153,7 +166,7 @@ TEST(Synthetic, IndividualityOfTheOrderThePaperReports) {
   }
 }
 
-// Measured over the ten subjects (the printout): K estimate / K from 0.945 to 1.169 (default
+// Measured over the ten subjects (the printout): K estimate / K from 0.944 to 1.165 (default
 // seed). Bound ±25 %: the worst deviation, 17 %, and half again (it was ±35 % on one subject).
 constexpr double kStiffnessTolerance = 0.25;
 

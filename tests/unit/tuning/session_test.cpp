@@ -98,14 +98,14 @@ TEST(TuningSession, CaseStudyTF01AgainstBaseline) {
   for (const auto& w : s.walking) {
     // The +50 % request scales the level-ground reference push-off peak by 1.5 and adds the same
     // offset to every task. Measured (printed, default seed): the fitted model's peak along the
-    // reference kinematics rises 39.5 % at 1.0 m/s level and 22.9–42.8 % over the tasks (least
-    // downhill at −10°, where the peak lies away from the level bump). Bounds: level 39.5 ± 5
+    // reference kinematics rises 38.5 % at 1.0 m/s level and 32.7–42.9 % over the tasks (least
+    // downhill at −10°, where the peak lies away from the level bump). Bounds: level 38.5 ± 5
     // points, every task ≥ 20 %. Half the request (25 %) gives ~20 % at level and fails.
     std::printf("push-off change at %.1f m/s %+.0f deg: %.1f %% (peak %.3f -> %.3f N·m/kg)\n",
                 w.speed_mps, w.incline_deg, w.ankle_peak_torque_change_pct(),
                 w.ankle_peak_torque_a, w.ankle_peak_torque_b);
     if (w.speed_mps == 1.0 && w.incline_deg == 0.0) {
-      EXPECT_NEAR(w.ankle_peak_torque_change_pct(), 39.5, kLevelPushOffTolerancePct);
+      EXPECT_NEAR(w.ankle_peak_torque_change_pct(), 38.5, kLevelPushOffTolerancePct);
     }
     EXPECT_GE(w.ankle_peak_torque_change_pct(), kMinCarriedPushOffPct)
         << w.speed_mps << " " << w.incline_deg;
