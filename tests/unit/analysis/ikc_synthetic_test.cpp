@@ -3,10 +3,12 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "legtune/analysis/ikc.hpp"
 #include "legtune/analysis/ikc_report.hpp"
 #include "legtune/data/synthetic.hpp"
+#include "paper_table.hpp"
 
 namespace legtune::analysis {
 namespace {
@@ -38,27 +40,21 @@ TEST_F(IkcSynthetic, BaselineMethodImprovesTheFitForEveryJointKinetic) {
   EXPECT_LT(r.statistics.anova.effects[4].p, 0.05);
 }
 
-// The default population is calibrated to the paper's Appendix (Reznick, Best & Gregg, table
-// "RMSE of each predicted trajectory", N·m/kg): the averages of the individualized and LOO rows,
-// the share of improved (subject, joint) cells its table gives (26 of 30) and the "76 %" of its
-// text, read as (subject, task, joint) rows. Targets (docs/synthetic-population.md): each average
-// within 10 % of the paper's, cells 87 ± 7 %, rows 76 ± 6 %.
-struct PaperAverage {
-  Joint joint;
-  double individualized, loo;
-};
-constexpr std::array<PaperAverage, 3> kPaperAverages = {
-    {{Joint::kAnkle, 0.104, 0.189}, {Joint::kKnee, 0.108, 0.132}, {Joint::kHip, 0.113, 0.163}}};
+// The default population is calibrated to the paper's Appendix table (paper_table.hpp): the
+// averages of its individualized and LOO rows, the share of improved (subject, joint) cells it
+// gives (26 of 30) and the "76 %" of its text, read as (subject, task, joint) rows, and the spread
+// of its subjects. Targets (docs/synthetic-population.md): each average within 10 % of the
+// paper's, cells 87 ± 7 %, rows 76 ± 6 %.
 constexpr double kAverageTolerance = 0.10;
 
 TEST_F(IkcSynthetic, AveragesWithinTenPercentOfThePapersTable) {
   const IkcReport r = analyse_ikc(*data_);
-  for (const PaperAverage& paper : kPaperAverages) {
-    const MethodMeans& m = r.summary.all.joints[ikc_joint_slot(paper.joint)].average;
-    EXPECT_NEAR(m.individualized / paper.individualized, 1.0, kAverageTolerance)
-        << to_string(paper.joint) << " individualized " << m.individualized;
-    EXPECT_NEAR(m.untuned / paper.loo, 1.0, kAverageTolerance)
-        << to_string(paper.joint) << " LOO " << m.untuned;
+  for (const paper::JointRows& table : paper::kJoints) {
+    const MethodMeans& m = r.summary.all.joints[ikc_joint_slot(table.joint)].average;
+    EXPECT_NEAR(m.individualized / paper::mean(*table.walk), 1.0, kAverageTolerance)
+        << to_string(table.joint) << " individualized " << m.individualized;
+    EXPECT_NEAR(m.untuned / paper::mean(*table.loo), 1.0, kAverageTolerance)
+        << to_string(table.joint) << " LOO " << m.untuned;
   }
 }
 
@@ -74,6 +70,26 @@ TEST_F(IkcSynthetic, SharesImprovedInThePapersBands) {
     }
   }
   EXPECT_TRUE(someone_gains_nothing);
+}
+
+TEST_F(IkcSynthetic, SpreadOverSubjectsLikeThePapersTable) {
+  // The subjects differ as much as the paper's do: per joint and method, the coefficient of
+  // variation of the subjects' cells within a factor 1.5 of the table's (paper 0.18–0.40).
+  const IkcReport r = analyse_ikc(*data_);
+  for (const paper::JointRows& table : paper::kJoints) {
+    for (bool individualized : {true, false}) {
+      std::vector<double> cells;
+      for (const auto& subject : r.summary.all.cells) {
+        const MethodMeans& m = subject[ikc_joint_slot(table.joint)];
+        cells.push_back(individualized ? m.individualized : m.untuned);
+      }
+      const std::vector<double>& published = individualized ? *table.walk : *table.loo;
+      const double ratio =
+          paper::coefficient_of_variation(cells) / paper::coefficient_of_variation(published);
+      EXPECT_GT(ratio, 1.0 / 1.5) << to_string(table.joint) << " " << individualized;
+      EXPECT_LT(ratio, 1.5) << to_string(table.joint) << " " << individualized;
+    }
+  }
 }
 
 TEST_F(IkcSynthetic, AnovaFactorsSignificantAsInThePaper) {
