@@ -1,5 +1,7 @@
 // libFuzzer harness: the Normalized.mat loader (matio, MAT v5). matio reads files, so each input
-// is written to one file in a private temporary directory first.
+// is written to one file in a private temporary directory first: on /dev/shm (tmpfs) where the
+// machine has it, since on a disk file system rewriting the file costs more than reading it (on
+// ext4 each truncate-and-rewrite flushed the file to disk: ~250 executions/s instead of ~2,300).
 #include <unistd.h>
 
 #include <cstddef>
@@ -22,8 +24,11 @@ void remove_scratch() {
 }
 
 std::filesystem::path scratch_file() {
-  char dir[] = "/tmp/legtune-fuzz-mat-XXXXXX";
-  if (::mkdtemp(dir) == nullptr) legtune::fuzz::fail("mkdtemp");
+  std::error_code ignored;
+  const bool shm =
+      std::filesystem::is_directory("/dev/shm", ignored) && ::access("/dev/shm", W_OK) == 0;
+  std::string dir = std::string(shm ? "/dev/shm" : "/tmp") + "/legtune-fuzz-mat-XXXXXX";
+  if (::mkdtemp(dir.data()) == nullptr) legtune::fuzz::fail("mkdtemp");
   scratch_dir = dir;
   std::atexit(remove_scratch);
   return scratch_dir / "input.mat";
