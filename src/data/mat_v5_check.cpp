@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -352,6 +353,26 @@ class Walker {
 };
 
 }  // namespace
+
+void check_mat_header(const std::filesystem::path& path) {
+  const std::string expected =
+      path.string() + ": file: expected a MATLAB MAT file (v5 or v7.3/HDF5) with its 128-byte "
+      "header (version 0x0100 or 0x0200, endian mark IM), got ";
+  std::ifstream in(path, std::ios::binary);
+  std::array<char, 128> header{};
+  if (!in.read(header.data(), header.size())) {
+    throw Error(expected + "a file of " + std::to_string(in.gcount()) + " bytes");
+  }
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(header[i]); };
+  const bool same_order = byte(126) == 'I' && byte(127) == 'M';
+  const bool swapped = byte(126) == 'M' && byte(127) == 'I';
+  const unsigned version = swapped ? (byte(124) << 8) | byte(125) : (byte(125) << 8) | byte(124);
+  if ((same_order || swapped) && (version == 0x0100 || version == 0x0200)) return;
+  char got[96];
+  std::snprintf(got, sizeof got, "bytes 124-127 = %02x %02x %02x %02x", byte(124), byte(125),
+                byte(126), byte(127));
+  throw Error(expected + got + " (not a MAT file, or MAT v4, which legtune does not read)");
+}
 
 void check_mat_v5_structure(const std::filesystem::path& path, std::uint64_t max_bytes) {
   const std::string file = path.string();

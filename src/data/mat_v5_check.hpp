@@ -16,6 +16,12 @@
 
 namespace legtune {
 
+/// Before matio opens a file: its 128-byte header must be a v5 or v7.3 one (version 0x0100 or
+/// 0x0200, endian mark "IM" or "MI" at bytes 124-127). matio tries any other file as MAT v4,
+/// whose 20-byte header it trusts: a name length of 1.4 GB in a 675-byte file made it calloc
+/// 1.4 GB and clear it (fuzz_mat). legtune reads v5 and v7.3 only.
+void check_mat_header(const std::filesystem::path& path);
+
 void check_mat_v5_structure(const std::filesystem::path& path, std::uint64_t max_bytes);
 
 }  // namespace legtune

@@ -417,6 +417,7 @@ void read_sit_stand(const SubjectRead& s, ReadContext& ctx, std::vector<Trial>& 
 
 MatVar read_normalized(const std::filesystem::path& path) {
   require_regular_file(path, kMatFileKind);
+  check_mat_header(path);  // else matio reads the file as MAT v4, trusting its declared sizes
   MatFile mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) {
     throw Error(path.string() +

@@ -114,5 +114,41 @@ TEST(MatStructure, FuzzFindingOfACompressedFileIsRefused) {
                          "declares 1759634956 bytes"});
 }
 
+// fuzz_mat's second finding (tests/fuzz/corpus/mat/): a v5 file whose header's version and endian
+// mark (bytes 124-127) were overwritten. matio then reads it as MAT v4, whose 20-byte header
+// declares a 1.4 GB name ("MAT" at bytes 16-19): it calloc'd and cleared 1.4 GB for 675 bytes
+// (over 10 s under ASan). The header is checked first now.
+TEST(MatStructure, FuzzFindingOfAFileWithoutAV5HeaderIsRefused) {
+  const auto file = std::filesystem::path(LEGTUNE_SOURCE_DIR) /
+                    "tests/fuzz/corpus/mat/finding-not-v5-read-as-v4.mat";
+  refused_quickly(file, {file.string(), "expected a MATLAB MAT file (v5 or v7.3/HDF5)",
+                         "bytes 124-127 = 36 0a 00 20", "MAT v4"});
+}
+
+TEST(MatStructure, OnlyV5AndV73HeadersReachMatio) {
+  TempDir dir;
+  const auto file = dir / "Normalized.mat";
+  std::string bytes = written_v5(file, true);
+  ASSERT_EQ(bytes.substr(124, 4), std::string("\x00\x01IM", 4)) << "v5, little-endian";
+  // A MAT v4 file (no 128-byte header): type 0 (double, little-endian), 1x1, real, and a name
+  // length of 1.4 GB, padded to the size of the v5 file.
+  std::string v4(bytes.size(), '\0');
+  set_u32(v4, 4, 1);
+  set_u32(v4, 8, 1);
+  set_u32(v4, 16, 0x54414d00u);
+  write_file_atomically(file, v4);
+  refused_quickly(file, {"bytes 124-127 = 00 00 00 00", "MAT v4"});
+  // Every byte of the version and the endian mark counts; a version 2 file is v7.3 (HDF5).
+  for (std::size_t at = 124; at < 128; ++at) {
+    std::string changed = bytes;
+    changed[at] = static_cast<char>(changed[at] ^ 0x04);
+    write_file_atomically(file, changed);
+    refused_quickly(file, {"expected a MATLAB MAT file (v5 or v7.3/HDF5)", "MAT v4"});
+  }
+  std::string short_file = bytes.substr(0, 100);
+  write_file_atomically(file, short_file);
+  refused_quickly(file, {"got a file of 100 bytes"});
+}
+
 }  // namespace
 }  // namespace legtune
