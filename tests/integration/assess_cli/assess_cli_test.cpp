@@ -1,3 +1,5 @@
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -17,7 +19,7 @@ namespace fs = std::filesystem;
 
 /// Baseline and case-study-TF01 model files made through a tuning session.
 fs::path make_models() {
-  const fs::path dir = fs::temp_directory_path() / "legtune-assess-cli";
+  const fs::path dir = fs::temp_directory_path() / ("legtune-assess-cli-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const Dataset data = generate_synthetic_population();

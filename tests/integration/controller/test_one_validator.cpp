@@ -15,6 +15,7 @@
 #include "legtune/core/error.hpp"
 #include "legtune/core/model_check.hpp"
 #include "legtune/io/model_file.hpp"
+#include "support/temp_dir.hpp"
 
 namespace legtune {
 namespace {
@@ -48,9 +49,8 @@ class OneValidator : public ::testing::TestWithParam<BadValue> {};
 
 TEST_P(OneValidator, EvalAssessAndExportRefuseWithTheSameMessage) {
   const BadValue& bad = GetParam();
-  const fs::path dir = fs::temp_directory_path() / ("legtune_one_validator_" + bad.key);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const test::TempDir temp;
+  const fs::path& dir = temp.path();
   const fs::path file = bad_model_file(dir, bad.piece, bad.key, bad.value);
   const std::string f = "'" + file.string() + "'";
   for (const std::string& args :

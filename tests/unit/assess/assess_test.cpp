@@ -8,6 +8,7 @@
 #include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
 #include "legtune/data/synthetic.hpp"
+#include "support/temp_dir.hpp"
 
 namespace legtune::assess {
 namespace {
@@ -103,8 +104,8 @@ TEST(Figures, FourReadableSvgFiles) {
   const auto ref = reference_kinematics(population(), 2);
   const OpenLoopRun a = run_open_loop(constant_model(3.0, 0.0, 0.05, 20.0), ref);
   const OpenLoopRun b = run_open_loop(constant_model(3.5, 0.1, 0.05, 25.0), ref);
-  const auto dir = std::filesystem::temp_directory_path() / "legtune-assess-figures";
-  std::filesystem::remove_all(dir);
+  const test::TempDir temp;
+  const auto dir = temp / "figures";
   const auto files = write_assessment_figures(a, b, dir, "SYNTHETIC data");
   ASSERT_EQ(files.size(), 4u);
   for (const auto& f : files) {

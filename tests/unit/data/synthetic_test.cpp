@@ -10,6 +10,7 @@
 #include "legtune/data/sign_check.hpp"
 #include "legtune/data/synthetic.hpp"
 #include "support/cli.hpp"
+#include "support/temp_dir.hpp"
 
 // Plausibility of the embedded synthetic population against ranges from published
 // normative gait (Winter 1991; Schwartz et al. 2008) and slope studies (McIntosh et al. 2006).
@@ -225,8 +226,8 @@ TEST(DataInfoCli, TextSaysSyntheticAndBadSpecFails) {
 }
 
 TEST(DemoCli, WritesReportLabelledSynthetic) {
-  const auto dir = std::filesystem::temp_directory_path() / "legtune-demo-test";
-  std::filesystem::remove_all(dir);
+  const test::TempDir temp;
+  const auto dir = temp / "demo";
   const auto r = test::run_cli("demo --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0);
   const auto report = nlohmann::json::parse(read_file(dir / "report.json"));

@@ -15,6 +15,7 @@
 #include "legtune/io/controller_package.hpp"
 #include "legtune/io/device_settings_file.hpp"
 #include "legtune/io/model_file.hpp"
+#include "support/temp_dir.hpp"
 
 // One golden file per format version: the model file (JSON, version 1), the leg's binary model
 // and its package (model.bin version 1, manifest.json, legtune_model.c) and the device settings
@@ -299,8 +300,8 @@ TEST(GoldenFiles, BinaryModelVersions1And2AreRefused) {
 
 TEST(GoldenFiles, ControllerPackageVersion3) {
   const control::ControllerModel source = test::golden_controller_model();
-  const fs::path dir = fs::temp_directory_path() / "legtune-golden-package";
-  fs::remove_all(dir);
+  const test::TempDir temp;
+  const fs::path dir = temp / "package";
   const io::PackageInfo info{"golden-profile", "golden_model.json", "2026-12-14T12:34:56Z"};
   (void)io::write_controller_package(dir, source, info, true);
   expect_golden("package_v3/manifest.json", file_text(dir / io::kPackageManifestFile));
