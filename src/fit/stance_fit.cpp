@@ -30,21 +30,37 @@ Eigen::VectorXd monomial_row(double x, int order) {
   return r;
 }
 
-/// Σ_k M_k ⊗ φ_k φ_kᵀ, M_k the 3×3 second moments of (−θ, 1, −θ̇) at sample k.
+/// Σ_k M_k ⊗ φ_k φ_kᵀ, M_k the 3×3 second moments of (−θ, 1, −θ̇) at sample k. Every block is
+/// symmetric (φ_k φ_kᵀ is), so each block sums the upper triangle of φ_k φ_kᵀ only, all its entries
+/// at once and one sample after another: the same sums, in the same order, as entry by entry.
 Eigen::MatrixXd assemble_normal(const StanceStatistics& st, const Eigen::MatrixXd& basis) {
-  const int n = static_cast<int>(basis.cols());
-  constexpr int kMax = kMaxPolynomialOrder + 1;
-  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
-  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(kKinds * n, kKinds * n);
-  Small pp(n, n);  // fixed capacity: no allocation per phase sample
+  const int n = static_cast<int>(basis.cols()), pairs = n * (n + 1) / 2;
+  Eigen::MatrixXd products(pairs, st.stance_points);  // φ_i φ_j, i ≤ j, a column per sample
   for (int k = 0; k < st.stance_points; ++k) {
-    const auto phi = basis.row(k);
-    pp.noalias() = phi.transpose() * phi;
-    const double m[kKinds][kKinds] = {{st.theta2[k], -st.theta[k], st.theta_theta_dot[k]},
-                                      {-st.theta[k], st.count[k], -st.theta_dot[k]},
-                                      {st.theta_theta_dot[k], -st.theta_dot[k], st.theta_dot2[k]}};
-    for (int a = 0; a < kKinds; ++a) {
-      for (int b = 0; b < kKinds; ++b) g.block(a * n, b * n, n, n) += m[a][b] * pp;
+    for (int i = 0, p = 0; i < n; ++i) {
+      for (int j = i; j < n; ++j, ++p) products(p, k) = basis(k, i) * basis(k, j);
+    }
+  }
+  // M's upper triangle; −θ and −θ̇ enter as +θ, +θ̇ and the block is negated (exact).
+  const Curve* moment[kKinds][kKinds] = {{&st.theta2, &st.theta, &st.theta_theta_dot},
+                                         {nullptr, &st.count, &st.theta_dot},
+                                         {nullptr, nullptr, &st.theta_dot2}};
+  const double sign[kKinds][kKinds] = {{1, -1, 1}, {0, 1, -1}, {0, 0, 1}};
+  constexpr int kMaxPairs = (kMaxPolynomialOrder + 1) * (kMaxPolynomialOrder + 2) / 2;
+  Eigen::Array<double, Eigen::Dynamic, 1, 0, kMaxPairs, 1> sum(pairs);
+  Eigen::MatrixXd g(kKinds * n, kKinds * n);
+  for (int a = 0; a < kKinds; ++a) {
+    for (int b = a; b < kKinds; ++b) {
+      const Curve& m = *moment[a][b];
+      sum.setZero();
+      for (int k = 0; k < st.stance_points; ++k) sum += m[k] * products.col(k).array();
+      for (int i = 0, p = 0; i < n; ++i) {
+        for (int j = i; j < n; ++j, ++p) {
+          const double v = sign[a][b] * sum[p];
+          g(a * n + i, b * n + j) = g(a * n + j, b * n + i) = v;
+          g(b * n + j, a * n + i) = g(b * n + i, a * n + j) = v;
+        }
+      }
     }
   }
   return g;
@@ -150,6 +166,69 @@ void StanceStatistics::accumulate(const StanceStatistics& o, double sign) {
   tau2 += sign * o.tau2;
 }
 
+namespace {
+
+constexpr Eigen::Index kSamples = static_cast<Eigen::Index>(kPhasePoints);
+
+/// A few consecutive strides of one trial: their angle, velocity and moment columns (each column
+/// kSamples long, stored one after the other).
+struct StrideGroup {
+  const double *angle, *velocity, *moment;
+  Eigen::Index strides;
+};
+
+/// Fixed-size rows [k, k + B) of the per-phase sums, kept in registers while a group's strides are
+/// read: each sum is loaded and stored once per group instead of once per stride, and every stride
+/// is still added in stride order (the same sums, rounded the same way, as stride by stride).
+template <int B>
+using SumRows = Eigen::Array<double, B, 1>;
+
+template <int B>
+SumRows<B> rows_of(const double* block, Eigen::Index stride, Eigen::Index k) {
+  return Eigen::Map<const SumRows<B>>(block + stride * kSamples + k);
+}
+
+template <int B>
+void add_angle_rows(const StrideGroup& g, Eigen::Index k, Curve& sum) {
+  SumRows<B> acc = sum.segment<B>(k);
+  for (Eigen::Index j = 0; j < g.strides; ++j) acc += rows_of<B>(g.angle, j, k);
+  sum.segment<B>(k) = acc;
+}
+
+template <int B>
+void add_product_rows(const StrideGroup& g, Eigen::Index k, StanceStatistics& s) {
+  SumRows<B> sw = s.theta_dot.segment<B>(k), sqq = s.theta2.segment<B>(k),
+             sqw = s.theta_theta_dot.segment<B>(k), sww = s.theta_dot2.segment<B>(k),
+             stq = s.tau_theta.segment<B>(k), stw = s.tau_theta_dot.segment<B>(k),
+             stt = s.tau2.segment<B>(k);
+  for (Eigen::Index j = 0; j < g.strides; ++j) {
+    const SumRows<B> a = rows_of<B>(g.angle, j, k), v = rows_of<B>(g.velocity, j, k),
+                     f = rows_of<B>(g.moment, j, k);
+    sw += v, sqq += a * a, sqw += a * v, sww += v * v;
+    stq += f * a, stw += f * v, stt += f * f;
+  }
+  s.theta_dot.segment<B>(k) = sw, s.theta2.segment<B>(k) = sqq;
+  s.theta_theta_dot.segment<B>(k) = sqw, s.theta_dot2.segment<B>(k) = sww;
+  s.tau_theta.segment<B>(k) = stq, s.tau_theta_dot.segment<B>(k) = stw, s.tau2.segment<B>(k) = stt;
+}
+
+/// θ summed at every phase sample (the swing fit's mean trajectory), the products on the first
+/// `rows` (the stance samples, where the velocity was computed).
+void add_group_sums(const StrideGroup& g, int rows, StanceStatistics& s) {
+  constexpr int kPair = 2;  // one SSE2 register; wider blocks run out of registers
+  static_assert(kSamples % kPair == 0);
+  // Σ τ stride after stride first: the group's moments are then read as one sequential stream
+  // (which the hardware prefetches; read side by side they stall on memory) and are in L1 below.
+  for (Eigen::Index j = 0; j < g.strides; ++j)
+    s.tau.head(rows) += Eigen::Map<const Eigen::VectorXd>(g.moment + j * kSamples, rows);
+  for (Eigen::Index k = 0; k < kSamples; k += kPair) add_angle_rows<kPair>(g, k, s.theta);
+  Eigen::Index k = 0;
+  for (; k + kPair <= rows; k += kPair) add_product_rows<kPair>(g, k, s);
+  if (k < rows) add_product_rows<1>(g, k, s);
+}
+
+}  // namespace
+
 StanceTrajectory stance_trajectory(const Dataset& data, const Trial& trial, Joint joint,
                                    int product_rows) {
   StanceTrajectory out;
@@ -157,27 +236,18 @@ StanceTrajectory stance_trajectory(const Dataset& data, const Trial& trial, Join
   const Channel angle = angle_channel(joint);
   const StrideBlock& theta = trial.channel(angle);
   const StrideBlock& moment = trial.channel(moment_channel(joint));
-  const int rows = std::clamp(product_rows, 0, static_cast<int>(kPhasePoints));
-  StanceStatistics& s = out.sums;
-  Curve w;
-  for (Eigen::Index j = 0; j < theta.cols(); ++j) {
-    stride_velocity(trial, angle, j, w);
-    const double* q = theta.col(j).data();
-    const double* t = moment.col(j).data();
-    s.theta += theta.col(j);  // every sample: the swing fit's mean trajectory
-    // One pass over the stance rows for all products (the inputs are read once).
-    for (int k = 0; k < rows; ++k) {
-      const double qk = q[k], wk = w[k], tk = t[k];
-      s.theta_dot[k] += wk;
-      s.theta2[k] += qk * qk;
-      s.theta_theta_dot[k] += qk * wk;
-      s.theta_dot2[k] += wk * wk;
-      s.tau[k] += tk;
-      s.tau_theta[k] += tk * qk;
-      s.tau_theta_dot[k] += tk * wk;
-      s.tau2[k] += tk * tk;
-    }
+  const int rows = std::clamp(product_rows, 0, static_cast<int>(kSamples));
+  // A few strides at a time: their velocities (each once, on the rows the products use) stay in
+  // L1 and the reads a handful of sequential streams, which the hardware prefetches.
+  constexpr Eigen::Index kGroup = 4;
+  Eigen::Matrix<double, kSamples, kGroup> velocity;
+  for (Eigen::Index j = 0; j < theta.cols(); j += kGroup) {
+    const Eigen::Index n = std::min(kGroup, theta.cols() - j);
+    for (Eigen::Index i = 0; i < n; ++i)
+      stride_velocity(trial, angle, j + i, velocity.col(i), rows);
+    add_group_sums({theta.col(j).data(), velocity.data(), moment.col(j).data(), n}, rows, out.sums);
   }
+  StanceStatistics& s = out.sums;
   out.strides = static_cast<double>(theta.cols());
   s.count.setConstant(out.strides);
   out.toe_off_sum = trial.toe_off_phase.sum();
@@ -306,11 +376,7 @@ StanceFitCache::StanceFitCache(Joint joint, std::vector<StanceTrajectory> trajec
   sample_count_ = stats_.count.head(stats_.stance_points).sum();
   // Interior Bernstein coefficients of K and B on every grid interval (rows 1..order−1).
   const int m = settings_.constraint_grid_points;
-  interval_rows_.clear();
-  for (int i = 0; i + 1 < m; ++i) {
-    interval_rows_.push_back(bernstein_rows(static_cast<double>(i) / (m - 1),
-                                            static_cast<double>(i + 1) / (m - 1), settings_.order));
-  }
+  interval_rows_ = grid_bernstein_rows(m, settings_.order);
   solver_.reserve(kKinds * n, 0, constraint_rows());
   // The column scaling is that of every trajectory; leaving some out keeps it (a diagonal
   // preconditioner need not be exact) so the constraint rows never change with the data.
@@ -348,11 +414,10 @@ void StanceFitCache::rebuild_linear() {
   set_scaled_linear(moment_, sample_count_, scaling_, problem_);
 }
 
-void StanceFitCache::append_row(StanceConstraint kind, double x, int row) {
+void StanceFitCache::append_row(StanceConstraint kind, double x, const Eigen::VectorXd& phi,
+                                int row) {
   const int n = settings_.order + 1;
-  const Eigen::VectorXd phi = legendre_row(x, settings_.order);
-  auto a = problem_.inequality_matrix.row(row);
-  a.setZero();
+  auto a = problem_.inequality_matrix.row(row);  // zero, unscaled (rebuild_constraints)
   double rhs = 0.0;
   switch (kind) {
     case StanceConstraint::kStiffnessMin:
@@ -376,7 +441,6 @@ void StanceFitCache::append_row(StanceConstraint kind, double x, int row) {
       a.segment(0, n) = bounds_.equilibrium_max_rad * phi.transpose();
       break;
   }
-  a = (a.array() * scaling_.transpose().array()).matrix();
   problem_.inequality_rhs[row] = rhs;
 }
 
@@ -389,21 +453,28 @@ int StanceFitCache::constraint_rows() const {
 void StanceFitCache::rebuild_constraints() {
   const int m = settings_.constraint_grid_points, n = settings_.order + 1;
   tables_ = stance_constraint_tables(bounds_, m);
-  problem_.inequality_matrix.resize(constraint_rows(), kKinds * n);
+  problem_.inequality_matrix.setZero(constraint_rows(), kKinds * n);
   problem_.inequality_rhs.resize(constraint_rows());
   problem_.equality_matrix.resize(0, kKinds * n);
   problem_.equality_rhs.resize(0);
   // The layout documented at StanceConstraint: block `kind` of m grid rows, then the Bernstein rows.
   for (int i = 0; i < m; ++i) {
     const double x = static_cast<double>(i) / (m - 1);
+    const Eigen::VectorXd phi = legendre_row(x, settings_.order);
     for (int kind = 0; kind < kStanceConstraintKinds; ++kind)
-      append_row(static_cast<StanceConstraint>(kind), x, kind * m + i);
+      append_row(static_cast<StanceConstraint>(kind), x, phi, kind * m + i);
   }
-  if (!settings_.bound_between_grid_points) return;
+  if (settings_.bound_between_grid_points) append_bernstein_rows();
+  // In the scaled variables (coefficients = D·y): column j times D_j, once for all rows.
+  problem_.inequality_matrix = problem_.inequality_matrix * scaling_.asDiagonal();
+}
+
+void StanceFitCache::append_bernstein_rows() {
   // Between grid points: every interior Bernstein coefficient of K − K_min, B − B_min, B_max − B
   // on the interval ≥ 0. With the grid-point rows (the end coefficients) this makes the bound
   // hold on the whole interval (convex-hull property); the bounds are linear on each interval, so
   // their Bernstein coefficients are their values at the interval's Bernstein abscissae.
+  const int m = settings_.constraint_grid_points, n = settings_.order + 1;
   int row = kStanceConstraintKinds * m;
   for (int kind = 0; kind < 3; ++kind) {
     const std::vector<double>& t = kind == 0   ? tables_.stiffness_min
@@ -414,10 +485,8 @@ void StanceFitCache::rebuild_constraints() {
     for (int i = 0; i + 1 < m; ++i) {
       const double a = static_cast<double>(i) / (m - 1), b = static_cast<double>(i + 1) / (m - 1);
       for (int j = 1; j < settings_.order; ++j, ++row) {
-        auto r = problem_.inequality_matrix.row(row);
-        r.setZero();
-        r.segment(block, n) = sign * interval_rows_[static_cast<std::size_t>(i)].row(j);
-        r = (r.array() * scaling_.transpose().array()).matrix();
+        problem_.inequality_matrix.row(row).segment(block, n) =
+            sign * interval_rows_[static_cast<std::size_t>(i)].row(j);
         problem_.inequality_rhs[row] = sign * table_at(t, a + (b - a) * j / settings_.order);
       }
     }
