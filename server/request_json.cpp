@@ -32,6 +32,14 @@ const json* member(const json& object, std::string_view key, bool required,
 
 json parse_body(const std::string& body) {
   if (body.empty()) return json::object();
+  // The JSON reader lets some invalid UTF-8 through in strings, and then cannot write them back:
+  // an error naming such a key would fail as a 500 instead of reaching the client. The writer's
+  // own check refuses them here.
+  try {
+    (void)json(body).dump();
+  } catch (const json::type_error& e) {
+    throw_bad_request("body", std::string("the body is not valid UTF-8: ") + e.what());
+  }
   bool too_deep = false;
   const json::parser_callback_t limit_depth = [&too_deep](int depth, json::parse_event_t, json&) {
     if (depth > kMaxDepth) too_deep = true;
@@ -41,7 +49,8 @@ json parse_body(const std::string& body) {
   try {
     j = json::parse(body, limit_depth);
   } catch (const json::exception& e) {
-    throw_bad_request("body", std::string("the body is not valid JSON: ") + e.what());
+    // The reader's message quotes the input near the error, possibly cut inside a character.
+    throw_bad_request("body", "the body is not valid JSON: " + quoted_text(e.what(), 400));
   }
   if (too_deep) throw_bad_request("body", "the body nests deeper than 16 levels");
   if (!j.is_object()) throw_bad_request("body", "the body must be a JSON object");

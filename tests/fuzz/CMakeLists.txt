@@ -2,13 +2,16 @@
 # per parser of untrusted input. ctest runs each for a few seconds on its seed corpus
 # (tests/fuzz/corpus/<harness>/); scripts/fuzz runs them longer. New inputs the fuzzer finds go to
 # a scratch folder in the build tree, never into the seed corpus.
-set(LEGTUNE_FUZZ_SECONDS 8 CACHE STRING "seconds each harness runs under ctest (7 harnesses: about a minute in all)")
-set(LEGTUNE_FUZZ_HARNESSES profile model_file device_settings manifest package csv mat)
+set(LEGTUNE_FUZZ_SECONDS 8 CACHE STRING "seconds each harness runs under ctest (8 harnesses: about a minute in all)")
+set(LEGTUNE_FUZZ_HARNESSES profile model_file device_settings manifest package csv mat api_body)
 foreach(name ${LEGTUNE_FUZZ_HARNESSES})
   set(target fuzz_${name})
   add_executable(${target} ${target}.cpp)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${target} PRIVATE legtune::legtune PkgConfig::MATIO legtune_warnings)
+  if(name STREQUAL "api_body")  # the service's request readers
+    target_link_libraries(${target} PRIVATE legtune_server)
+  endif()
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(${target} PRIVATE LEGTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set(scratch ${CMAKE_CURRENT_BINARY_DIR}/found/${name})

@@ -362,6 +362,25 @@ TEST(ServerApi, BodyTooLargeIs413) {
   EXPECT_EQ(r.body["limit_bytes"], 64 * 1024);
 }
 
+TEST(ServerApi, ABodyThatIsNotUtf8Is400NotAServerError) {
+  // fuzz_api_body's first finding: a key with a byte that is not UTF-8 was read, and the error
+  // naming it could not be written: 500 "request failed".
+  Client c = shared().client();
+  const Reply r = c.post_text("/api/patients", "{\"name\": \"x\", \"mass_kg\": 70, \"si\xf4_de\": 1}");
+  EXPECT_EQ(r.status, 400) << r.body.dump();
+  EXPECT_EQ(r.body["field"], "body");
+  EXPECT_EQ(r.body["error"], "the body is not valid UTF-8: [json.exception.type_error.316] "
+                             "invalid UTF-8 byte at index 33: 0x5F");  // where the sequence breaks
+  // Its second: the JSON reader's message quotes the input near the error and may cut it inside
+  // a character; it is quoted with escapes, so the answer can be written.
+  const std::string cut = "{\"x\": \"\xc6\x84\xdd\x96\", \"y\": \xc6\x84 }";
+  const Reply bad = c.post_text("/api/patients", cut);
+  EXPECT_EQ(bad.status, 400) << bad.body.dump();
+  EXPECT_EQ(bad.body["field"], "body");
+  EXPECT_EQ(bad.body["error"].get<std::string>().rfind("the body is not valid JSON: '", 0), 0u)
+      << bad.body.dump();
+}
+
 TEST(ServerApi, StaticFilesAreEmbeddedAndPathsCannotEscape) {
   Client c = shared().client();
   const auto index = c.raw().Get("/");
