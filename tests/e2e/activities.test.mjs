@@ -18,17 +18,19 @@ skipUnlessRunnable();
 const dir = mkdtempSync(join(tmpdir(), 'legtune-activities-'));
 let browser;
 
-/// Rows of subjects AB01 and AB02 whose activity column passes `keep`, with the header.
-async function writeSubset(full, out, keep) {
-  const sink = createWriteStream(out);
+/// Splits `full` in one pass: rows of subjects AB01 and AB02 into `walking` or `sitStand` by
+/// their activity column, each with the header.
+async function splitByActivity(full, walking, sitStand) {
+  const sinks = [createWriteStream(walking), createWriteStream(sitStand)];
   let header = true;
   for await (const line of createInterface({ input: createReadStream(full) })) {
     const [subject, , activity] = line.split(',', 3);
-    if (header || ((subject === 'AB01' || subject === 'AB02') && keep(activity))) sink.write(`${line}\n`);
+    if (header) sinks.forEach((sink) => sink.write(`${line}\n`));
+    else if (subject === 'AB01' || subject === 'AB02') sinks[activity === 'walk' ? 0 : 1].write(`${line}\n`);
     header = false;
   }
-  sink.end();
-  await once(sink, 'finish');
+  for (const sink of sinks) sink.end();
+  await Promise.all(sinks.map((sink) => once(sink, 'finish')));
 }
 
 const walkingCsv = join(dir, 'walking.csv');
@@ -38,8 +40,7 @@ before(async () => {
   const full = join(dir, 'full.csv');
   const made = spawnSync(legtunePath(), ['data', 'export-csv', '--out', full], { encoding: 'utf8' });
   assert.equal(made.status, 0, made.stderr);
-  await writeSubset(full, walkingCsv, (a) => a === 'walk');
-  await writeSubset(full, sitStandCsv, (a) => a !== 'walk');
+  await splitByActivity(full, walkingCsv, sitStandCsv);
   rmSync(full);
   browser = await launchBrowser();
 });
