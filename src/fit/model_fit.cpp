@@ -131,12 +131,17 @@ void GaitModelFitter::build_walking(const Dataset& data) {
   const bool mean_of_subjects = settings.training.source == TrainingSource::kPopulationMean;
   std::array<std::vector<Curve>, 2> swing_trajectories;
   std::array<std::vector<double>, 2> swing_strides;
+  // The constraint rows depend on the settings and the joint's bounds only: one per joint.
+  std::array<std::shared_ptr<const StanceConstraintRows>, 2> rows;
+  for (Joint joint : kProsthesisJoints)
+    rows[joint_slot(joint)] =
+        stance_constraint_rows(settings.stance, settings.stance.bounds[joint_slot(joint)]);
   stance_.reserve(tasks_.size() * 2);
   for (const Task& task : tasks_) {
     for (Joint joint : kProsthesisJoints) {
       const StanceFitCache& c = stance_.emplace_back(
           joint, stance_trajectories(data, task, joint, settings.training), settings.stance,
-          mean_of_subjects);
+          mean_of_subjects, rows[joint_slot(joint)]);
       const StanceStatistics& st = c.statistics();
       swing_trajectories[joint_slot(joint)].push_back(st.theta.cwiseQuotient(st.count));
       swing_strides[joint_slot(joint)].push_back(st.count[0]);
@@ -167,7 +172,8 @@ const StanceFitCache& GaitModelFitter::stance(std::size_t task, Joint joint) con
 }
 
 void GaitModelFitter::set_stance_bounds(Joint joint, const StanceJointBounds& bounds) {
-  for (std::size_t t = 0; t < tasks_.size(); ++t) stance(t, joint).set_bounds(bounds);
+  const auto rows = stance_constraint_rows(settings_.stance, bounds);
+  for (std::size_t t = 0; t < tasks_.size(); ++t) stance(t, joint).set_bounds(bounds, rows);
   settings_.stance.bounds[joint_slot(joint)] = bounds;
 }
 

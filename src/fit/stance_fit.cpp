@@ -197,52 +197,59 @@ void add_angle_rows(const StrideGroup& g, Eigen::Index k, Curve& sum) {
 
 template <int B>
 void add_product_rows(const StrideGroup& g, Eigen::Index k, StanceStatistics& s) {
-  SumRows<B> sw = s.theta_dot.segment<B>(k), sqq = s.theta2.segment<B>(k),
+  SumRows<B> sq = s.theta.segment<B>(k), sw = s.theta_dot.segment<B>(k),
+             st = s.tau.segment<B>(k), sqq = s.theta2.segment<B>(k),
              sqw = s.theta_theta_dot.segment<B>(k), sww = s.theta_dot2.segment<B>(k),
              stq = s.tau_theta.segment<B>(k), stw = s.tau_theta_dot.segment<B>(k),
              stt = s.tau2.segment<B>(k);
   for (Eigen::Index j = 0; j < g.strides; ++j) {
     const SumRows<B> a = rows_of<B>(g.angle, j, k), v = rows_of<B>(g.velocity, j, k),
                      f = rows_of<B>(g.moment, j, k);
-    sw += v, sqq += a * a, sqw += a * v, sww += v * v;
+    sq += a, sw += v, st += f, sqq += a * a, sqw += a * v, sww += v * v;
     stq += f * a, stw += f * v, stt += f * f;
   }
-  s.theta_dot.segment<B>(k) = sw, s.theta2.segment<B>(k) = sqq;
-  s.theta_theta_dot.segment<B>(k) = sqw, s.theta_dot2.segment<B>(k) = sww;
-  s.tau_theta.segment<B>(k) = stq, s.tau_theta_dot.segment<B>(k) = stw, s.tau2.segment<B>(k) = stt;
+  s.theta.segment<B>(k) = sq, s.theta_dot.segment<B>(k) = sw, s.tau.segment<B>(k) = st;
+  s.theta2.segment<B>(k) = sqq, s.theta_theta_dot.segment<B>(k) = sqw;
+  s.theta_dot2.segment<B>(k) = sww, s.tau_theta.segment<B>(k) = stq;
+  s.tau_theta_dot.segment<B>(k) = stw, s.tau2.segment<B>(k) = stt;
 }
 
-/// θ summed at every phase sample (the swing fit's mean trajectory), the products on the first
-/// `rows` (the stance samples, where the velocity was computed).
+/// Every sum on the first `rows` samples (the stance samples, where the velocity was computed),
+/// then θ alone on the others (the swing fit's mean trajectory).
 void add_group_sums(const StrideGroup& g, int rows, StanceStatistics& s) {
   constexpr int kPair = 2;  // one SSE2 register; wider blocks run out of registers
-  static_assert(kSamples % kPair == 0);
-  // Σ τ stride after stride first: the group's moments are then read as one sequential stream
-  // (which the hardware prefetches; read side by side they stall on memory) and are in L1 below.
-  for (Eigen::Index j = 0; j < g.strides; ++j)
-    s.tau.head(rows) += Eigen::Map<const Eigen::VectorXd>(g.moment + j * kSamples, rows);
-  for (Eigen::Index k = 0; k < kSamples; k += kPair) add_angle_rows<kPair>(g, k, s.theta);
   Eigen::Index k = 0;
   for (; k + kPair <= rows; k += kPair) add_product_rows<kPair>(g, k, s);
-  if (k < rows) add_product_rows<1>(g, k, s);
+  if (k < rows) add_product_rows<1>(g, k++, s);
+  for (; k + kPair <= kSamples; k += kPair) add_angle_rows<kPair>(g, k, s.theta);
+  if (k < kSamples) add_angle_rows<1>(g, k, s.theta);
 }
 
-}  // namespace
+/// Asks for strides [first, first + count) of a block (those there are) ahead of their use.
+void prefetch_strides(const StrideBlock& block, Eigen::Index first, Eigen::Index count) {
+  const Eigen::Index end = std::min(first + count, block.cols());
+  if (first >= end) return;
+  const double* p = block.col(first).data();
+  for (Eigen::Index k = 0; k < (end - first) * kSamples; k += 8) __builtin_prefetch(p + k);
+}
 
-StanceTrajectory stance_trajectory(const Dataset& data, const Trial& trial, Joint joint,
-                                   int product_rows) {
-  StanceTrajectory out;
+/// stance_trajectory into `out` (zero sums), so that a vector of trajectories is filled in place.
+void add_trajectory(const Dataset& data, const Trial& trial, Joint joint, int product_rows,
+                    StanceTrajectory& out) {
   out.subject_id = data.subjects().at(trial.subject).id;
   const Channel angle = angle_channel(joint);
   const StrideBlock& theta = trial.channel(angle);
   const StrideBlock& moment = trial.channel(moment_channel(joint));
   const int rows = std::clamp(product_rows, 0, static_cast<int>(kSamples));
   // A few strides at a time: their velocities (each once, on the rows the products use) stay in
-  // L1 and the reads a handful of sequential streams, which the hardware prefetches.
-  constexpr Eigen::Index kGroup = 4;
+  // L1, and the next group's columns are requested while this one is summed (the hardware
+  // prefetcher alone leaves the sums waiting on memory at each group's first reads).
+  constexpr Eigen::Index kGroup = 8;
   Eigen::Matrix<double, kSamples, kGroup> velocity;
   for (Eigen::Index j = 0; j < theta.cols(); j += kGroup) {
     const Eigen::Index n = std::min(kGroup, theta.cols() - j);
+    prefetch_strides(theta, j + kGroup, kGroup);
+    prefetch_strides(moment, j + kGroup, kGroup);
     for (Eigen::Index i = 0; i < n; ++i)
       stride_velocity(trial, angle, j + i, velocity.col(i), rows);
     add_group_sums({theta.col(j).data(), velocity.data(), moment.col(j).data(), n}, rows, out.sums);
@@ -253,6 +260,14 @@ StanceTrajectory stance_trajectory(const Dataset& data, const Trial& trial, Join
   out.toe_off_sum = trial.toe_off_phase.sum();
   s.toe_off_phase = out.toe_off_sum / out.strides;
   s.stance_points = std::isfinite(s.toe_off_phase) ? stance_points_of(s.toe_off_phase) : 0;
+}
+
+}  // namespace
+
+StanceTrajectory stance_trajectory(const Dataset& data, const Trial& trial, Joint joint,
+                                   int product_rows) {
+  StanceTrajectory out;
+  add_trajectory(data, trial, joint, product_rows, out);
   return out;
 }
 
@@ -269,7 +284,7 @@ std::vector<StanceTrajectory> stance_trajectories(const Dataset& data, const Tas
   const int rows = stance_points_of(latest);
   std::vector<StanceTrajectory> out;
   out.reserve(trials.size());
-  for (const Trial* t : trials) out.push_back(stance_trajectory(data, *t, joint, rows));
+  for (const Trial* t : trials) add_trajectory(data, *t, joint, rows, out.emplace_back());
   return out;
 }
 
@@ -322,6 +337,102 @@ StanceConstraintTables stance_constraint_tables(const StanceJointBounds& b, int 
 
 namespace {
 
+/// Grid row `row` of `kind` at x (φ = φ(x)) into zeroed, unscaled rows.
+void add_grid_row(StanceConstraint kind, double x, const Eigen::VectorXd& phi,
+                  const StanceJointBounds& bounds, const StanceConstraintTables& tables, int row,
+                  StanceConstraintRows& out) {
+  const int n = static_cast<int>(phi.size());
+  auto a = out.matrix.row(row);
+  double rhs = 0.0;
+  switch (kind) {
+    case StanceConstraint::kStiffnessMin:
+      a.segment(0, n) = phi.transpose();
+      rhs = table_at(tables.stiffness_min, x);
+      break;
+    case StanceConstraint::kDampingMin:
+      a.segment(2 * n, n) = phi.transpose();
+      rhs = table_at(tables.damping_min, x);
+      break;
+    case StanceConstraint::kDampingMax:
+      a.segment(2 * n, n) = -phi.transpose();
+      rhs = -table_at(tables.damping_max, x);
+      break;
+    case StanceConstraint::kEquilibriumMin:
+      a.segment(n, n) = phi.transpose();
+      a.segment(0, n) = -bounds.equilibrium_min_rad * phi.transpose();
+      break;
+    case StanceConstraint::kEquilibriumMax:
+      a.segment(n, n) = -phi.transpose();
+      a.segment(0, n) = bounds.equilibrium_max_rad * phi.transpose();
+      break;
+  }
+  out.rhs[row] = rhs;
+}
+
+/// The interior Bernstein rows after the grid rows. Between grid points every interior Bernstein
+/// coefficient of K − K_min, B − B_min, B_max − B on the interval ≥ 0: with the grid-point rows
+/// (the end coefficients) the bound holds on the whole interval (convex-hull property); the
+/// bounds are linear on each interval, so their Bernstein coefficients are their values at the
+/// interval's Bernstein abscissae.
+void add_bernstein_rows(int m, int order, const StanceConstraintTables& tables,
+                        StanceConstraintRows& out) {
+  const int n = order + 1;
+  const std::vector<Eigen::MatrixXd> intervals = grid_bernstein_rows(m, order);
+  int row = kStanceConstraintKinds * m;
+  for (int kind = 0; kind < 3; ++kind) {
+    const std::vector<double>& t = kind == 0   ? tables.stiffness_min
+                                   : kind == 1 ? tables.damping_min
+                                               : tables.damping_max;
+    const int block = kind == 0 ? 0 : 2 * n;
+    const double sign = kind == 2 ? -1.0 : 1.0;
+    for (int i = 0; i + 1 < m; ++i) {
+      const double a = static_cast<double>(i) / (m - 1), b = static_cast<double>(i + 1) / (m - 1);
+      for (int j = 1; j < order; ++j, ++row) {
+        out.matrix.row(row).segment(block, n) =
+            sign * intervals[static_cast<std::size_t>(i)].row(j);
+        out.rhs[row] = sign * table_at(t, a + (b - a) * j / order);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+bool StanceConstraintRows::built_for(const StanceFitSettings& s,
+                                     const StanceJointBounds& b) const {
+  return order == s.order && grid_points == s.constraint_grid_points &&
+         between_grid_points == s.bound_between_grid_points && bounds == b;
+}
+
+int stance_constraint_row_count(const StanceFitSettings& s) {
+  const int m = s.constraint_grid_points, interior = std::max(0, s.order - 1);
+  return kStanceConstraintKinds * m + (s.bound_between_grid_points ? 3 * (m - 1) * interior : 0);
+}
+
+std::shared_ptr<const StanceConstraintRows> stance_constraint_rows(
+    const StanceFitSettings& settings, const StanceJointBounds& bounds) {
+  auto out = std::make_shared<StanceConstraintRows>();
+  const int m = settings.constraint_grid_points, n = settings.order + 1;
+  out->order = settings.order;
+  out->grid_points = m;
+  out->between_grid_points = settings.bound_between_grid_points;
+  out->bounds = bounds;
+  out->matrix.setZero(stance_constraint_row_count(settings), kKinds * n);
+  out->rhs.resize(out->matrix.rows());
+  const StanceConstraintTables tables = stance_constraint_tables(bounds, m);
+  // The layout documented at StanceConstraint: block `kind` of m grid rows, then the Bernstein rows.
+  for (int i = 0; i < m; ++i) {
+    const double x = static_cast<double>(i) / (m - 1);
+    const Eigen::VectorXd phi = legendre_row(x, settings.order);
+    for (int kind = 0; kind < kStanceConstraintKinds; ++kind)
+      add_grid_row(static_cast<StanceConstraint>(kind), x, phi, bounds, tables, kind * m + i, *out);
+  }
+  if (settings.bound_between_grid_points) add_bernstein_rows(m, settings.order, tables, *out);
+  return out;
+}
+
+namespace {
+
 StanceTrajectory as_one_trajectory(StanceStatistics stats) {
   StanceTrajectory t;
   t.strides = stats.count.maxCoeff();
@@ -338,7 +449,8 @@ StanceFitCache::StanceFitCache(Joint joint, StanceStatistics stats,
                      settings) {}
 
 StanceFitCache::StanceFitCache(Joint joint, std::vector<StanceTrajectory> trajectories,
-                               const StanceFitSettings& settings, bool mean_of_subjects)
+                               const StanceFitSettings& settings, bool mean_of_subjects,
+                               std::shared_ptr<const StanceConstraintRows> rows)
     : joint_(joint),
       settings_(settings),
       bounds_(settings.bounds[static_cast<std::size_t>(prosthesis_index(joint))]),
@@ -374,9 +486,6 @@ StanceFitCache::StanceFitCache(Joint joint, std::vector<StanceTrajectory> trajec
             .transpose();
   }
   sample_count_ = stats_.count.head(stats_.stance_points).sum();
-  // Interior Bernstein coefficients of K and B on every grid interval (rows 1..order−1).
-  const int m = settings_.constraint_grid_points;
-  interval_rows_ = grid_bernstein_rows(m, settings_.order);
   solver_.reserve(kKinds * n, 0, constraint_rows());
   // The column scaling is that of every trajectory; leaving some out keeps it (a diagonal
   // preconditioner need not be exact) so the constraint rows never change with the data.
@@ -384,7 +493,7 @@ StanceFitCache::StanceFitCache(Joint joint, std::vector<StanceTrajectory> trajec
   scaling_ = unit_column_scaling(normal_, sample_count_);
   set_scaled_hessian(normal_, sample_count_, scaling_, settings_.tikhonov, problem_);
   rebuild_linear();
-  rebuild_constraints();
+  rebuild_constraints(std::move(rows));
 }
 
 StanceStatistics StanceFitCache::combined() const {
@@ -414,83 +523,18 @@ void StanceFitCache::rebuild_linear() {
   set_scaled_linear(moment_, sample_count_, scaling_, problem_);
 }
 
-void StanceFitCache::append_row(StanceConstraint kind, double x, const Eigen::VectorXd& phi,
-                                int row) {
-  const int n = settings_.order + 1;
-  auto a = problem_.inequality_matrix.row(row);  // zero, unscaled (rebuild_constraints)
-  double rhs = 0.0;
-  switch (kind) {
-    case StanceConstraint::kStiffnessMin:
-      a.segment(0, n) = phi.transpose();
-      rhs = table_at(tables_.stiffness_min, x);
-      break;
-    case StanceConstraint::kDampingMin:
-      a.segment(2 * n, n) = phi.transpose();
-      rhs = table_at(tables_.damping_min, x);
-      break;
-    case StanceConstraint::kDampingMax:
-      a.segment(2 * n, n) = -phi.transpose();
-      rhs = -table_at(tables_.damping_max, x);
-      break;
-    case StanceConstraint::kEquilibriumMin:
-      a.segment(n, n) = phi.transpose();
-      a.segment(0, n) = -bounds_.equilibrium_min_rad * phi.transpose();
-      break;
-    case StanceConstraint::kEquilibriumMax:
-      a.segment(n, n) = -phi.transpose();
-      a.segment(0, n) = bounds_.equilibrium_max_rad * phi.transpose();
-      break;
-  }
-  problem_.inequality_rhs[row] = rhs;
-}
+int StanceFitCache::constraint_rows() const { return stance_constraint_row_count(settings_); }
 
-int StanceFitCache::constraint_rows() const {
-  const int m = settings_.constraint_grid_points, interior = std::max(0, settings_.order - 1);
-  return kStanceConstraintKinds * m +
-         (settings_.bound_between_grid_points ? 3 * (m - 1) * interior : 0);
-}
-
-void StanceFitCache::rebuild_constraints() {
-  const int m = settings_.constraint_grid_points, n = settings_.order + 1;
-  tables_ = stance_constraint_tables(bounds_, m);
-  problem_.inequality_matrix.setZero(constraint_rows(), kKinds * n);
-  problem_.inequality_rhs.resize(constraint_rows());
-  problem_.equality_matrix.resize(0, kKinds * n);
+void StanceFitCache::rebuild_constraints(std::shared_ptr<const StanceConstraintRows> rows) {
+  if (!(rows && rows->built_for(settings_, bounds_)))
+    rows = stance_constraint_rows(settings_, bounds_);
+  rows_ = std::move(rows);
+  const int nu = kKinds * (settings_.order + 1);
+  problem_.equality_matrix.resize(0, nu);
   problem_.equality_rhs.resize(0);
-  // The layout documented at StanceConstraint: block `kind` of m grid rows, then the Bernstein rows.
-  for (int i = 0; i < m; ++i) {
-    const double x = static_cast<double>(i) / (m - 1);
-    const Eigen::VectorXd phi = legendre_row(x, settings_.order);
-    for (int kind = 0; kind < kStanceConstraintKinds; ++kind)
-      append_row(static_cast<StanceConstraint>(kind), x, phi, kind * m + i);
-  }
-  if (settings_.bound_between_grid_points) append_bernstein_rows();
   // In the scaled variables (coefficients = D·y): column j times D_j, once for all rows.
-  problem_.inequality_matrix = problem_.inequality_matrix * scaling_.asDiagonal();
-}
-
-void StanceFitCache::append_bernstein_rows() {
-  // Between grid points: every interior Bernstein coefficient of K − K_min, B − B_min, B_max − B
-  // on the interval ≥ 0. With the grid-point rows (the end coefficients) this makes the bound
-  // hold on the whole interval (convex-hull property); the bounds are linear on each interval, so
-  // their Bernstein coefficients are their values at the interval's Bernstein abscissae.
-  const int m = settings_.constraint_grid_points, n = settings_.order + 1;
-  int row = kStanceConstraintKinds * m;
-  for (int kind = 0; kind < 3; ++kind) {
-    const std::vector<double>& t = kind == 0   ? tables_.stiffness_min
-                                   : kind == 1 ? tables_.damping_min
-                                               : tables_.damping_max;
-    const int block = kind == 0 ? 0 : 2 * n;
-    const double sign = kind == 2 ? -1.0 : 1.0;
-    for (int i = 0; i + 1 < m; ++i) {
-      const double a = static_cast<double>(i) / (m - 1), b = static_cast<double>(i + 1) / (m - 1);
-      for (int j = 1; j < settings_.order; ++j, ++row) {
-        problem_.inequality_matrix.row(row).segment(block, n) =
-            sign * interval_rows_[static_cast<std::size_t>(i)].row(j);
-        problem_.inequality_rhs[row] = sign * table_at(t, a + (b - a) * j / settings_.order);
-      }
-    }
-  }
+  problem_.inequality_matrix = rows_->matrix * scaling_.asDiagonal();
+  problem_.inequality_rhs = rows_->rhs;
 }
 
 void StanceFitCache::set_torque_offset(const Curve& offset) {
@@ -500,10 +544,11 @@ void StanceFitCache::set_torque_offset(const Curve& offset) {
   rebuild_linear();
 }
 
-void StanceFitCache::set_bounds(const StanceJointBounds& bounds) {
+void StanceFitCache::set_bounds(const StanceJointBounds& bounds,
+                                std::shared_ptr<const StanceConstraintRows> rows) {
   validate(bounds);
   bounds_ = bounds;
-  rebuild_constraints();
+  rebuild_constraints(std::move(rows));
 }
 
 void StanceFitCache::keep_all() {

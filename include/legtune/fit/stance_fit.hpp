@@ -1,5 +1,6 @@
 #pragma once
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -146,6 +147,23 @@ enum class StanceConstraint {
 };
 inline constexpr int kStanceConstraintKinds = 5;
 
+/// The inequality rows of the stance QP before column scaling, and their right-hand side (row·c ≥
+/// rhs). They depend on the settings and a joint's bounds only, never on the data, so every task's
+/// cache of a joint shares one (built once, read-only).
+struct StanceConstraintRows {
+  int order = 0, grid_points = 0;
+  bool between_grid_points = false;
+  StanceJointBounds bounds;
+  Eigen::MatrixXd matrix;
+  Eigen::VectorXd rhs;
+  /// Whether these are the rows of these settings and bounds.
+  bool built_for(const StanceFitSettings& settings, const StanceJointBounds& bounds) const;
+};
+/// 5 per grid point, plus 3·(order − 1) per grid interval when bound_between_grid_points.
+int stance_constraint_row_count(const StanceFitSettings& settings);
+std::shared_ptr<const StanceConstraintRows> stance_constraint_rows(
+    const StanceFitSettings& settings, const StanceJointBounds& bounds);
+
 class StanceFitCache {
  public:
   /// One group of strides that is never split. Bounds default to settings.bounds for the joint.
@@ -154,13 +172,18 @@ class StanceFitCache {
   /// Per-subject trajectories. `mean_of_subjects`: the training set is the one mean trajectory
   /// over the kept subjects' means (TrainingSource::kPopulationMean), otherwise their pooled
   /// strides. The toe-off phase is that of all trajectories and stays fixed when some are left out.
+  /// `rows`: the constraint rows to share (built here if empty or not built for these settings
+  /// and the joint's bounds).
   StanceFitCache(Joint joint, std::vector<StanceTrajectory> trajectories,
-                 const StanceFitSettings& settings, bool mean_of_subjects = false);
+                 const StanceFitSettings& settings, bool mean_of_subjects = false,
+                 std::shared_ptr<const StanceConstraintRows> rows = {});
 
   /// Replaces the offset added to the reference torque (zero by default). Cheap: no data access.
   void set_torque_offset(const Curve& offset_Nm_kg);
-  /// Replaces the bounds (constraint rows and right-hand side). Throws Error if inconsistent.
-  void set_bounds(const StanceJointBounds& bounds);
+  /// Replaces the bounds (constraint rows and right-hand side; `rows` as in the constructor).
+  /// Throws Error if inconsistent.
+  void set_bounds(const StanceJointBounds& bounds,
+                  std::shared_ptr<const StanceConstraintRows> rows = {});
   /// Solves; `warm_start` seeds the QP with the previous fit's active set.
   const StanceFitResult& solve(bool warm_start = true);
 
@@ -185,11 +208,7 @@ class StanceFitCache {
  private:
   void rebuild_hessian();
   void rebuild_linear();
-  void rebuild_constraints();
-  /// Writes one grid row (unscaled, into a zeroed row); `phi` = φ(x), the basis at the grid point.
-  void append_row(StanceConstraint kind, double x, const Eigen::VectorXd& phi, int row);
-  /// The interior Bernstein rows after the grid rows (unscaled).
-  void append_bernstein_rows();
+  void rebuild_constraints(std::shared_ptr<const StanceConstraintRows> rows);
   void solve_kept(bool warm_start);
   void compute_metrics();
   void keep_all();
@@ -207,9 +226,8 @@ class StanceFitCache {
   Curve offset_ = Curve::Zero();
   StanceStatistics full_stats_;  ///< every trajectory
   StanceStatistics stats_, offset_stats_;  ///< the kept ones, without and with the offset
-  StanceConstraintTables tables_;
-  Eigen::MatrixXd basis_;                       ///< stance_points × (order + 1), at x_k
-  std::vector<Eigen::MatrixXd> interval_rows_;  ///< Bernstein-coefficient rows per grid interval
+  std::shared_ptr<const StanceConstraintRows> rows_;  ///< unscaled, for the current bounds
+  Eigen::MatrixXd basis_;                             ///< stance_points × (order + 1), at x_k
   Eigen::MatrixXd normal_;  ///< Σ over samples of aaᵀ (unscaled, unnormalized)
   Eigen::VectorXd moment_;  ///< Σ over samples of a·τ
   double sample_count_ = 0.0;

@@ -23,6 +23,7 @@ struct StanceJointBounds {
   double damping_max_Nms_per_rad_kg = 0.0;
   double equilibrium_min_rad = 0.0;  ///< θ_min in θ_min·K ≤ P
   double equilibrium_max_rad = 0.0;  ///< θ_max in P ≤ θ_max·K
+  bool operator==(const StanceJointBounds&) const = default;
 };
 
 /// Knee defaults.
