@@ -214,23 +214,30 @@ void add_product_rows(const StrideGroup& g, Eigen::Index k, StanceStatistics& s)
   s.tau_theta_dot.segment<B>(k) = stw, s.tau2.segment<B>(k) = stt;
 }
 
+/// Requests the cache lines of two address ranges a few at a time, spread over the work on the
+/// group before them, so that the requests never queue up on the memory system at once.
+struct Prefetch {
+  const char *a, *b;
+  std::size_t bytes = 0, done = 0;
+  void step(std::size_t lines) {
+    for (const std::size_t end = std::min(bytes, done + 64 * lines); done < end; done += 64) {
+      __builtin_prefetch(a + done);
+      __builtin_prefetch(b + done);
+    }
+  }
+};
+
 /// Every sum on the first `rows` samples (the stance samples, where the velocity was computed),
 /// then θ alone on the others (the swing fit's mean trajectory).
-void add_group_sums(const StrideGroup& g, int rows, StanceStatistics& s) {
+void add_group_sums(const StrideGroup& g, int rows, StanceStatistics& s, Prefetch& next) {
   constexpr int kPair = 2;  // one SSE2 register; wider blocks run out of registers
+  const std::size_t lines = next.bytes / 64 / (kSamples / kPair) + 1;
   Eigen::Index k = 0;
-  for (; k + kPair <= rows; k += kPair) add_product_rows<kPair>(g, k, s);
+  for (; k + kPair <= rows; k += kPair) add_product_rows<kPair>(g, k, s), next.step(lines);
   if (k < rows) add_product_rows<1>(g, k++, s);
-  for (; k + kPair <= kSamples; k += kPair) add_angle_rows<kPair>(g, k, s.theta);
+  for (; k + kPair <= kSamples; k += kPair) add_angle_rows<kPair>(g, k, s.theta), next.step(lines);
   if (k < kSamples) add_angle_rows<1>(g, k, s.theta);
-}
-
-/// Asks for strides [first, first + count) of a block (those there are) ahead of their use.
-void prefetch_strides(const StrideBlock& block, Eigen::Index first, Eigen::Index count) {
-  const Eigen::Index end = std::min(first + count, block.cols());
-  if (first >= end) return;
-  const double* p = block.col(first).data();
-  for (Eigen::Index k = 0; k < (end - first) * kSamples; k += 8) __builtin_prefetch(p + k);
+  next.step(next.bytes / 64 + 1);
 }
 
 /// stance_trajectory into `out` (zero sums), so that a vector of trajectories is filled in place.
@@ -244,15 +251,18 @@ void add_trajectory(const Dataset& data, const Trial& trial, Joint joint, int pr
   // A few strides at a time: their velocities (each once, on the rows the products use) stay in
   // L1, and the next group's columns are requested while this one is summed (the hardware
   // prefetcher alone leaves the sums waiting on memory at each group's first reads).
-  constexpr Eigen::Index kGroup = 8;
+  constexpr Eigen::Index kGroup = 4;
   Eigen::Matrix<double, kSamples, kGroup> velocity;
   for (Eigen::Index j = 0; j < theta.cols(); j += kGroup) {
     const Eigen::Index n = std::min(kGroup, theta.cols() - j);
-    prefetch_strides(theta, j + kGroup, kGroup);
-    prefetch_strides(moment, j + kGroup, kGroup);
+    const Eigen::Index after = std::min(kGroup, std::max<Eigen::Index>(0, theta.cols() - j - n));
+    Prefetch next{reinterpret_cast<const char*>(theta.data() + (j + n) * kSamples),
+                  reinterpret_cast<const char*>(moment.data() + (j + n) * kSamples),
+                  static_cast<std::size_t>(after * kSamples) * sizeof(double)};
     for (Eigen::Index i = 0; i < n; ++i)
       stride_velocity(trial, angle, j + i, velocity.col(i), rows);
-    add_group_sums({theta.col(j).data(), velocity.data(), moment.col(j).data(), n}, rows, out.sums);
+    add_group_sums({theta.col(j).data(), velocity.data(), moment.col(j).data(), n}, rows, out.sums,
+                   next);
   }
   StanceStatistics& s = out.sums;
   out.strides = static_cast<double>(theta.cols());
