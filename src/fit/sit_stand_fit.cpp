@@ -177,6 +177,30 @@ SitStandSums::PhasePowers SitStandSums::phase_powers(const Curve& s, int order) 
   return pw;
 }
 
+namespace {
+
+/// Σ over repetitions of τ g_a s^p at each time sample (column a·(n + 1) + p of `out`), two samples
+/// at a time: τ·g_a and s^p are loaded once for all (a, p), and each sum is still g_a·τ times s^p
+/// added to the previous repetitions' (the same sums as column by column).
+template <int Blocks>
+void add_tau_moments(const SitStandSums::PhasePowers& pw, const Eigen::Ref<const Eigen::MatrixXd>& g,
+                     const Eigen::Ref<const Eigen::VectorXd>& moment, int order,
+                     Eigen::MatrixXd& out) {
+  using Pair = Eigen::Array2d;
+  for (int k = 0; k < kN; k += 2) {
+    const Pair tau = moment.segment<2>(k).array();
+    Pair tg[Blocks];
+    for (int a = 0; a < Blocks; ++a) tg[a] = g.col(a).segment<2>(k).array() * tau;
+    for (int p = 0; p <= order; ++p) {
+      const Pair s = pw.col(p).segment<2>(k).array();
+      for (int a = 0; a < Blocks; ++a)
+        out.col(a * (order + 1) + p).segment<2>(k).array() += tg[a] * s;
+    }
+  }
+}
+
+}  // namespace
+
 void SitStandSums::add_repetition(const PhasePowers& pw, const Curve& f,
                                   const Eigen::Ref<const Eigen::VectorXd>& theta,
                                   const Eigen::Ref<const Eigen::VectorXd>& velocity,
@@ -194,12 +218,10 @@ void SitStandSums::add_repetition(const PhasePowers& pw, const Curve& f,
     for (int c = a; c < b; ++c, ++row) pairs.col(row) = g.col(a).cwiseProduct(g.col(c));
   }
   pair_moments.noalias() += pairs.transpose() * pw;
-  // Σ over repetitions of τ g_a s^p at each time sample: a contiguous column per (a, p).
-  for (int a = 0; a < b; ++a) {
-    const Curve tg = g.col(a).cwiseProduct(moment);
-    for (int p = 0; p <= order; ++p)
-      tau_moments.col(a * (order + 1) + p) += tg.cwiseProduct(pw.col(p));
-  }
+  if (velocity_dependent)
+    add_tau_moments<4>(pw, g, moment, order, tau_moments);
+  else
+    add_tau_moments<3>(pw, g, moment, order, tau_moments);
   tau1 += moment;
   tau2 += moment.cwiseProduct(moment);
   count.array() += 1.0;

@@ -47,25 +47,36 @@ TEST(FitStatistics, TrajectorySumsEqualTheStatisticsOfCopiedStrides) {
 TEST(FitStatistics, OneTrialsSumsEqualBruteForceOnAnyNumberOfRows) {
   // Rows odd and even, stride counts not a multiple of any blocking: each sum is the plain
   // stride-by-stride sum of its products, zero after the rows asked for (θ on every row).
-  for (std::size_t subject : {0u, 3u}) {
+  bool partial_group = false;  // a stride count that is not a whole number of groups of 4
+  for (std::size_t subject : {0u, 1u, 3u}) {
     const Trial& t = *population().find(subject, walking_task(0.8, 5.0));
     for (Joint joint : kProsthesisJoints) {
       const StrideBlock& q = t.channel(angle_channel(joint));
       const StrideBlock& f = t.channel(moment_channel(joint));
       const StrideBlock w = joint_velocity(t, angle_channel(joint));
+      partial_group = partial_group || q.cols() % 4 != 0;
       for (int rows : {0, 77, 90, static_cast<int>(kPhasePoints)}) {
         const StanceStatistics s = stance_trajectory(population(), t, joint, rows).sums;
         for (int k = 0; k < static_cast<int>(kPhasePoints); ++k) {
-          double theta = 0, qw = 0, ff = 0;
-          for (Eigen::Index j = 0; j < q.cols(); ++j)
-            theta += q(k, j), qw += q(k, j) * w(k, j), ff += f(k, j) * f(k, j);
-          EXPECT_DOUBLE_EQ(s.theta[k], theta) << k;  // the same additions in the same order
-          EXPECT_DOUBLE_EQ(s.theta_theta_dot[k], k < rows ? qw : 0.0) << k << " of " << rows;
-          EXPECT_DOUBLE_EQ(s.tau2[k], k < rows ? ff : 0.0) << k << " of " << rows;
+          // The same additions in the same order: equal to the last bit.
+          double theta = 0, w1 = 0, f1 = 0, qq = 0, qw = 0, ww = 0, fq = 0, fw = 0, ff = 0;
+          for (Eigen::Index j = 0; j < q.cols(); ++j) {
+            theta += q(k, j), w1 += w(k, j), f1 += f(k, j);
+            qq += q(k, j) * q(k, j), qw += q(k, j) * w(k, j), ww += w(k, j) * w(k, j);
+            fq += f(k, j) * q(k, j), fw += f(k, j) * w(k, j), ff += f(k, j) * f(k, j);
+          }
+          EXPECT_EQ(s.theta[k], theta) << k;
+          const bool in = k < rows;
+          for (const auto& [sum, brute] :
+               {std::pair{s.theta_dot[k], w1}, {s.tau[k], f1}, {s.theta2[k], qq},
+                {s.theta_theta_dot[k], qw}, {s.theta_dot2[k], ww}, {s.tau_theta[k], fq},
+                {s.tau_theta_dot[k], fw}, {s.tau2[k], ff}})
+            EXPECT_EQ(sum, in ? brute : 0.0) << k << " of " << rows;
         }
       }
     }
   }
+  EXPECT_TRUE(partial_group);
 }
 
 TEST(FitStatistics, SitStandNormalMatrixFromPowerSumsEqualsTheDenseProduct) {
@@ -104,6 +115,47 @@ TEST(FitStatistics, SitStandNormalMatrixFromPowerSumsEqualsTheDenseProduct) {
     // order 4): measured 2e-14 relative on this data; 1e-11 leaves room for other data.
     EXPECT_LT(relative_difference(sums[j][0].normal(), dense), 1e-11) << to_string(joint);
     EXPECT_LT(relative_difference(sums[j][0].tau_rows(), tau_rows), 1e-11) << to_string(joint);
+  }
+}
+
+TEST(FitStatistics, SitStandTauSumsEqualRepetitionByRepetitionSumsAtEveryOrder) {
+  // Σ over repetitions of τ·g_a·s^p at each sample, summed repetition after repetition: equal to
+  // the last bit, for every order and both block layouts (ankle: no f).
+  const Trial& t = *population().find(2, sit_stand_task(Activity::kStandToSit));
+  const SitStandPhaseMap map = sit_stand_phase_map(population());
+  for (int order = 0; order <= kMaxPolynomialOrder; ++order) {
+    for (Joint joint : kProsthesisJoints) {
+      SitStandSums sums(order, joint == Joint::kKnee);
+      const StrideBlock w = joint_velocity(t, angle_channel(joint));
+      const StrideBlock& q = t.channel(angle_channel(joint));
+      const StrideBlock& f = t.channel(moment_channel(joint));
+      std::vector<Curve> s(static_cast<std::size_t>(q.cols())), fk = s;
+      for (Eigen::Index r = 0; r < q.cols(); ++r) {
+        for (int k = 0; k < static_cast<int>(kPhasePoints); ++k) {
+          s[r][k] = map.phase(t.channel(Channel::kThighAngle)(k, r));
+          fk[r][k] = 0.1 * (k % 11);  // any f in [0, 1]
+        }
+        sums.add_repetition(SitStandSums::phase_powers(s[r], order), fk[r], q.col(r), w.col(r),
+                            f.col(r));
+      }
+      const int m = order + 1;
+      for (int k = 0; k < static_cast<int>(kPhasePoints); k += 7) {
+        for (int a = 0; a < sums.blocks(); ++a) {
+          for (int p = 0; p <= order; ++p) {
+            double brute = 0.0;
+            for (Eigen::Index r = 0; r < q.cols(); ++r) {
+              const double g = a == 0                    ? -q(k, r)
+                               : a == 1                  ? 1.0
+                               : a == sums.blocks() - 1 ? -w(k, r)
+                                                         : fk[r][k];
+              brute += g * f(k, r) * std::pow(s[r][k], p);
+            }
+            EXPECT_NEAR(sums.tau_moments(k, a * m + p), brute, 1e-14 * (1.0 + std::abs(brute)))
+                << "order " << order << " block " << a << " power " << p;
+          }
+        }
+      }
+    }
   }
 }
 

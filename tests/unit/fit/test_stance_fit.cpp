@@ -154,6 +154,32 @@ TEST(StanceFit, BoundChangeWarmStartMatchesColdFitAndRaisesHeelStrikeStiffness) 
   EXPECT_NEAR(legendre(warm.coefficients.stiffness, 0.0), 1.25 * k0, 1e-8);
 }
 
+TEST(StanceFit, SharedConstraintRowsAreUsedOnlyForTheBoundsTheyWereBuiltFor) {
+  const auto stats = [] {
+    return stance_trajectories(population(), walking_task(1.0, 5.0), Joint::kKnee, {});
+  };
+  const StanceFitSettings settings;
+  StanceFitCache own(Joint::kKnee, stats(), settings);
+  const auto rows = stance_constraint_rows(settings, settings.bounds[0]);
+  StanceFitCache shared(Joint::kKnee, stats(), settings, false, rows);
+  EXPECT_EQ(shared.last_problem().inequality_matrix, own.last_problem().inequality_matrix);
+  EXPECT_EQ(shared.last_problem().inequality_rhs, own.last_problem().inequality_rhs);
+  EXPECT_EQ(rows->matrix.rows(), own.constraint_rows());
+  // Rows of other bounds (the ankle's) are not taken: the cache builds its own.
+  StanceFitCache mismatched(Joint::kKnee, stats(), settings, false,
+                            stance_constraint_rows(settings, settings.bounds[1]));
+  EXPECT_EQ(mismatched.last_problem().inequality_matrix, own.last_problem().inequality_matrix);
+  EXPECT_EQ(mismatched.last_problem().inequality_rhs, own.last_problem().inequality_rhs);
+  // A bound change with rows built for the new bounds equals a cache built with them.
+  StanceFitSettings stiffer = settings;
+  stiffer.bounds[0].stiffness_min_Nm_per_rad_kg *= 2.0;
+  shared.set_bounds(stiffer.bounds[0], stance_constraint_rows(stiffer, stiffer.bounds[0]));
+  StanceFitCache fresh(Joint::kKnee, stats(), stiffer);
+  EXPECT_EQ(shared.last_problem().inequality_matrix, fresh.last_problem().inequality_matrix);
+  EXPECT_EQ(shared.last_problem().inequality_rhs, fresh.last_problem().inequality_rhs);
+  EXPECT_NE(shared.last_problem().inequality_rhs, own.last_problem().inequality_rhs);
+}
+
 TEST(StanceFit, PooledStridesAndLegendreBasisAreBetterConditioned) {
   const Task task = walking_task(1.0, 0.0);
   StanceFitCache pooled(
