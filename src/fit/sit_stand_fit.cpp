@@ -199,25 +199,89 @@ void add_tau_moments(const SitStandSums::PhasePowers& pw, const Eigen::Ref<const
   }
 }
 
+/// The pair values g_a g_b (a ≤ b) sample by sample: column k holds the pairs at sample k, so that
+/// two consecutive pairs are one SSE2 register (fixed capacity: no heap).
+using PairSamples = Eigen::Matrix<double, Eigen::Dynamic, kN, Eigen::ColMajor, 10, kN>;
+using Packet = Eigen::Array2d;
+
+Packet load(const double* p) { return Eigen::Map<const Packet>(p); }
+
+/// Σ_k pairs(i..i+1, k)·s_k^p for `Cols` columns p of rows i, i+1 and, when `Rows2`, i+2, i+3,
+/// added to `out` — in the order Eigen 3.4's matrix product sums pairsᵀ·s^p (gebp kernel, SSE2
+/// doubles: rows in packets of two, four rows by four columns at a time, then the columns after
+/// the last multiple of four one at a time, then the last two rows). Each entry is one running
+/// sum over k, except (`Split`) the last two rows' entries in the first multiple-of-four columns:
+/// even k in one sum, odd k in another over the first multiple of eight samples, the two added,
+/// then the last samples in order. The same order gives the same sums to the last bit as the
+/// product this replaces (without its copies of both operands), and the sit-stand normal matrix
+/// (condition ~1e10) passes every last bit on to the fitted coefficients. (With one power, order
+/// 0, Eigen takes a matrix-vector product, summed otherwise: there the sums differ in the last
+/// bits from what it gave.)
+template <bool Rows2, int Cols, bool Split>
+void add_pair_block(const PairSamples& pairs, const SitStandSums::PhasePowers& pw, int i, int p,
+                    Eigen::MatrixXd& out) {
+  constexpr int kRowPackets = Rows2 ? 2 : 1;
+  Packet c[kRowPackets][Cols], d[kRowPackets][Cols];
+  for (auto& r : c) for (Packet& x : r) x.setZero();
+  for (auto& r : d) for (Packet& x : r) x.setZero();
+  const int rows = static_cast<int>(pairs.rows());
+  auto step = [&](int k, Packet (&acc)[kRowPackets][Cols]) {
+    for (int q = 0; q < kRowPackets; ++q) {
+      const Packet a = load(pairs.data() + k * rows + i + 2 * q);
+      for (int j = 0; j < Cols; ++j) acc[q][j] += a * pw(k, p + j);
+    }
+  };
+  int k = 0;
+  if (Split) {
+    for (; k + 8 <= kN; k += 2) step(k, c), step(k + 1, d);
+    for (int q = 0; q < kRowPackets; ++q)
+      for (int j = 0; j < Cols; ++j) c[q][j] += d[q][j];
+  }
+  for (; k < kN; ++k) step(k, c);
+  for (int q = 0; q < kRowPackets; ++q) {
+    for (int j = 0; j < Cols; ++j) {
+      out(i + 2 * q, p + j) += c[q][j][0];
+      out(i + 2 * q + 1, p + j) += c[q][j][1];
+    }
+  }
+}
+
+/// out += pairsᵀ·pw (out: pairs × powers), summed as add_pair_block describes. The pair count is
+/// 6 or 10, so the rows are some blocks of four and one last pair.
+void add_pair_moments(const PairSamples& pairs, const SitStandSums::PhasePowers& pw,
+                      Eigen::MatrixXd& out) {
+  const int rows = static_cast<int>(pairs.rows()), cols = static_cast<int>(pw.cols());
+  const int rows4 = rows / 4 * 4, cols4 = cols / 4 * 4;
+  for (int i = 0; i < rows4; i += 4) {
+    for (int p = 0; p < cols4; p += 4) add_pair_block<true, 4, false>(pairs, pw, i, p, out);
+    for (int p = cols4; p < cols; ++p) add_pair_block<true, 1, false>(pairs, pw, i, p, out);
+  }
+  for (int i = rows4; i < rows; i += 2) {
+    for (int p = 0; p < cols4; p += 4) add_pair_block<false, 4, true>(pairs, pw, i, p, out);
+    for (int p = cols4; p < cols; ++p) add_pair_block<false, 1, false>(pairs, pw, i, p, out);
+  }
+}
+
 }  // namespace
 
 void SitStandSums::add_repetition(const PhasePowers& pw, const Curve& f,
                                   const Eigen::Ref<const Eigen::VectorXd>& theta,
                                   const Eigen::Ref<const Eigen::VectorXd>& velocity,
                                   const Eigen::Ref<const Eigen::VectorXd>& moment) {
-  // Fixed-size blocks (no heap): g per sample, then all pair sums Σ g_a g_b s^p as one small
-  // matrix product.
-  using Block = PhasePowers;
+  // Fixed-size blocks (no heap): g per sample, then all pair sums Σ g_a g_b s^p.
   const int b = blocks(), pairs_count = b * (b + 1) / 2;
-  Block g(kN, b), pairs(kN, pairs_count);
+  PhasePowers g(kN, b);
   g.col(0) = -theta;
   g.col(1).setOnes();
   if (velocity_dependent) g.col(2) = f;
   g.col(b - 1) = -velocity;
-  for (int a = 0, row = 0; a < b; ++a) {
-    for (int c = a; c < b; ++c, ++row) pairs.col(row) = g.col(a).cwiseProduct(g.col(c));
+  PairSamples pairs(pairs_count, kN);
+  for (int k = 0; k < kN; ++k) {
+    for (int a = 0, row = 0; a < b; ++a) {
+      for (int c = a; c < b; ++c, ++row) pairs(row, k) = g(k, a) * g(k, c);
+    }
   }
-  pair_moments.noalias() += pairs.transpose() * pw;
+  add_pair_moments(pairs, pw, pair_moments);
   if (velocity_dependent)
     add_tau_moments<4>(pw, g, moment, order, tau_moments);
   else

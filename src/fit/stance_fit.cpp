@@ -240,9 +240,24 @@ void add_group_sums(const StrideGroup& g, int rows, StanceStatistics& s, Prefetc
   next.step(next.bytes / 64 + 1);
 }
 
-/// stance_trajectory into `out` (zero sums), so that a vector of trajectories is filled in place.
+/// The group of strides after [.., from) of a joint's angle and moment: the next ones of this
+/// trial, else the first ones of the trial read next (if any).
+Prefetch group_after(const Trial& trial, Eigen::Index from, Eigen::Index group, Joint joint,
+                     const Trial* following) {
+  const Trial* t = &trial;
+  if (from >= trial.channel(angle_channel(joint)).cols()) t = following, from = 0;
+  if (t == nullptr) return {nullptr, nullptr};
+  const StrideBlock &theta = t->channel(angle_channel(joint)), &moment = t->channel(moment_channel(joint));
+  const Eigen::Index n = std::min(group, theta.cols() - from);
+  return {reinterpret_cast<const char*>(theta.col(from).data()),
+          reinterpret_cast<const char*>(moment.col(from).data()),
+          static_cast<std::size_t>(n * kSamples) * sizeof(double)};
+}
+
+/// stance_trajectory into `out` (zero sums), so that a vector of trajectories is filled in place;
+/// `following`: the trial read after this one, whose first strides are requested at the end.
 void add_trajectory(const Dataset& data, const Trial& trial, Joint joint, int product_rows,
-                    StanceTrajectory& out) {
+                    StanceTrajectory& out, const Trial* following = nullptr) {
   out.subject_id = data.subjects().at(trial.subject).id;
   const Channel angle = angle_channel(joint);
   const StrideBlock& theta = trial.channel(angle);
@@ -255,10 +270,7 @@ void add_trajectory(const Dataset& data, const Trial& trial, Joint joint, int pr
   Eigen::Matrix<double, kSamples, kGroup> velocity;
   for (Eigen::Index j = 0; j < theta.cols(); j += kGroup) {
     const Eigen::Index n = std::min(kGroup, theta.cols() - j);
-    const Eigen::Index after = std::min(kGroup, std::max<Eigen::Index>(0, theta.cols() - j - n));
-    Prefetch next{reinterpret_cast<const char*>(theta.data() + (j + n) * kSamples),
-                  reinterpret_cast<const char*>(moment.data() + (j + n) * kSamples),
-                  static_cast<std::size_t>(after * kSamples) * sizeof(double)};
+    Prefetch next = group_after(trial, j + n, kGroup, joint, following);
     for (Eigen::Index i = 0; i < n; ++i)
       stride_velocity(trial, angle, j + i, velocity.col(i), rows);
     add_group_sums({theta.col(j).data(), velocity.data(), moment.col(j).data(), n}, rows, out.sums,
@@ -294,7 +306,10 @@ std::vector<StanceTrajectory> stance_trajectories(const Dataset& data, const Tas
   const int rows = stance_points_of(latest);
   std::vector<StanceTrajectory> out;
   out.reserve(trials.size());
-  for (const Trial* t : trials) add_trajectory(data, *t, joint, rows, out.emplace_back());
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    add_trajectory(data, *trials[i], joint, rows, out.emplace_back(),
+                   i + 1 < trials.size() ? trials[i + 1] : nullptr);
+  }
   return out;
 }
 

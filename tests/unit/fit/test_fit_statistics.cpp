@@ -159,6 +159,49 @@ TEST(FitStatistics, SitStandTauSumsEqualRepetitionByRepetitionSumsAtEveryOrder) 
   }
 }
 
+TEST(FitStatistics, SitStandPairSumsEqualEigensMatrixProductToTheLastBit) {
+  // The pair sums Σ g_a g_b s^p are accumulated without forming the product pairsᵀ·powers, in the
+  // order Eigen's product sums it (the fitted models were computed that way before, and the
+  // sit-stand normal matrix has condition ~1e10). Against that product, repetition by
+  // repetition, at every order and both block layouts. It would fail if a single sum were
+  // reordered (measured: splitting the last two rows' sums differently changes them).
+  const Trial& t = *population().find(1, sit_stand_task(Activity::kSitToStand));
+  const SitStandPhaseMap map = sit_stand_phase_map(population());
+  for (int order = 0; order <= kMaxPolynomialOrder; ++order) {
+    for (Joint joint : kProsthesisJoints) {
+      SitStandSums sums(order, joint == Joint::kKnee);
+      const int b = sums.blocks();
+      Eigen::MatrixXd product = Eigen::MatrixXd::Zero(b * (b + 1) / 2, 2 * order + 1);
+      const StrideBlock w = joint_velocity(t, angle_channel(joint));
+      const StrideBlock& q = t.channel(angle_channel(joint));
+      for (Eigen::Index r = 0; r < q.cols(); ++r) {
+        Curve s, f;
+        for (int k = 0; k < static_cast<int>(kPhasePoints); ++k) {
+          s[k] = map.phase(t.channel(Channel::kThighAngle)(k, r));
+          f[k] = std::clamp(w(k, r), 0.0, 1.0);
+        }
+        const SitStandSums::PhasePowers pw = SitStandSums::phase_powers(s, order);
+        sums.add_repetition(pw, f, q.col(r), w.col(r), t.channel(moment_channel(joint)).col(r));
+        // As the sums were formed before: fixed-capacity blocks and one product per repetition.
+        SitStandSums::PhasePowers g(kPhasePoints, b), pairs(kPhasePoints, b * (b + 1) / 2);
+        g.col(0) = -q.col(r);
+        g.col(1).setOnes();
+        if (b == 4) g.col(2) = f;
+        g.col(b - 1) = -w.col(r);
+        for (int a = 0, row = 0; a < b; ++a) {
+          for (int c = a; c < b; ++c, ++row) pairs.col(row) = g.col(a).cwiseProduct(g.col(c));
+        }
+        product.noalias() += pairs.transpose() * pw;
+      }
+      // Order 0 has one power: Eigen forms a matrix-vector product, summed in another order.
+      if (order == 0)
+        EXPECT_LT(relative_difference(sums.pair_moments, product), 1e-14) << to_string(joint);
+      else
+        EXPECT_EQ(sums.pair_moments, product) << "order " << order << " " << to_string(joint);
+    }
+  }
+}
+
 TEST(FitStatistics, SitStandPopulationMeanIsHonoured) {
   const SitStandPhaseMap map = sit_stand_phase_map(population());
   TrainingSelection mean{TrainingSource::kPopulationMean, ""};
