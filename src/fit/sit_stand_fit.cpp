@@ -179,26 +179,6 @@ SitStandSums::PhasePowers SitStandSums::phase_powers(const Curve& s, int order) 
 
 namespace {
 
-/// Σ over repetitions of τ g_a s^p at each time sample (column a·(n + 1) + p of `out`), two samples
-/// at a time: τ·g_a and s^p are loaded once for all (a, p), and each sum is still g_a·τ times s^p
-/// added to the previous repetitions' (the same sums as column by column).
-template <int Blocks>
-void add_tau_moments(const SitStandSums::PhasePowers& pw, const Eigen::Ref<const Eigen::MatrixXd>& g,
-                     const Eigen::Ref<const Eigen::VectorXd>& moment, int order,
-                     Eigen::MatrixXd& out) {
-  using Pair = Eigen::Array2d;
-  for (int k = 0; k < kN; k += 2) {
-    const Pair tau = moment.segment<2>(k).array();
-    Pair tg[Blocks];
-    for (int a = 0; a < Blocks; ++a) tg[a] = g.col(a).segment<2>(k).array() * tau;
-    for (int p = 0; p <= order; ++p) {
-      const Pair s = pw.col(p).segment<2>(k).array();
-      for (int a = 0; a < Blocks; ++a)
-        out.col(a * (order + 1) + p).segment<2>(k).array() += tg[a] * s;
-    }
-  }
-}
-
 /// The pair values g_a g_b (a ≤ b) sample by sample: column k holds the pairs at sample k, so that
 /// two consecutive pairs are one SSE2 register (fixed capacity: no heap).
 using PairSamples = Eigen::Matrix<double, Eigen::Dynamic, kN, Eigen::ColMajor, 10, kN>;
@@ -206,9 +186,9 @@ using Packet = Eigen::Array2d;
 
 Packet load(const double* p) { return Eigen::Map<const Packet>(p); }
 
-/// Σ_k pairs(i..i+1, k)·s_k^p for `Cols` columns p of rows i, i+1 and, when `Rows2`, i+2, i+3,
-/// added to `out` — in the order Eigen 3.4's matrix product sums pairsᵀ·s^p (gebp kernel, SSE2
-/// doubles: rows in packets of two, four rows by four columns at a time, then the columns after
+/// Σ_k pairs(i.., k)·s_k^p for `Cols` columns from p and 2·`RowPackets` rows from i, added to
+/// `out` — in the order Eigen 3.4's matrix product sums pairsᵀ·s^p (gebp kernel, SSE2 doubles:
+/// rows in packets of two, four rows by four columns at a time, then the columns after
 /// the last multiple of four one at a time, then the last two rows). Each entry is one running
 /// sum over k, except (`Split`) the last two rows' entries in the first multiple-of-four columns:
 /// even k in one sum, odd k in another over the first multiple of eight samples, the two added,
@@ -217,28 +197,27 @@ Packet load(const double* p) { return Eigen::Map<const Packet>(p); }
 /// (condition ~1e10) passes every last bit on to the fitted coefficients. (With one power, order
 /// 0, Eigen takes a matrix-vector product, summed otherwise: there the sums differ in the last
 /// bits from what it gave.)
-template <bool Rows2, int Cols, bool Split>
+template <int RowPackets, int Cols, bool Split>
 void add_pair_block(const PairSamples& pairs, const SitStandSums::PhasePowers& pw, int i, int p,
                     Eigen::MatrixXd& out) {
-  constexpr int kRowPackets = Rows2 ? 2 : 1;
-  Packet c[kRowPackets][Cols], d[kRowPackets][Cols];
+  Packet c[RowPackets][Cols], d[RowPackets][Cols];
   for (auto& r : c) for (Packet& x : r) x.setZero();
   for (auto& r : d) for (Packet& x : r) x.setZero();
   const int rows = static_cast<int>(pairs.rows());
-  auto step = [&](int k, Packet (&acc)[kRowPackets][Cols]) {
-    for (int q = 0; q < kRowPackets; ++q) {
+  auto step = [&](int k, Packet (&acc)[RowPackets][Cols]) {
+    for (int q = 0; q < RowPackets; ++q) {
       const Packet a = load(pairs.data() + k * rows + i + 2 * q);
       for (int j = 0; j < Cols; ++j) acc[q][j] += a * pw(k, p + j);
     }
   };
   int k = 0;
-  if (Split) {
+  if constexpr (Split) {
     for (; k + 8 <= kN; k += 2) step(k, c), step(k + 1, d);
-    for (int q = 0; q < kRowPackets; ++q)
+    for (int q = 0; q < RowPackets; ++q)
       for (int j = 0; j < Cols; ++j) c[q][j] += d[q][j];
   }
   for (; k < kN; ++k) step(k, c);
-  for (int q = 0; q < kRowPackets; ++q) {
+  for (int q = 0; q < RowPackets; ++q) {
     for (int j = 0; j < Cols; ++j) {
       out(i + 2 * q, p + j) += c[q][j][0];
       out(i + 2 * q + 1, p + j) += c[q][j][1];
@@ -253,13 +232,48 @@ void add_pair_moments(const PairSamples& pairs, const SitStandSums::PhasePowers&
   const int rows = static_cast<int>(pairs.rows()), cols = static_cast<int>(pw.cols());
   const int rows4 = rows / 4 * 4, cols4 = cols / 4 * 4;
   for (int i = 0; i < rows4; i += 4) {
-    for (int p = 0; p < cols4; p += 4) add_pair_block<true, 4, false>(pairs, pw, i, p, out);
-    for (int p = cols4; p < cols; ++p) add_pair_block<true, 1, false>(pairs, pw, i, p, out);
+    for (int p = 0; p < cols4; p += 4) add_pair_block<2, 4, false>(pairs, pw, i, p, out);
+    for (int p = cols4; p < cols; ++p) add_pair_block<2, 1, false>(pairs, pw, i, p, out);
   }
-  for (int i = rows4; i < rows; i += 2) {
-    for (int p = 0; p < cols4; p += 4) add_pair_block<false, 4, true>(pairs, pw, i, p, out);
-    for (int p = cols4; p < cols; ++p) add_pair_block<false, 1, false>(pairs, pw, i, p, out);
+  const int last = rows4;  // the last two rows
+  for (int p = 0; p < cols4; p += 4) add_pair_block<1, 4, true>(pairs, pw, last, p, out);
+  for (int p = cols4; p < cols; ++p) add_pair_block<1, 1, false>(pairs, pw, last, p, out);
+}
+
+/// A repetition's sums for a joint with `Blocks` blocks g = (−θ, 1, [f], −θ̇), two samples at a
+/// time: the pair values g_a g_b (for the pair sums Σ g_a g_b s^p after the loop), and the τ sums,
+/// Σ over repetitions of τ g_a s^p at each time sample (column a·(n + 1) + p of tau_moments)
+/// with τ·g_a and s^p loaded once for all (a, p) — each still g_a·τ times s^p added to the
+/// previous repetitions'.
+template <int Blocks>
+void add_regressor_sums(const SitStandSums::PhasePowers& pw, const Curve& f,
+                        const Eigen::Ref<const Eigen::VectorXd>& theta,
+                        const Eigen::Ref<const Eigen::VectorXd>& velocity,
+                        const Eigen::Ref<const Eigen::VectorXd>& moment, SitStandSums& sums) {
+  constexpr int kPairs = Blocks * (Blocks + 1) / 2;
+  const int m = sums.order + 1;
+  PairSamples pairs(kPairs, kN);
+  for (int k = 0; k < kN; k += 2) {
+    Packet g[Blocks];
+    g[0] = -load(theta.data() + k), g[1].setOnes(), g[Blocks - 1] = -load(velocity.data() + k);
+    if constexpr (Blocks == 4) g[2] = load(f.data() + k);
+    double* column = pairs.data() + k * kPairs;  // samples k and k + 1
+    for (int a = 0, row = 0; a < Blocks; ++a) {
+      for (int c = a; c < Blocks; ++c, ++row) {
+        const Packet v = g[a] * g[c];
+        column[row] = v[0], column[kPairs + row] = v[1];
+      }
+    }
+    const Packet tau = load(moment.data() + k);
+    Packet tg[Blocks];
+    for (int a = 0; a < Blocks; ++a) tg[a] = g[a] * tau;
+    for (int p = 0; p < m; ++p) {
+      const Packet s = load(&pw(k, p));
+      for (int a = 0; a < Blocks; ++a)
+        sums.tau_moments.col(a * m + p).segment<2>(k).array() += tg[a] * s;
+    }
   }
+  add_pair_moments(pairs, pw, sums.pair_moments);
 }
 
 }  // namespace
@@ -268,24 +282,10 @@ void SitStandSums::add_repetition(const PhasePowers& pw, const Curve& f,
                                   const Eigen::Ref<const Eigen::VectorXd>& theta,
                                   const Eigen::Ref<const Eigen::VectorXd>& velocity,
                                   const Eigen::Ref<const Eigen::VectorXd>& moment) {
-  // Fixed-size blocks (no heap): g per sample, then all pair sums Σ g_a g_b s^p.
-  const int b = blocks(), pairs_count = b * (b + 1) / 2;
-  PhasePowers g(kN, b);
-  g.col(0) = -theta;
-  g.col(1).setOnes();
-  if (velocity_dependent) g.col(2) = f;
-  g.col(b - 1) = -velocity;
-  PairSamples pairs(pairs_count, kN);
-  for (int k = 0; k < kN; ++k) {
-    for (int a = 0, row = 0; a < b; ++a) {
-      for (int c = a; c < b; ++c, ++row) pairs(row, k) = g(k, a) * g(k, c);
-    }
-  }
-  add_pair_moments(pairs, pw, pair_moments);
   if (velocity_dependent)
-    add_tau_moments<4>(pw, g, moment, order, tau_moments);
+    add_regressor_sums<4>(pw, f, theta, velocity, moment, *this);
   else
-    add_tau_moments<3>(pw, g, moment, order, tau_moments);
+    add_regressor_sums<3>(pw, f, theta, velocity, moment, *this);
   tau1 += moment;
   tau2 += moment.cwiseProduct(moment);
   count.array() += 1.0;
