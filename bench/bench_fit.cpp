@@ -19,8 +19,8 @@ namespace {
 using namespace legtune;
 using namespace legtune::fit;
 
-const Dataset& data() {
-  static const Dataset d = generate_synthetic_population();
+const data::Dataset& data() {
+  static const data::Dataset d = data::generate_synthetic_population();
   return d;
 }
 
@@ -51,7 +51,7 @@ BENCHMARK(BM_StanceQpCold)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 // A whole stance fit (QP + metrics) after a push-off-like torque offset, warm-started.
 void BM_StanceRefitAfterTorqueOffset(benchmark::State& state) {
   StanceFitCache c = stance_cache(Joint::kAnkle);
-  Curve psi[2];
+  data::Curve psi[2];
   for (int k = 0; k < psi[0].size(); ++k) {
     const double s = phase_at(static_cast<std::size_t>(k));
     psi[0][k] = -0.2 * std::exp(-std::pow((s - 0.5) / 0.05, 2));

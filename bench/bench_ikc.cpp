@@ -8,13 +8,13 @@
 
 namespace {
 
-const legtune::Dataset& population() {
-  static const legtune::Dataset data = legtune::generate_synthetic_population();
+const legtune::data::Dataset& population() {
+  static const legtune::data::Dataset data = legtune::data::generate_synthetic_population();
   return data;
 }
 
 void BM_IkcWholeStudy(benchmark::State& state) {
-  const legtune::Dataset& data = population();
+  const legtune::data::Dataset& data = population();
   for (auto _ : state) {
     for (legtune::analysis::IkcKind kind : {legtune::analysis::IkcKind::kKinetic, legtune::analysis::IkcKind::kKinematic}) {
       legtune::analysis::IkcSettings settings;
@@ -28,7 +28,7 @@ BENCHMARK(BM_IkcWholeStudy)->Unit(benchmark::kMillisecond);
 
 // The parts, to see where the time goes.
 void BM_IkcMeansAndRmses(benchmark::State& state) {
-  const legtune::Dataset& data = population();
+  const legtune::data::Dataset& data = population();
   for (auto _ : state) {
     legtune::analysis::IkcStudy study = legtune::analysis::run_ikc_study(data);
     benchmark::DoNotOptimize(study);

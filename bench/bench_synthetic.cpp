@@ -9,7 +9,7 @@ namespace {
 
 void BM_GenerateSyntheticPopulation(benchmark::State& state) {
   for (auto _ : state) {
-    benchmark::DoNotOptimize(legtune::generate_synthetic_population());
+    benchmark::DoNotOptimize(legtune::data::generate_synthetic_population());
   }
 }
 

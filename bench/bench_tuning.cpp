@@ -13,7 +13,7 @@ namespace {
 using legtune::tuning::ClinicalParameters;
 
 legtune::tuning::TuningSession& session() {
-  static const legtune::Dataset data = legtune::generate_synthetic_population();
+  static const legtune::data::Dataset data = legtune::data::generate_synthetic_population();
   static legtune::tuning::TuningSession s(data);
   return s;
 }

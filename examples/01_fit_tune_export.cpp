@@ -51,9 +51,9 @@ void save_and_export(const tuning::TuningSession& session, const tuning::Profile
 /// One walking trial as the leg's logger would record it at 200 Hz, in the Open-Source Leg's
 /// units: radians, and the load cell's axial force Fz, which reads NEGATIVE when the leg is loaded
 /// (legtune's load is positive when loaded; example 02 converts).
-void write_osl_log(const Dataset& data, const std::filesystem::path& path) {
+void write_osl_log(const data::Dataset& data, const std::filesystem::path& path) {
   const std::size_t subject = 0;
-  const Trial* trial = data.find(subject, walking_task(1.0, 0.0));
+  const data::Trial* trial = data.find(subject, walking_task(1.0, 0.0));
   const auto ticks = assess::resample_trial(*trial, data.subjects()[subject].mass_kg);
   std::string csv =
       "time_s,knee_angle_rad,knee_velocity_rad_s,ankle_angle_rad,ankle_velocity_rad_s,"
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(out);
   try {
     // 1. Data: the embedded synthetic population (or a path to a Reznick et al. .mat or a CSV).
-    const Dataset data = load_dataset("synthetic");
+    const data::Dataset data = data::load_dataset("synthetic");
 
     // 2. A tuning session fits the untuned (normative) model once and keeps every fit's cache.
     tuning::TuningSession session(data);

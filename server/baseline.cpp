@@ -10,6 +10,10 @@
 
 namespace legtune::server {
 
+using data::Dataset;
+using data::kSyntheticLabel;
+using data::load_dataset;
+
 using nlohmann::json;
 
 std::string_view to_string(Baseline::State state) {

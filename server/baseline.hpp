@@ -41,7 +41,7 @@ class Baseline {
   void require_ready() const;
 
   // Only once ready:
-  const Dataset& data() const { return *data_; }
+  const data::Dataset& data() const { return *data_; }
   const tuning::TuningSession& session() const { return *session_; }
   const std::vector<assess::ReferenceTask>& reference() const { return reference_; }
   /// The baseline's plot data, serialized once, and its ETag.
@@ -59,7 +59,7 @@ class Baseline {
   nlohmann::json data_json_ = nullptr;
   std::optional<double> fit_ms_;
 
-  std::unique_ptr<Dataset> data_;
+  std::unique_ptr<data::Dataset> data_;
   std::unique_ptr<tuning::TuningSession> session_;
   std::vector<assess::ReferenceTask> reference_;
   std::string plots_text_, plots_etag_;

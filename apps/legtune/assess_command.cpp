@@ -14,6 +14,12 @@
 #include "legtune/io/model_file.hpp"
 
 namespace legtune::cli {
+
+using data::Dataset;
+using data::kSyntheticLabel;
+using data::load_dataset;
+using data::LoadSettings;
+
 namespace {
 
 struct AssessOptions {

@@ -28,6 +28,6 @@ void register_serve_command(CLI::App& app);
 /// Adds `--data PATH` ("synthetic" or omitted selects the embedded synthetic population).
 CLI::Option* add_data_option(CLI::App* cmd, std::string& spec);
 /// Adds the file-loader settings (--mat-signs, --default-mass-kg, --drop-non-finite-strides).
-void add_load_options(CLI::App* cmd, LoadSettings& settings);
+void add_load_options(CLI::App* cmd, data::LoadSettings& settings);
 
 }  // namespace legtune::cli

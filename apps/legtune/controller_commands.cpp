@@ -16,6 +16,12 @@
 #include "legtune/io/model_file.hpp"
 
 namespace legtune::cli {
+
+using data::Dataset;
+using data::kSyntheticLabel;
+using data::load_dataset;
+using data::Trial;
+
 namespace {
 
 /// "1.0,5" → walking task (1.0 m/s, +5 deg). Exactly two finite numbers: "1.0,0,5" is an error.

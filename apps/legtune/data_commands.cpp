@@ -9,6 +9,17 @@
 
 namespace legtune::cli {
 
+using data::Dataset;
+using data::dataset_summary_json;
+using data::dataset_summary_text;
+using data::load_dataset;
+using data::LoadSettings;
+using data::MatVersion;
+using data::NonFiniteStrides;
+using data::parse_mat_sign_convention;
+using data::write_csv;
+using data::write_reznick_mat;
+
 CLI::Option* add_data_option(CLI::App* cmd, std::string& spec) {
   return cmd->add_option("--data", spec,
                          "data set: a Normalized.mat or CSV file, or 'synthetic' (default: the "

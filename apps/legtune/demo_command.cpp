@@ -12,6 +12,14 @@
 
 namespace legtune::cli {
 
+using data::Dataset;
+using data::dataset_summary_json;
+using data::dataset_summary_text;
+using data::generate_synthetic_population;
+using data::kSyntheticLabel;
+using data::sit_stand_landmarks;
+using data::walking_landmarks;
+
 void register_demo_command(CLI::App& app) {
   struct Options {
     std::string out = "legtune-demo";

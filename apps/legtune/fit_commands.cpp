@@ -20,6 +20,11 @@
 #include "legtune/tuning/session.hpp"
 
 namespace legtune::cli {
+
+using data::Dataset;
+using data::kSyntheticLabel;
+using data::load_dataset;
+
 namespace {
 
 using nlohmann::json;

@@ -9,6 +9,12 @@
 #include "legtune/data/load.hpp"
 
 namespace legtune::cli {
+
+using data::Dataset;
+using data::load_dataset;
+using data::LoadSettings;
+using data::Subject;
+
 namespace {
 
 struct IkcOptions {

@@ -7,6 +7,21 @@
 #include "legtune/core/units.hpp"
 
 namespace legtune::analysis {
+
+using data::angle_channel;
+using data::Channel;
+using data::Curve;
+using data::Dataset;
+using data::index_of;
+using data::leave_one_out_mean;
+using data::mean_of_strides;
+using data::moment_channel;
+using data::split_halves;
+using data::StrideBlock;
+using data::StrideSplit;
+using data::Subject;
+using data::Trial;
+
 namespace {
 
 constexpr std::size_t kJointCount = kIkcJoints.size();

@@ -13,6 +13,10 @@
 #include "legtune/plot/svg_document.hpp"
 
 namespace legtune::analysis {
+
+using data::Curve;
+using data::kSyntheticLabel;
+
 namespace {
 
 using plot::Document;

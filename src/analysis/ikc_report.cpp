@@ -8,6 +8,10 @@
 #include "legtune/data/synthetic.hpp"
 
 namespace legtune::analysis {
+
+using data::Dataset;
+using data::kSyntheticLabel;
+
 namespace {
 
 using nlohmann::json;

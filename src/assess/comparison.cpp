@@ -11,6 +11,9 @@
 #include "legtune/plot/svg_chart.hpp"
 
 namespace legtune::assess {
+
+using data::Curve;
+
 namespace {
 
 constexpr int kN = static_cast<int>(kPhasePoints);

@@ -9,6 +9,13 @@
 #include "legtune/core/units.hpp"
 
 namespace legtune::assess {
+
+using data::Channel;
+using data::Dataset;
+using data::joint_velocity;
+using data::StrideBlock;
+using data::Trial;
+
 namespace {
 
 using control::ControllerOutputs;

@@ -6,6 +6,10 @@
 #include "legtune/control/joint_law.hpp"
 
 namespace legtune::assess {
+
+using data::Curve;
+using data::Dataset;
+
 namespace {
 
 constexpr int kN = static_cast<int>(kPhasePoints);

@@ -6,6 +6,9 @@
 #include "legtune/core/units.hpp"
 
 namespace legtune::assess {
+
+using data::Curve;
+
 namespace {
 
 using nlohmann::json;

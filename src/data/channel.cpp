@@ -1,6 +1,6 @@
 #include "legtune/data/channel.hpp"
 
-namespace legtune {
+namespace legtune::data {
 
 std::string_view to_string(Channel channel) {
   switch (channel) {
@@ -53,4 +53,4 @@ Channel moment_channel(Joint joint) {
   return Channel::kKneeMoment;
 }
 
-}  // namespace legtune
+}  // namespace legtune::data

@@ -15,7 +15,7 @@
 #include "legtune/data/sign_check.hpp"
 #include "loader_common.hpp"
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 // Column positions in kCsvColumns; the channels follow in Channel order from kFirstChannelColumn.
@@ -508,4 +508,4 @@ void write_csv(const Dataset& data, const std::filesystem::path& path) {
   write_file_atomically(path, to_csv(data));
 }
 
-}  // namespace legtune
+}  // namespace legtune::data

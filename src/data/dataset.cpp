@@ -6,7 +6,7 @@
 
 #include "legtune/core/error.hpp"
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 bool task_order(const Task& a, const Task& b) {
@@ -230,4 +230,4 @@ double estimated_stride_duration_s(double speed_mps) {
   return 1.10 * std::pow(std::max(speed_mps, 0.1), -0.6);
 }
 
-}  // namespace legtune
+}  // namespace legtune::data

@@ -3,7 +3,7 @@
 #include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 int index_at(double phase) { return static_cast<int>(phase * static_cast<double>(kPhasePoints)); }
@@ -94,4 +94,4 @@ nlohmann::json to_json(const SitStandLandmarks& l) {
           {"duration_s", l.duration_s}};
 }
 
-}  // namespace legtune
+}  // namespace legtune::data

@@ -10,7 +10,7 @@
 #include "legtune/data/reznick_mat.hpp"
 #include "legtune/data/synthetic.hpp"
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 constexpr std::string_view kSyntheticPrefix = "synthetic:";
@@ -52,4 +52,4 @@ Dataset load_dataset(std::string_view spec) {
   return load_dataset(spec, LoadSettings{});
 }
 
-}  // namespace legtune
+}  // namespace legtune::data

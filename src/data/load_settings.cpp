@@ -6,7 +6,7 @@
 
 #include "legtune/core/error.hpp"
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 constexpr std::array<std::pair<MatSignConvention, std::string_view>, 3> kConventionNames = {{
@@ -57,4 +57,4 @@ std::optional<MatSignConvention> parse_mat_sign_convention(std::string_view text
   return std::nullopt;
 }
 
-}  // namespace legtune
+}  // namespace legtune::data

@@ -5,7 +5,7 @@
 #include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
 
-namespace legtune::detail {
+namespace legtune::data::detail {
 
 double estimated_duration_s(const Task& task, const LoadSettings& settings) {
   return task.activity == Activity::kWalk ? estimated_stride_duration_s(task.speed_mps)
@@ -112,4 +112,4 @@ void check_plausible(const Dataset& data, const LoadSettings& settings) {
   }
 }
 
-}  // namespace legtune::detail
+}  // namespace legtune::data::detail

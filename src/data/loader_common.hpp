@@ -8,7 +8,7 @@
 #include "legtune/data/dataset.hpp"
 #include "legtune/data/load_settings.hpp"
 
-namespace legtune::detail {
+namespace legtune::data::detail {
 
 /// Stride (or motion) duration used when the file has none.
 double estimated_duration_s(const Task& task, const LoadSettings& settings);
@@ -32,4 +32,4 @@ void check_plausible(const Dataset& data, const LoadSettings& settings);
 /// Note for `count` strides whose duration was estimated ("" if none).
 std::string duration_note(std::size_t count, std::string_view why, const LoadSettings& settings);
 
-}  // namespace legtune::detail
+}  // namespace legtune::data::detail

@@ -22,7 +22,7 @@
 // per element, for a struct the field-name length, the names and one miMATRIX per element and
 // field (column-major).
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 constexpr std::uint32_t kMiInt8 = 1;
@@ -186,7 +186,7 @@ class Walker {
  public:
   Walker(Reader& r, std::string file, bool swap) : r_(r), file_(std::move(file)), swap_(swap) {}
 
-  std::uint32_t u32(const char* p) const { return legtune::u32(p, swap_); }
+  std::uint32_t u32(const char* p) const { return data::u32(p, swap_); }
 
   /// The tag of an element that must fit in `left` bytes (which it then takes from).
   Tag tag(std::uint64_t& left, const std::string& where) {
@@ -426,4 +426,4 @@ void check_mat_v5_structure(const std::filesystem::path& path, std::uint64_t max
   }
 }
 
-}  // namespace legtune
+}  // namespace legtune::data

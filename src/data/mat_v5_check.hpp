@@ -14,7 +14,7 @@
 // Errors name the file, the variable path (Normalized.AB01.Walk), what was declared and what the
 // file holds.
 
-namespace legtune {
+namespace legtune::data {
 
 /// Before matio opens a file: its 128-byte header must be a v5 or v7.3 one (version 0x0100 or
 /// 0x0200, endian mark "IM" or "MI" at bytes 124-127). matio tries any other file as MAT v4,
@@ -24,4 +24,4 @@ void check_mat_header(const std::filesystem::path& path);
 
 void check_mat_v5_structure(const std::filesystem::path& path, std::uint64_t max_bytes);
 
-}  // namespace legtune
+}  // namespace legtune::data

@@ -9,7 +9,7 @@
 #include "legtune/core/error.hpp"
 #include "legtune/core/phase.hpp"
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 using Index = Eigen::Index;
@@ -130,4 +130,4 @@ Eigen::MatrixXd resample_to_phase_grid(std::span<const double> x,
   return out;
 }
 
-}  // namespace legtune
+}  // namespace legtune::data

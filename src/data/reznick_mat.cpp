@@ -17,7 +17,7 @@
 #include "loader_common.hpp"
 #include "mat_v5_check.hpp"
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 constexpr std::size_t kPlanes = 3;
@@ -667,4 +667,4 @@ void write_reznick_mat(const Dataset& data, const std::filesystem::path& path, M
   });
 }
 
-}  // namespace legtune
+}  // namespace legtune::data

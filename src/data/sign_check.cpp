@@ -4,7 +4,7 @@
 
 #include "legtune/core/phase.hpp"
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 /// The signed value of largest magnitude of a curve over phases [from, to).
@@ -73,4 +73,4 @@ std::vector<std::string> sign_check_notes(const SignCheck& c) {
   return notes;
 }
 
-}  // namespace legtune
+}  // namespace legtune::data

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 nlohmann::json task_json(const Dataset& data, std::size_t ti) {
@@ -85,4 +85,4 @@ std::string dataset_summary_text(const Dataset& data) {
   return out;
 }
 
-}  // namespace legtune
+}  // namespace legtune::data

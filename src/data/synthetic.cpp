@@ -12,7 +12,7 @@
 // docs/synthetic-population.md. Curves are sums of smooth bumps on a canonical phase u whose toe-off
 // sits at 61 %; each stride's phase s is warped onto u so that its own toe-off lands there.
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 // ---- Deterministic randomness (own generator: std distributions differ between libraries) ----
@@ -567,4 +567,4 @@ Dataset generate_synthetic_population(const SyntheticSettings& settings) {
   return data;
 }
 
-}  // namespace legtune
+}  // namespace legtune::data

@@ -8,6 +8,14 @@
 #include "legtune/core/error.hpp"
 
 namespace legtune::fit {
+
+using data::angle_channel;
+using data::Channel;
+using data::Curve;
+using data::Dataset;
+using data::moment_channel;
+using data::Trial;
+
 namespace {
 
 std::size_t joint_slot(Joint joint) {

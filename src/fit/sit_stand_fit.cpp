@@ -12,6 +12,18 @@
 #include "legtune/fit/least_squares.hpp"
 
 namespace legtune::fit {
+
+using data::angle_channel;
+using data::Channel;
+using data::Curve;
+using data::Dataset;
+using data::joint_velocity;
+using data::mean_of_strides;
+using data::moment_channel;
+using data::stride_velocity;
+using data::StrideBlock;
+using data::Trial;
+
 namespace {
 
 constexpr int kN = static_cast<int>(kPhasePoints);

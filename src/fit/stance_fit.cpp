@@ -13,6 +13,16 @@
 #include "legtune/fit/least_squares.hpp"
 
 namespace legtune::fit {
+
+using data::angle_channel;
+using data::Channel;
+using data::Curve;
+using data::Dataset;
+using data::moment_channel;
+using data::stride_velocity;
+using data::StrideBlock;
+using data::Trial;
+
 namespace {
 
 constexpr int kKinds = 3;  // coefficient blocks: K, P, B

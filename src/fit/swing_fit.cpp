@@ -12,6 +12,10 @@
 #include "legtune/fit/stance_fit.hpp"
 
 namespace legtune::fit {
+
+using data::Curve;
+using data::Dataset;
+
 namespace {
 
 double normalized(double x, double lo, double hi) {

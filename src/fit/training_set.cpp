@@ -6,6 +6,16 @@
 #include "legtune/core/gait_model.hpp"
 
 namespace legtune::fit {
+
+using data::angle_channel;
+using data::Channel;
+using data::Dataset;
+using data::joint_velocity;
+using data::mean_of_strides;
+using data::moment_channel;
+using data::StrideBlock;
+using data::Trial;
+
 namespace {
 
 void append(StrideBlock& to, const StrideBlock& block) {

@@ -6,6 +6,9 @@
 #include "legtune/core/units.hpp"
 
 namespace legtune::tuning {
+
+using data::Curve;
+
 namespace {
 
 constexpr int kN = static_cast<int>(kPhasePoints);

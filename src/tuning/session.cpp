@@ -7,6 +7,10 @@
 #include "legtune/tuning/adjustments.hpp"
 
 namespace legtune::tuning {
+
+using data::Curve;
+using data::Dataset;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;

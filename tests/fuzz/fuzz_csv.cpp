@@ -8,8 +8,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   legtune::fuzz::expect_only_errors([&] {
-    (void)legtune::parse_csv(legtune::fuzz::as_text(data, size), "fuzz.csv",
-                             legtune::LoadSettings{});
+    (void)legtune::data::parse_csv(legtune::fuzz::as_text(data, size), "fuzz.csv",
+                                   legtune::data::LoadSettings{});
   });
   return 0;
 }

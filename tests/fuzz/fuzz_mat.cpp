@@ -43,6 +43,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size > 0 && std::fwrite(data, 1, size, f) != size) legtune::fuzz::fail("short write");
   std::fclose(f);
   legtune::fuzz::expect_only_errors(
-      [&] { (void)legtune::read_reznick_mat(file, legtune::LoadSettings{}); });
+      [&] { (void)legtune::data::read_reznick_mat(file, legtune::data::LoadSettings{}); });
   return 0;
 }

@@ -28,7 +28,7 @@ enum class IkcKind { kKinetic, kKinematic };
 std::string_view to_string(IkcKind kind);  ///< "kinetic", "kinematic"
 std::optional<IkcKind> parse_ikc_kind(std::string_view text);
 /// The channel the study reads for a joint: its moment (kinetic) or its angle (kinematic).
-Channel ikc_channel(IkcKind kind, Joint joint);
+data::Channel ikc_channel(IkcKind kind, Joint joint);
 /// Factor from SI to the reported unit: 1 (N·m/kg) or 180/π (rad → deg).
 double display_scale(IkcKind kind);
 /// The reported unit: "N*m/kg" or "deg".
@@ -74,7 +74,7 @@ class IkcMeans {
  public:
   /// Throws Error if fewer than 3 subjects, a subject lacks the baseline task, a trial analysed
   /// has fewer than 2 strides, or a needed channel is missing.
-  IkcMeans(const Dataset& data, const IkcSettings& settings);
+  IkcMeans(const data::Dataset& data, const IkcSettings& settings);
 
   std::size_t subject_count() const { return subject_count_; }
   const std::vector<Task>& tasks() const { return tasks_; }
@@ -82,13 +82,13 @@ class IkcMeans {
   bool has(std::size_t subject, std::size_t task) const;
   /// Number of subjects with the task.
   std::size_t subjects_with(std::size_t task) const { return task_count_[task]; }
-  const Curve& full_mean(std::size_t subject, std::size_t task, Joint joint) const;
-  const Curve& validation_mean(std::size_t subject, std::size_t task, Joint joint) const;
-  const Curve& baseline_half_mean(std::size_t subject, Joint joint) const;
+  const data::Curve& full_mean(std::size_t subject, std::size_t task, Joint joint) const;
+  const data::Curve& validation_mean(std::size_t subject, std::size_t task, Joint joint) const;
+  const data::Curve& baseline_half_mean(std::size_t subject, Joint joint) const;
   /// LOO mean at a task for `subject` (which must have the task; at least one other must).
-  Curve leave_one_out_mean(std::size_t subject, std::size_t task, Joint joint) const;
+  data::Curve leave_one_out_mean(std::size_t subject, std::size_t task, Joint joint) const;
   /// IKC from all strides: full mean − LOO mean (the trajectories of the paper's Fig. 2).
-  Curve contribution(std::size_t subject, std::size_t task, Joint joint) const;
+  data::Curve contribution(std::size_t subject, std::size_t task, Joint joint) const;
 
  private:
   std::size_t slot(std::size_t subject, std::size_t task, Joint joint) const;
@@ -96,18 +96,19 @@ class IkcMeans {
   std::vector<Task> tasks_;
   std::size_t baseline_task_ = 0;
   std::vector<char> present_;         ///< subject × task
-  std::vector<Curve> full_;           ///< subject × task × joint
-  std::vector<Curve> validation_;     ///< subject × task × joint
-  std::vector<Curve> baseline_half_;  ///< subject × joint
-  std::vector<Curve> task_sum_;       ///< task × joint: Σ over subjects of full means
+  std::vector<data::Curve> full_;     ///< subject × task × joint
+  std::vector<data::Curve> validation_;     ///< subject × task × joint
+  std::vector<data::Curve> baseline_half_;  ///< subject × joint
+  std::vector<data::Curve> task_sum_;       ///< task × joint: Σ over subjects of full means
   std::vector<std::size_t> task_count_;
 };
 
 /// Runs the study on every walking task of `data`. Subjects lacking some non-baseline tasks are
 /// analysed on the tasks they have (noted); a task only one subject has cannot have a LOO mean
 /// and is skipped (noted).
-IkcStudy run_ikc_study(const Dataset& data, const IkcSettings& settings = {});
+IkcStudy run_ikc_study(const data::Dataset& data, const IkcSettings& settings = {});
 /// The same from precomputed means (the benchmark and the figures reuse them).
-IkcStudy run_ikc_study(const Dataset& data, const IkcMeans& means, const IkcSettings& settings);
+IkcStudy run_ikc_study(const data::Dataset& data, const IkcMeans& means,
+                       const IkcSettings& settings);
 
 }  // namespace legtune::analysis

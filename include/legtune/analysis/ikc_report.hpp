@@ -19,8 +19,9 @@ struct IkcReport {
   IkcStatistics statistics;
 };
 
-IkcReport analyse_ikc(const Dataset& data, const IkcSettings& settings = {});
-IkcReport analyse_ikc(const Dataset& data, const IkcMeans& means, const IkcSettings& settings);
+IkcReport analyse_ikc(const data::Dataset& data, const IkcSettings& settings = {});
+IkcReport analyse_ikc(const data::Dataset& data, const IkcMeans& means,
+                      const IkcSettings& settings);
 
 /// Significance level of the marks ('*') in the text table.
 inline constexpr double kSignificanceLevel = 0.05;

@@ -35,7 +35,7 @@ struct ReplayTick {
   double knee_moment_Nm_per_kg, ankle_moment_Nm_per_kg;  ///< the able-bodied reference
 };
 
-std::vector<ReplayTick> resample_trial(const Trial& trial, double subject_mass_kg,
+std::vector<ReplayTick> resample_trial(const data::Trial& trial, double subject_mass_kg,
                                        const ReplaySettings& settings = {});
 /// The controller's SI inputs for a tick (deg → rad through core/units, as the ABI does).
 control::ControllerInputs controller_inputs(const ReplayTick& tick);
@@ -45,8 +45,8 @@ struct ReplayTrace {
   std::vector<control::ControllerOutputs> outputs;
 };
 /// Resets the controller and runs one trial through it.
-ReplayTrace run_trial(control::Controller& controller, const Trial& trial, double subject_mass_kg,
-                      const ReplaySettings& settings = {});
+ReplayTrace run_trial(control::Controller& controller, const data::Trial& trial,
+                      double subject_mass_kg, const ReplaySettings& settings = {});
 
 struct TimingError {
   double mean_abs_ms = 0.0, max_abs_ms = 0.0;
@@ -72,7 +72,7 @@ struct ReplayReport {
 };
 
 /// Replays every walking trial of the dataset (or of one subject) through the controller.
-ReplayReport replay_dataset(control::Controller& controller, const Dataset& data,
+ReplayReport replay_dataset(control::Controller& controller, const data::Dataset& data,
                             std::optional<std::size_t> subject,
                             const ReplaySettings& settings = {});
 

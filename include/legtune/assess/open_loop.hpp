@@ -24,14 +24,14 @@ struct AssessSettings {
 
 /// One joint's reference trajectory at one task: angles and velocities, SI.
 struct ReferenceJoint {
-  Curve angle = Curve::Zero();
-  Curve velocity = Curve::Zero();
+  data::Curve angle = data::Curve::Zero();
+  data::Curve velocity = data::Curve::Zero();
 };
 
 struct ReferenceTask {
   Task task;
   std::array<ReferenceJoint, 2> joints;  ///< knee, ankle
-  Curve thigh = Curve::Zero();           ///< global thigh angle (sit-stand phase)
+  data::Curve thigh = data::Curve::Zero();  ///< global thigh angle (sit-stand phase)
   /// Mean stride (walking) or motion (sit-stand) duration: turns phase into time for the swing
   /// reference velocity and the controller's time-based blends.
   double stride_period_s = 1.1;
@@ -39,7 +39,7 @@ struct ReferenceTask {
 
 /// Reference kinematics per task: the population mean (subject = nullopt) or one subject's mean.
 /// Velocities are the mean over strides of each stride's velocity (joint_velocity, data/dataset.hpp).
-std::vector<ReferenceTask> reference_kinematics(const Dataset& data,
+std::vector<ReferenceTask> reference_kinematics(const data::Dataset& data,
                                                 std::optional<std::size_t> subject);
 
 /// What a model commands along one reference, open loop: the recorded angles and velocities drive
@@ -49,11 +49,11 @@ std::vector<ReferenceTask> reference_kinematics(const Dataset& data,
 /// swing transitions, the device limits. The stance impedance curves are the model's (unblended);
 /// NaN in swing.
 struct OpenLoopJoint {
-  Curve torque;           ///< N·m/kg, whole cycle (the command divided by the user mass)
-  Curve stiffness;        ///< N·m/(rad·kg), stance
-  Curve damping;          ///< N·m·s/(rad·kg), stance
-  Curve equilibrium;      ///< rad, stance
-  Curve swing_reference;  ///< rad, the kinematic model θ_d over the whole cycle
+  data::Curve torque;           ///< N·m/kg, whole cycle (the command divided by the user mass)
+  data::Curve stiffness;        ///< N·m/(rad·kg), stance
+  data::Curve damping;          ///< N·m·s/(rad·kg), stance
+  data::Curve equilibrium;      ///< rad, stance
+  data::Curve swing_reference;  ///< rad, the kinematic model θ_d over the whole cycle
 };
 
 struct OpenLoopTask {

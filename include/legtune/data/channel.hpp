@@ -11,7 +11,7 @@
 // reaction force in body weights. Signs: hip flexion +, knee flexion +, ankle
 // dorsiflexion +, global thigh angle flexion + from vertical.
 
-namespace legtune {
+namespace legtune::data {
 
 enum class Channel {
   kHipAngle,
@@ -42,4 +42,4 @@ bool is_moment(Channel channel);
 Channel angle_channel(Joint joint);
 Channel moment_channel(Joint joint);
 
-}  // namespace legtune
+}  // namespace legtune::data

@@ -13,7 +13,7 @@
 // decision are in docs/data-formats.md. The reader is strict: any row it cannot take as written is
 // an Error naming the file, the line, the column and what was expected.
 
-namespace legtune {
+namespace legtune::data {
 
 /// The long-format CSV of the whole synthetic population (10 subjects, 17 tasks, ~30 strides) is
 /// 155 MB; 1 GiB leaves room for larger studies.
@@ -55,4 +55,4 @@ std::string to_csv(const Dataset& data);
 /// Writes to_csv(data) atomically: the target is either untouched or complete.
 void write_csv(const Dataset& data, const std::filesystem::path& path);
 
-}  // namespace legtune
+}  // namespace legtune::data

@@ -16,7 +16,7 @@
 // sorted list of tasks and the trials, with a dense (subject, task) → trial index so that lookups
 // never scan. Values are SI (see channel.hpp); loaders convert once at the boundary.
 
-namespace legtune {
+namespace legtune::data {
 
 /// One phase trajectory over the 150-point grid (fixed size: no heap).
 using Curve = Eigen::Matrix<double, static_cast<int>(kPhasePoints), 1>;
@@ -139,4 +139,4 @@ double estimated_toe_off_phase(double speed_mps);
 /// at 0.8, 1.10 s at 1.0 and 0.99 s at 1.2 m/s, matching typical treadmill cadences of adults.
 double estimated_stride_duration_s(double speed_mps);
 
-}  // namespace legtune
+}  // namespace legtune::data

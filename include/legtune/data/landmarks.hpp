@@ -6,7 +6,7 @@
 // Clinical landmarks of population-mean gait at one task: what a gait lab reads off a curve first.
 // Used by the demo report and by the plausibility tests of the synthetic population.
 
-namespace legtune {
+namespace legtune::data {
 
 struct WalkingLandmarks {
   double knee_loading_flexion_deg;      ///< max knee flexion in the first 25 % of the cycle
@@ -38,4 +38,4 @@ SitStandLandmarks sit_stand_landmarks(const Dataset& data, Activity activity);
 nlohmann::json to_json(const WalkingLandmarks& l);
 nlohmann::json to_json(const SitStandLandmarks& l);
 
-}  // namespace legtune
+}  // namespace legtune::data

@@ -4,7 +4,7 @@
 #include "legtune/data/dataset.hpp"
 #include "legtune/data/load_settings.hpp"
 
-namespace legtune {
+namespace legtune::data {
 
 /// Opens a data set by the name a user gives on the command line: "synthetic" (or empty) for the
 /// embedded synthetic population, "synthetic:SEED" for another seed, otherwise a file path whose
@@ -13,4 +13,4 @@ namespace legtune {
 Dataset load_dataset(std::string_view spec, const LoadSettings& settings);
 Dataset load_dataset(std::string_view spec);
 
-}  // namespace legtune
+}  // namespace legtune::data

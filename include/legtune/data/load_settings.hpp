@@ -8,7 +8,7 @@
 // model. Every choice a loader makes that the file does not dictate is a named setting here, with
 // a unit-bearing default, and the loader records in Dataset::notes() which one it used.
 
-namespace legtune {
+namespace legtune::data {
 
 /// Sign convention of the sagittal angles and moments stored in a Normalized.mat file. Versions of
 /// third-party conversion code for that data set disagree (see docs/data-formats.md): one negates
@@ -67,4 +67,4 @@ std::string_view to_string(MatSignConvention convention);
 /// "as-stored", "negate-knee-angle-moment", "negate-hip-knee-moments"; nullopt otherwise.
 std::optional<MatSignConvention> parse_mat_sign_convention(std::string_view text);
 
-}  // namespace legtune
+}  // namespace legtune::data

@@ -14,7 +14,7 @@
 //    conditions and is never extrapolated: the samples must cover [0, 149/150].
 // A stride sampled exactly at the grid phases passes through unchanged, bit for bit.
 
-namespace legtune {
+namespace legtune::data {
 
 enum class ResampleScheme {
   kPeriodicCubicSpline,  ///< walking
@@ -41,4 +41,4 @@ Eigen::MatrixXd resample_to_phase_grid(std::span<const double> phase,
                                        const Eigen::Ref<const Eigen::MatrixXd>& values,
                                        ResampleScheme scheme);
 
-}  // namespace legtune
+}  // namespace legtune::data

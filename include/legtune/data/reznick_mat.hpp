@@ -18,7 +18,7 @@
 // legtune's documented layout for sit-stand trials; the loader reads it when present. Every
 // loader decision (signs, masses, thigh angle, durations) is in docs/data-formats.md.
 
-namespace legtune {
+namespace legtune::data {
 
 /// 8 GiB: a ceiling far above a gait data set of this layout, below what fills a disk or memory.
 inline constexpr FileKind kMatFileKind{"gait data MAT file", std::size_t{8} << 30};
@@ -44,4 +44,4 @@ std::optional<double> parse_incline_key(std::string_view key);
 std::string speed_key(double speed_mps);
 std::string incline_key(double incline_deg);
 
-}  // namespace legtune
+}  // namespace legtune::data

@@ -9,7 +9,7 @@
 // Files from other tools differ in sign convention (see MatSignConvention); a flipped channel
 // looks plausible curve by curve, so the loaders run these checks and put a note in the Dataset.
 
-namespace legtune {
+namespace legtune::data {
 
 struct SignCheck {
   std::size_t walking_trials = 0;
@@ -28,4 +28,4 @@ SignCheck check_signs(const Dataset& data);
 /// One note per finding (none if the data look right).
 std::vector<std::string> sign_check_notes(const SignCheck& check);
 
-}  // namespace legtune
+}  // namespace legtune::data

@@ -9,7 +9,7 @@
 // generated deterministically from a seed. Curve shapes follow published normative gait; the model
 // and its sources are in docs/synthetic-population.md. These are not measurements of people.
 
-namespace legtune {
+namespace legtune::data {
 
 struct SyntheticSettings {
   std::uint64_t seed = 20210817;
@@ -36,4 +36,4 @@ struct SyntheticImpedance {
 };
 SyntheticImpedance synthetic_stance_impedance(Joint joint, double stance_fraction);
 
-}  // namespace legtune
+}  // namespace legtune::data

@@ -53,7 +53,7 @@ class GaitModelFitter {
   /// subjects have walking trials, the sit-stand model when they have both sit-stand directions;
   /// an activity the data lack is left out (activities(), notes()). Throws Error naming the data
   /// set and what would make it acceptable if it has neither, or lacks channels the fits need.
-  GaitModelFitter(const Dataset& data, const ModelFitSettings& settings = {});
+  GaitModelFitter(const data::Dataset& data, const ModelFitSettings& settings = {});
   const ModelActivities& activities() const { return activities_; }
   /// Whether the model holds this piece (its activity was fitted).
   bool has(ModelPiece piece) const {
@@ -88,7 +88,7 @@ class GaitModelFitter {
   StanceContinuity stance_continuity(Joint joint) const;
 
  private:
-  void build_walking(const Dataset& data);
+  void build_walking(const data::Dataset& data);
 
   ModelFitSettings settings_;
   std::string source_;  ///< the data set's name, for messages
@@ -103,7 +103,7 @@ class GaitModelFitter {
 };
 
 /// One call: build, solve, assemble. `report` (optional) receives the report.
-GaitModel fit_gait_model(const Dataset& data, const ModelFitSettings& settings = {},
+GaitModel fit_gait_model(const data::Dataset& data, const ModelFitSettings& settings = {},
                          FitReport* report = nullptr);
 
 }  // namespace legtune::fit

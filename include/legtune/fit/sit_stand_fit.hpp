@@ -87,8 +87,8 @@ struct SitStandFitSettings {
 /// Multiplicative reference-torque scale per motion direction, per normalized-time sample of the
 /// motion (1 = unchanged).
 struct SitStandTorqueScale {
-  Curve sit_to_stand = Curve::Ones();
-  Curve stand_to_sit = Curve::Ones();
+  data::Curve sit_to_stand = data::Curve::Ones();
+  data::Curve stand_to_sit = data::Curve::Ones();
 };
 
 /// Scales from clinical percentages, blended so that the two directions meet without a jump: over
@@ -99,7 +99,7 @@ SitStandTorqueScale blended_sit_stand_scale(double sit_to_stand_pct, double stan
 
 /// Explicit repetitions of one direction (tests and tools; the fit reads trials directly).
 struct SitStandDirectionData {
-  StrideBlock thigh, angle, velocity, knee_velocity, moment;  ///< one column per repetition
+  data::StrideBlock thigh, angle, velocity, knee_velocity, moment;  ///< one column per repetition
 };
 
 /// Sufficient statistics of one direction for one joint. A sample's regressor is g ⊗ φ(s) with
@@ -114,7 +114,7 @@ struct SitStandSums {
   /// 150 × (blocks · (n + 1)): at each time sample, Σ over repetitions of τ g_a s^p (column
   /// a·(n + 1) + p, contiguous for the per-repetition update).
   Eigen::MatrixXd tau_moments;
-  Curve tau1 = Curve::Zero(), tau2 = Curve::Zero(), count = Curve::Zero();
+  data::Curve tau1 = data::Curve::Zero(), tau2 = data::Curve::Zero(), count = data::Curve::Zero();
 
   SitStandSums() = default;
   SitStandSums(int order, bool velocity_dependent);
@@ -123,10 +123,10 @@ struct SitStandSums {
   using PhasePowers = Eigen::Matrix<double, static_cast<int>(kPhasePoints), Eigen::Dynamic,
                                     Eigen::ColMajor, static_cast<int>(kPhasePoints),
                                     2 * kMaxPolynomialOrder + 1>;
-  static PhasePowers phase_powers(const Curve& s, int order);
+  static PhasePowers phase_powers(const data::Curve& s, int order);
   /// Adds one repetition: its phase powers (phase_powers, shared by both joints), f(θ̇_knee), and
   /// this joint's angle, velocity and moment (150 samples each).
-  void add_repetition(const PhasePowers& powers, const Curve& f,
+  void add_repetition(const PhasePowers& powers, const data::Curve& f,
                       const Eigen::Ref<const Eigen::VectorXd>& theta,
                       const Eigen::Ref<const Eigen::VectorXd>& velocity,
                       const Eigen::Ref<const Eigen::VectorXd>& moment);
@@ -147,7 +147,7 @@ SitStandSums sit_stand_sums(Joint joint, const SitStandPhaseMap& map,
 /// selected trials, read once: each repetition's knee velocity is computed once and drives both
 /// joints' f. kPopulationMean: one repetition per direction, the mean over subjects of each one's
 /// mean repetition (thigh, angles, velocities, moments), f taken from its knee velocity.
-std::array<std::array<SitStandSums, 2>, 2> sit_stand_sums(const Dataset& data,
+std::array<std::array<SitStandSums, 2>, 2> sit_stand_sums(const data::Dataset& data,
                                                           const SitStandPhaseMap& map,
                                                           const SitStandFitSettings& settings,
                                                           const TrainingSelection& selection);
@@ -155,7 +155,8 @@ std::array<std::array<SitStandSums, 2>, 2> sit_stand_sums(const Dataset& data,
 /// The phase map from the data: seated = median over subjects and repetitions of the thigh angle
 /// at the first sample of sit-to-stand and the last of stand-to-sit; standing = the median at the
 /// last sample of sit-to-stand and the first of stand-to-sit.
-SitStandPhaseMap sit_stand_phase_map(const Dataset& data, const TrainingSelection& selection = {});
+SitStandPhaseMap sit_stand_phase_map(const data::Dataset& data,
+                                     const TrainingSelection& selection = {});
 
 struct SitStandFitResult {
   SitStandJointModel model;
@@ -193,7 +194,7 @@ class SitStandFitCache {
   bool velocity_dependent_;
   std::array<Eigen::MatrixXd, 2> normal_;     ///< Σ aaᵀ per direction (0 rise, 1 sit)
   std::array<Eigen::MatrixXd, 2> tau_rows_;   ///< per direction: unknowns × 150, Σ_rep τ·a
-  std::array<Curve, 2> tau1_, tau2_, count_;  ///< Σ τ, Σ τ², samples per time sample
+  std::array<data::Curve, 2> tau1_, tau2_, count_;  ///< Σ τ, Σ τ², samples per time sample
   SitStandTorqueScale scale_;
   Eigen::VectorXd moment_total_;
   std::array<Eigen::VectorXd, 2> moment_;
@@ -205,12 +206,13 @@ class SitStandFitCache {
 };
 
 /// Both joints' caches from one pass over the selected trials (index prosthesis_index).
-std::array<SitStandFitCache, 2> make_sit_stand_caches(const Dataset& data,
+std::array<SitStandFitCache, 2> make_sit_stand_caches(const data::Dataset& data,
                                                       const SitStandPhaseMap& map,
                                                       const SitStandFitSettings& settings,
                                                       const TrainingSelection& selection = {});
 /// Training data of both directions for one joint, and the phase map.
-SitStandFitCache make_sit_stand_cache(const Dataset& data, Joint joint, const SitStandPhaseMap& map,
+SitStandFitCache make_sit_stand_cache(const data::Dataset& data, Joint joint,
+                                      const SitStandPhaseMap& map,
                                       const SitStandFitSettings& settings,
                                       const TrainingSelection& selection = {});
 

@@ -32,11 +32,13 @@ namespace legtune::fit {
 struct StanceStatistics {
   double toe_off_phase = 0.6;  ///< mean toe-off of the training strides (phase)
   int stance_points = 0;       ///< samples with phase_at(k) < toe_off_phase
-  Curve count = Curve::Zero();
-  Curve theta = Curve::Zero(), theta_dot = Curve::Zero();
-  Curve theta2 = Curve::Zero(), theta_theta_dot = Curve::Zero(), theta_dot2 = Curve::Zero();
-  Curve tau = Curve::Zero(), tau_theta = Curve::Zero(), tau_theta_dot = Curve::Zero();
-  Curve tau2 = Curve::Zero();
+  data::Curve count = data::Curve::Zero();
+  data::Curve theta = data::Curve::Zero(), theta_dot = data::Curve::Zero();
+  data::Curve theta2 = data::Curve::Zero(), theta_theta_dot = data::Curve::Zero(),
+              theta_dot2 = data::Curve::Zero();
+  data::Curve tau = data::Curve::Zero(), tau_theta = data::Curve::Zero(),
+              tau_theta_dot = data::Curve::Zero();
+  data::Curve tau2 = data::Curve::Zero();
   /// Adds (sign +1) or removes (−1) the sums of other strides; toe-off fields are left alone.
   void accumulate(const StanceStatistics& other, double sign = 1.0);
 };
@@ -53,16 +55,17 @@ struct StanceTrajectory {
 /// computed once (data::stride_velocity) and no block is copied. θ is summed at every phase
 /// sample (the swing fit's trajectory), the other sums on the first `product_rows` samples (the
 /// stance samples; zero after). Throws Error if a channel is missing.
-StanceTrajectory stance_trajectory(const Dataset& data, const Trial& trial, Joint joint,
+StanceTrajectory stance_trajectory(const data::Dataset& data, const data::Trial& trial, Joint joint,
                                    int product_rows = static_cast<int>(kPhasePoints));
 /// The trajectories a selection trains on at a task, one per selected subject with the task.
-std::vector<StanceTrajectory> stance_trajectories(const Dataset& data, const Task& task,
+std::vector<StanceTrajectory> stance_trajectories(const data::Dataset& data, const Task& task,
                                                   Joint joint, const TrainingSelection& selection);
 
 /// Statistics of explicit strides (angle rad, velocity rad/s, moment N·m/kg), stance ending at
 /// `toe_off_phase`. Throws Error on mismatched shapes or a toe-off outside (0, 1).
-StanceStatistics stance_statistics(const StrideBlock& angle, const StrideBlock& velocity,
-                                   const StrideBlock& moment, double toe_off_phase);
+StanceStatistics stance_statistics(const data::StrideBlock& angle,
+                                   const data::StrideBlock& velocity,
+                                   const data::StrideBlock& moment, double toe_off_phase);
 /// Statistics of a training set; toe-off = the mean toe-off phase of its strides.
 StanceStatistics stance_statistics(const TrainingStrides& strides);
 
@@ -73,7 +76,7 @@ StanceStatistics combine_trajectories(const std::vector<StanceTrajectory>& traje
                                       const std::vector<char>& kept, bool mean_of_subjects);
 
 /// The reference torque plus an additive per-phase offset ψ (N·m/kg): the statistics of τ + ψ.
-StanceStatistics with_torque_offset(const StanceStatistics& stats, const Curve& offset_Nm_kg);
+StanceStatistics with_torque_offset(const StanceStatistics& stats, const data::Curve& offset_Nm_kg);
 
 enum class StanceFitStatus { kNotRun, kAccepted, kRejectedAccuracy, kQpFailed };
 std::string_view to_string(StanceFitStatus status);
@@ -158,7 +161,7 @@ class StanceFitCache {
                  const StanceFitSettings& settings, bool mean_of_subjects = false);
 
   /// Replaces the offset added to the reference torque (zero by default). Cheap: no data access.
-  void set_torque_offset(const Curve& offset_Nm_kg);
+  void set_torque_offset(const data::Curve& offset_Nm_kg);
   /// Replaces the bounds (constraint rows and right-hand side). Throws Error if inconsistent.
   void set_bounds(const StanceJointBounds& bounds);
   /// Solves; `warm_start` seeds the QP with the previous fit's active set.
@@ -204,7 +207,7 @@ class StanceFitCache {
   std::vector<StanceTrajectory> trajectories_;
   std::vector<char> kept_;
   bool mean_of_subjects_ = false;
-  Curve offset_ = Curve::Zero();
+  data::Curve offset_ = data::Curve::Zero();
   StanceStatistics full_stats_;  ///< every trajectory
   StanceStatistics stats_, offset_stats_;  ///< the kept ones, without and with the offset
   StanceConstraintTables tables_;
@@ -221,7 +224,7 @@ class StanceFitCache {
 };
 
 /// Convenience: build the cache from a dataset task and solve it.
-StanceFitResult fit_stance(const Dataset& data, const Task& task, Joint joint,
+StanceFitResult fit_stance(const data::Dataset& data, const Task& task, Joint joint,
                            const StanceFitSettings& settings = {},
                            const TrainingSelection& selection = {});
 

@@ -61,19 +61,19 @@ class SwingFitCache {
   /// Without a ridge term each axis's degree is lowered to (distinct values there − 1), noted in
   /// the result. Throws Error if the tasks still leave a weight undetermined (an incomplete grid),
   /// or on mismatched sizes.
-  SwingFitCache(Joint joint, std::vector<Task> tasks, std::vector<Curve> trajectories,
+  SwingFitCache(Joint joint, std::vector<Task> tasks, std::vector<data::Curve> trajectories,
                 std::vector<double> stride_counts, const SwingFitSettings& settings);
 
   /// Adds ψ(s) (rad) to task t's training trajectory, replacing any previous offset of that task
   /// (knee swing flexion tuning). Cheap: a Fourier projection of ψ.
-  void set_trajectory_offset(std::size_t task, const Curve& offset_rad);
+  void set_trajectory_offset(std::size_t task, const data::Curve& offset_rad);
   void clear_offsets();
   const SwingFitResult& solve();
 
   const SwingFitResult& result() const { return result_; }
   const std::vector<Task>& tasks() const { return tasks_; }
   /// Task t's training trajectory including its offset.
-  Curve trajectory(std::size_t task) const;
+  data::Curve trajectory(std::size_t task) const;
   /// The task basis row β(v, γ) (Bernstein products, length (dv + 1)(dg + 1)).
   Eigen::RowVectorXd task_basis(double speed_mps, double incline_deg) const;
   /// The phase basis F (150 × 21) and its pseudo-inverse.
@@ -86,7 +86,7 @@ class SwingFitCache {
   SwingJointSettings degrees_;
   SwingFitSettings settings_;
   std::vector<Task> tasks_;
-  std::vector<Curve> trajectories_, offsets_;
+  std::vector<data::Curve> trajectories_, offsets_;
   Eigen::VectorXd stride_counts_;
   double speed_min_ = 0, speed_max_ = 0, incline_min_ = 0, incline_max_ = 0;
   Eigen::MatrixXd phase_basis_, projector_;   ///< F, F⁺ = (FᵀF)⁻¹Fᵀ
@@ -97,7 +97,8 @@ class SwingFitCache {
 };
 
 /// The training trajectories of all walking tasks of a dataset for one joint.
-SwingFitCache make_swing_cache(const Dataset& data, Joint joint, const SwingFitSettings& settings,
+SwingFitCache make_swing_cache(const data::Dataset& data, Joint joint,
+                               const SwingFitSettings& settings,
                                const TrainingSelection& selection = {});
 
 }  // namespace legtune::fit

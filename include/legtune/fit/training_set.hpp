@@ -29,15 +29,15 @@ struct TrainingSelection {
 /// The training strides of one task for one joint, side by side (column j = stride j). SI: angle
 /// rad, velocity rad/s (joint_velocity, data/dataset.hpp), moment N·m/kg, thigh angle rad.
 struct TrainingStrides {
-  StrideBlock angle, velocity, moment, thigh;
+  data::StrideBlock angle, velocity, moment, thigh;
   Eigen::VectorXd toe_off_phase;  ///< per stride (NaN for sit-stand)
   int stride_count() const { return static_cast<int>(angle.cols()); }
 };
 
 /// The trials a selection uses at a task (at most one per subject, in subject order). Throws Error
 /// naming the task if no selected subject has it, or naming the subject if it is unknown.
-std::vector<const Trial*> selected_trials(const Dataset& data, const Task& task,
-                                          const TrainingSelection& selection);
+std::vector<const data::Trial*> selected_trials(const data::Dataset& data, const Task& task,
+                                                const TrainingSelection& selection);
 
 /// Mean kinematics of a task: knee and ankle angle (rad) and velocity (rad/s), thigh angle (rad),
 /// each the mean over the selected subjects of the subject's stride mean (kPooledStrides and
@@ -45,17 +45,17 @@ std::vector<const Trial*> selected_trials(const Dataset& data, const Task& task,
 /// the mean over the trials that recorded it (zero if none did). What the assessment replays through a model.
 struct TaskKinematics {
   Task task;
-  std::array<Curve, 2> angle, velocity;  ///< indexed by prosthesis_index
-  Curve thigh;
+  std::array<data::Curve, 2> angle, velocity;  ///< indexed by prosthesis_index
+  data::Curve thigh;
   double stride_period_s = 0.0;  ///< mean over the subjects of each one's mean stride duration
   int subjects = 0;
 };
-TaskKinematics mean_kinematics(const Dataset& data, const Task& task,
+TaskKinematics mean_kinematics(const data::Dataset& data, const Task& task,
                                const TrainingSelection& selection);
 
 /// Copies of the strides (tests and tools; the fits accumulate sums from the trials instead).
 /// Throws Error if no selected subject has the task, or the subject is unknown.
-TrainingStrides training_strides(const Dataset& data, const Task& task, Joint joint,
+TrainingStrides training_strides(const data::Dataset& data, const Task& task, Joint joint,
                                  const TrainingSelection& selection);
 
 }  // namespace legtune::fit

@@ -22,11 +22,12 @@ struct SwingBumpPlacement {
   double peak_phase = 0.72;
   double half_width = 0.1;
 };
-SwingBumpPlacement place_swing_bump(const Curve& knee_angle_rad, double toe_off_phase);
+SwingBumpPlacement place_swing_bump(const data::Curve& knee_angle_rad, double toe_off_phase);
 
 /// ψ_Flx (rad): a bump of height `flexion_deg` centred on the trajectory's peak swing flexion, zero
 /// in stance. Added to the knee training trajectory of a walking task.
-Curve swing_flexion_offset(const Curve& knee_angle_rad, double toe_off_phase, double flexion_deg);
+data::Curve swing_flexion_offset(const data::Curve& knee_angle_rad, double toe_off_phase,
+                                 double flexion_deg);
 
 /// Where the push-off bump sits: the level-ground ankle torque's push-off peak (its most negative
 /// value in stance), with a half-width reaching back to the start of late stance.
@@ -34,14 +35,17 @@ struct PushOffBumpPlacement {
   double peak_phase = 0.5;
   double half_width = 0.2;
 };
-PushOffBumpPlacement place_push_off_bump(const Curve& level_ankle_torque, double toe_off_phase);
+PushOffBumpPlacement place_push_off_bump(const data::Curve& level_ankle_torque,
+                                         double toe_off_phase);
 
 /// γ_Pot: 1 away from push-off, 1 + push_off_pct/100 at the push-off peak.
-Curve push_off_scale(const Curve& level_ankle_torque, double toe_off_phase, double push_off_pct);
+data::Curve push_off_scale(const data::Curve& level_ankle_torque, double toe_off_phase,
+                           double push_off_pct);
 
 /// ψ_Pot = τ_ref,χB·γ_Pot − τ_ref,χB (N·m/kg): the level-ground change added to the reference
 /// ankle torque of every walking task (the individual contribution carried to slopes).
-Curve push_off_offset(const Curve& level_ankle_torque, double toe_off_phase, double push_off_pct);
+data::Curve push_off_offset(const data::Curve& level_ankle_torque, double toe_off_phase,
+                            double push_off_pct);
 
 // The sit-stand torque scales and their blending live with the sit-stand fit that consumes them:
 // fit::blended_sit_stand_scale (fit/sit_stand_fit.hpp).

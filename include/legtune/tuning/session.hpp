@@ -35,14 +35,14 @@ struct Regeneration {
 /// What the session carried from level ground to one walking task.
 struct CarriedContribution {
   Task task;
-  Curve push_off_offset_Nm_kg;   ///< ψ_Pot: identical for every task by construction
-  Curve swing_flexion_offset_rad;  ///< ψ_Flx: centred on this task's own peak swing flexion
+  data::Curve push_off_offset_Nm_kg;     ///< ψ_Pot: identical for every task by construction
+  data::Curve swing_flexion_offset_rad;  ///< ψ_Flx: centred on this task's own peak swing flexion
 };
 
 class TuningSession {
  public:
   /// Builds every fit cache from the data and fits the untuned (baseline) model.
-  explicit TuningSession(const Dataset& data, const fit::ModelFitSettings& settings = {});
+  explicit TuningSession(const data::Dataset& data, const fit::ModelFitSettings& settings = {});
 
   /// Validates the parameters (Error naming key, value and bound; or the find_unfitted message),
   /// then refits what changed.
@@ -68,9 +68,9 @@ class TuningSession {
   ClinicalParameters parameters_;
   GaitModel model_;
   std::size_t baseline_task_ = 0;
-  Curve level_ankle_torque_ = Curve::Zero();  ///< τ_ref,χB over stance, 0 after toe-off
+  data::Curve level_ankle_torque_ = data::Curve::Zero();  ///< τ_ref,χB over stance, 0 after toe-off
   double level_toe_off_ = 0.6;
-  std::vector<Curve> knee_trajectories_;  ///< untuned knee training trajectories per task
+  std::vector<data::Curve> knee_trajectories_;  ///< untuned knee training trajectories per task
   std::vector<double> knee_toe_off_;      ///< per task
   fit::StanceJointBounds base_knee_bounds_;  ///< untuned: what stance flexion resistance scales
 };

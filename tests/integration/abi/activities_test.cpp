@@ -14,6 +14,11 @@
 #include "support/temp_dir.hpp"
 
 namespace legtune {
+
+using data::Dataset;
+using data::generate_synthetic_population;
+using data::Trial;
+
 namespace {
 
 /// The synthetic population with only the trials of the activities kept.

@@ -13,6 +13,10 @@
 #include "support/cli.hpp"
 
 namespace legtune {
+
+using data::Dataset;
+using data::generate_synthetic_population;
+
 namespace {
 
 namespace fs = std::filesystem;

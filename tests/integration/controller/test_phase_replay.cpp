@@ -7,6 +7,12 @@
 #include "legtune/data/synthetic.hpp"
 
 namespace legtune::assess {
+
+using data::Channel;
+using data::Dataset;
+using data::generate_synthetic_population;
+using data::Trial;
+
 namespace {
 
 const Dataset& population() {

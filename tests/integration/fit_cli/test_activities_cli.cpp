@@ -13,6 +13,12 @@
 #include "support/temp_dir.hpp"
 
 namespace legtune {
+
+using data::Dataset;
+using data::generate_synthetic_population;
+using data::Trial;
+using data::write_csv;
+
 namespace {
 
 namespace fs = std::filesystem;

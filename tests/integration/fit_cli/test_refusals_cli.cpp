@@ -15,6 +15,15 @@
 #include "support/temp_dir.hpp"
 
 namespace legtune {
+
+using data::Channel;
+using data::Dataset;
+using data::generate_synthetic_population;
+using data::index_of;
+using data::StrideBlock;
+using data::Trial;
+using data::write_csv;
+
 namespace {
 
 namespace fs = std::filesystem;

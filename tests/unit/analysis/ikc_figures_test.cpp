@@ -10,6 +10,9 @@
 #include "tiny_dataset.hpp"
 
 namespace legtune::analysis {
+
+using data::Dataset;
+
 namespace {
 
 std::size_t count(const std::string& text, const std::string& what) {

@@ -8,6 +8,9 @@
 #include "tiny_dataset.hpp"
 
 namespace legtune::analysis {
+
+using data::Dataset;
+
 namespace {
 
 // Three subjects S1..S3, tasks B = level 1.0 m/s (baseline) and T = +5 deg 1.0 m/s, two strides

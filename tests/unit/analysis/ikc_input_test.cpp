@@ -8,6 +8,13 @@
 #include "tiny_dataset.hpp"
 
 namespace legtune::analysis {
+
+using data::Channel;
+using data::Dataset;
+using data::index_of;
+using data::Subject;
+using data::Trial;
+
 namespace {
 
 using test::kBaseline;

@@ -11,6 +11,19 @@
 #include "paper_table.hpp"
 
 namespace legtune::analysis {
+
+using data::Channel;
+using data::Curve;
+using data::Dataset;
+using data::generate_synthetic_population;
+using data::kSyntheticLabel;
+using data::leave_one_out_mean;
+using data::mean_of_strides;
+using data::split_halves;
+using data::subject_mean;
+using data::SyntheticSettings;
+using data::Trial;
+
 namespace {
 
 // The synthetic population is generated once for the whole suite (it takes ~1 s).

@@ -17,13 +17,13 @@ struct TinyTrial {
   std::vector<double> ankle_strides;  ///< one constant value per stride
 };
 
-inline Trial make_trial(const TinyTrial& t) {
-  Trial trial;
+inline data::Trial make_trial(const TinyTrial& t) {
+  data::Trial trial;
   trial.subject = t.subject;
   trial.task = t.task;
   const auto n = static_cast<Eigen::Index>(t.ankle_strides.size());
   const auto rows = static_cast<Eigen::Index>(kPhasePoints);
-  StrideBlock ankle(rows, n), knee(rows, n), hip(rows, n);
+  data::StrideBlock ankle(rows, n), knee(rows, n), hip(rows, n);
   for (Eigen::Index j = 0; j < n; ++j) {
     const double v = t.ankle_strides[static_cast<std::size_t>(j)];
     ankle.col(j).setConstant(v);
@@ -31,24 +31,24 @@ inline Trial make_trial(const TinyTrial& t) {
     knee.col(j).head(rows / 2).setConstant(v);
     hip.col(j).setConstant(2.0 * v);
   }
-  trial.channels[index_of(Channel::kAnkleMoment)] = ankle;
-  trial.channels[index_of(Channel::kKneeMoment)] = knee;
-  trial.channels[index_of(Channel::kHipMoment)] = hip;
+  trial.channels[data::index_of(data::Channel::kAnkleMoment)] = ankle;
+  trial.channels[data::index_of(data::Channel::kKneeMoment)] = knee;
+  trial.channels[data::index_of(data::Channel::kHipMoment)] = hip;
   trial.stride_duration_s = Eigen::VectorXd::Constant(n, 1.1);
   trial.toe_off_phase = Eigen::VectorXd::Constant(n, 0.6);
   return trial;
 }
 
-inline Dataset make_dataset(std::size_t subjects, const std::vector<TinyTrial>& trials) {
-  std::vector<Subject> s;
+inline data::Dataset make_dataset(std::size_t subjects, const std::vector<TinyTrial>& trials) {
+  std::vector<data::Subject> s;
   for (std::size_t i = 0; i < subjects; ++i) {
     std::string id = "S";
     id += std::to_string(i + 1);
     s.push_back({id, 70.0});
   }
-  std::vector<Trial> t;
+  std::vector<data::Trial> t;
   for (const TinyTrial& tt : trials) t.push_back(make_trial(tt));
-  return Dataset(std::move(s), std::move(t), "hand-made test data", false);
+  return data::Dataset(std::move(s), std::move(t), "hand-made test data", false);
 }
 
 inline const Task kBaseline = walking_task(1.0, 0.0);

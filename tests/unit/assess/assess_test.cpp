@@ -11,6 +11,10 @@
 #include "support/temp_dir.hpp"
 
 namespace legtune::assess {
+
+using data::Dataset;
+using data::generate_synthetic_population;
+
 namespace {
 
 /// A model constant in task: K = k, P = p, B = b over stance, toe-off 0.6, swing reference a

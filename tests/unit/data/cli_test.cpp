@@ -11,7 +11,7 @@
 #include "legtune/data/csv_format.hpp"
 #include "legtune/data/reznick_mat.hpp"
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 class DataCli : public test::ScratchDir {
@@ -120,4 +120,4 @@ TEST_F(DataCli, MatSignsOptionIsApplied) {
 }
 
 }  // namespace
-}  // namespace legtune
+}  // namespace legtune::data

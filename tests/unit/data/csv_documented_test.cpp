@@ -15,7 +15,7 @@
 // channel's unit and classification checked against a table written here (not against the code's
 // own helpers, which a round trip would use on both sides).
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 std::string documented_header() {
@@ -124,4 +124,4 @@ TEST(CsvDocumented, EveryChannelIsConvertedAtTheFileEdgeAndOnlyAngles) {
 }
 
 }  // namespace
-}  // namespace legtune
+}  // namespace legtune::data

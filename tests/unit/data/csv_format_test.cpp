@@ -8,7 +8,7 @@
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/units.hpp"
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 using test::expect_error;
@@ -322,4 +322,4 @@ TEST_F(CsvBadInput, AcceptsWindowsLineEndings) {
 }
 
 }  // namespace
-}  // namespace legtune
+}  // namespace legtune::data

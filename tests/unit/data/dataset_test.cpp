@@ -6,7 +6,7 @@
 #include "legtune/core/units.hpp"
 #include "legtune/data/dataset.hpp"
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 const int kN = static_cast<int>(kPhasePoints);
@@ -192,4 +192,4 @@ TEST(ToeOff, DetectedFromForceElseEstimated) {
 }
 
 }  // namespace
-}  // namespace legtune
+}  // namespace legtune::data

@@ -35,23 +35,23 @@ class ScratchDir : public ::testing::Test {
 
 /// A reduced synthetic population: all 15 walking tasks and both sit-stand activities, but few
 /// subjects and strides, so the tests stay fast.
-inline Dataset small_population(int subjects = 2, int strides = 3) {
-  SyntheticSettings s;
+inline data::Dataset small_population(int subjects = 2, int strides = 3) {
+  data::SyntheticSettings s;
   s.subject_count = subjects;
   s.strides_per_walking_task = strides;
   s.repetitions_per_sit_stand = 2;
-  return generate_synthetic_population(s);
+  return data::generate_synthetic_population(s);
 }
 
 /// One subject, one walking task (1.0 m/s level) with 2–4 strides, both sit-stand activities.
-inline Dataset tiny_population() {
-  SyntheticSettings s;
+inline data::Dataset tiny_population() {
+  data::SyntheticSettings s;
   s.subject_count = 1;
   s.strides_per_walking_task = 2;
   s.repetitions_per_sit_stand = 2;
   s.speeds_mps = {1.0};
   s.inclines_deg = {0.0};
-  return generate_synthetic_population(s);
+  return data::generate_synthetic_population(s);
 }
 
 inline std::vector<std::string> split_lines(const std::string& text) {

@@ -17,7 +17,7 @@
 #include "support/temp_dir.hpp"
 #include "unit/data/loader_test_support.hpp"
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 using test::TempDir;
@@ -151,4 +151,4 @@ TEST(MatStructure, OnlyV5AndV73HeadersReachMatio) {
 }
 
 }  // namespace
-}  // namespace legtune
+}  // namespace legtune::data

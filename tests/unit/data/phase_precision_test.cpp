@@ -11,7 +11,7 @@
 
 // Phases as a text file prints them: the grid k/150 written with 6, 9 and 17 significant digits.
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 std::vector<double> printed_grid(int digits) {
@@ -62,4 +62,4 @@ TEST(PhasePrecision, PhasesFurtherThanTheToleranceAreNotTheGrid) {
 }
 
 }  // namespace
-}  // namespace legtune
+}  // namespace legtune::data

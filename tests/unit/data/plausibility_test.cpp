@@ -17,7 +17,7 @@
 #include "support/temp_dir.hpp"
 #include "unit/data/loader_test_support.hpp"
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 using test::TempDir;
@@ -155,4 +155,4 @@ TEST(Plausibility, CorruptedMatFilesNeverLoadImplausibleValues) {
 }
 
 }  // namespace
-}  // namespace legtune
+}  // namespace legtune::data

@@ -10,7 +10,7 @@
 #include "legtune/core/phase.hpp"
 #include "legtune/core/units.hpp"
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 double periodic_curve(double s) {
@@ -112,4 +112,4 @@ TEST(Resample, RejectsBadPhases) {
 }
 
 }  // namespace
-}  // namespace legtune
+}  // namespace legtune::data

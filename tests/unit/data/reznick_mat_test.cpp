@@ -12,7 +12,7 @@
 #include "legtune/core/units.hpp"
 #include "legtune/data/load.hpp"
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 // ---- A Normalized.mat built with matio directly, independently of write_reznick_mat ----------
@@ -532,4 +532,4 @@ TEST(ReznickKeys, SpeedAndInclineKeys) {
 }
 
 }  // namespace
-}  // namespace legtune
+}  // namespace legtune::data

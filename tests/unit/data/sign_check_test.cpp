@@ -4,7 +4,7 @@
 
 #include "loader_test_support.hpp"
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 Dataset negated(const Dataset& d, std::initializer_list<Channel> channels, double factor = -1.0) {
@@ -47,4 +47,4 @@ TEST(SignCheck, MomentsInNewtonMillimetresAreFlagged) {
 }
 
 }  // namespace
-}  // namespace legtune
+}  // namespace legtune::data

@@ -15,7 +15,7 @@
 // Plausibility of the embedded synthetic population against ranges from published
 // normative gait (Winter 1991; Schwartz et al. 2008) and slope studies (McIntosh et al. 2006).
 
-namespace legtune {
+namespace legtune::data {
 namespace {
 
 const Dataset& population() {
@@ -236,4 +236,4 @@ TEST(DemoCli, WritesReportLabelledSynthetic) {
 }
 
 }  // namespace
-}  // namespace legtune
+}  // namespace legtune::data

@@ -11,6 +11,11 @@
 #include "legtune/tuning/session.hpp"
 
 namespace legtune::fit {
+
+using data::Dataset;
+using data::generate_synthetic_population;
+using data::Trial;
+
 namespace {
 
 const Dataset& population() {

@@ -11,6 +11,18 @@
 // subject's trajectory, the sit-stand power sums, and leaving a trajectory out.
 
 namespace legtune::fit {
+
+using data::angle_channel;
+using data::Channel;
+using data::Curve;
+using data::Dataset;
+using data::generate_synthetic_population;
+using data::joint_velocity;
+using data::mean_of_strides;
+using data::moment_channel;
+using data::StrideBlock;
+using data::Trial;
+
 namespace {
 
 const Dataset& population() {

@@ -11,6 +11,11 @@
 #include "legtune/fit/model_fit.hpp"
 
 namespace legtune::fit {
+
+using data::Dataset;
+using data::generate_synthetic_population;
+using data::Trial;
+
 namespace {
 
 struct Fitted {

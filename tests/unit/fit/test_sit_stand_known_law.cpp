@@ -13,6 +13,14 @@
 // an f on the wrong side of zero (or a missing one) cannot explain the sitting-down torque.
 
 namespace legtune::fit {
+
+using data::Channel;
+using data::Dataset;
+using data::generate_synthetic_population;
+using data::joint_velocity;
+using data::StrideBlock;
+using data::Trial;
+
 namespace {
 
 const Dataset& population() {

@@ -12,6 +12,14 @@
 #include "legtune/fit/sit_stand_fit.hpp"
 
 namespace legtune::fit {
+
+using data::Channel;
+using data::Curve;
+using data::Dataset;
+using data::generate_synthetic_population;
+using data::mean_of_strides;
+using data::Trial;
+
 namespace {
 
 const Dataset& population() {

@@ -9,6 +9,10 @@
 // out trajectories until the rest meet it.
 
 namespace legtune::fit {
+
+using data::Dataset;
+using data::generate_synthetic_population;
+
 namespace {
 
 const Dataset& population() {

@@ -8,6 +8,12 @@
 #include "legtune/fit/stance_fit.hpp"
 
 namespace legtune::fit {
+
+using data::Curve;
+using data::Dataset;
+using data::generate_synthetic_population;
+using data::StrideBlock;
+
 namespace {
 
 const Dataset& population() {

@@ -11,6 +11,15 @@
 #include "legtune/fit/swing_fit.hpp"
 
 namespace legtune::fit {
+
+using data::Channel;
+using data::Curve;
+using data::Dataset;
+using data::generate_synthetic_population;
+using data::joint_velocity;
+using data::StrideBlock;
+using data::Trial;
+
 namespace {
 
 const Dataset& population() {

@@ -13,6 +13,9 @@
 #include "legtune/io/model_file.hpp"
 
 namespace legtune::io {
+
+using data::generate_synthetic_population;
+
 namespace {
 
 const GaitModel& model() {

@@ -10,6 +10,13 @@
 #include "legtune/tuning/adjustments.hpp"
 
 namespace legtune::tuning {
+
+using data::Channel;
+using data::Curve;
+using data::Dataset;
+using data::generate_synthetic_population;
+using data::population_mean;
+
 namespace {
 
 constexpr int kN = static_cast<int>(kPhasePoints);

@@ -15,6 +15,10 @@
 // carried from level ground to every slope, and that incremental regeneration equals a refit.
 
 namespace legtune::tuning {
+
+using data::Dataset;
+using data::generate_synthetic_population;
+
 namespace {
 
 const Dataset& population() {
