@@ -15,7 +15,8 @@
 // plot data included), against a real in-process server with its clinic records on disk:
 //   Generate: one parameter changed, refitted, recorded (one SQLite transaction), answered.
 //   Preview: the same refit, not recorded (what a moving slider sends).
-// Target (issue 9): generate p95 < 30 ms. p50/p95 are reported as counters (milliseconds).
+// Target: generate p95 < 30 ms, so that a slider answers at once. p50/p95 are reported as counters
+// (milliseconds).
 
 namespace {
 

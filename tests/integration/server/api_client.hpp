@@ -15,7 +15,7 @@
 // A real server on an ephemeral loopback port (in-process, its own thread) with its records and
 // exports in a temporary directory, and a JSON client for it.
 
-namespace legtune::server::testing {
+namespace legtune::test {
 
 using nlohmann::json;
 using Id = long long;
@@ -64,16 +64,16 @@ class Client {
 /// A running server; waits (bounded) until the baseline is ready unless told not to.
 class RunningServer {
  public:
-  explicit RunningServer(ServerOptions options, bool wait_ready = true) {
+  explicit RunningServer(server::ServerOptions options, bool wait_ready = true) {
     options.port = 0;
     options.host = options.host.empty() ? "127.0.0.1" : options.host;
-    server_ = std::make_unique<Server>(options);
+    server_ = std::make_unique<server::Server>(options);
     port_ = server_->start_in_background();
     if (wait_ready) wait_until_ready();
   }
   ~RunningServer() { server_->stop(); }
   int port() const { return port_; }
-  Server& server() { return *server_; }
+  server::Server& server() { return *server_; }
   Client client() const { return Client(port_, server_->token()); }
 
   void wait_until_ready() {
@@ -90,15 +90,15 @@ class RunningServer {
   }
 
  private:
-  std::unique_ptr<Server> server_;
+  std::unique_ptr<server::Server> server_;
   int port_ = 0;
 };
 
-inline ServerOptions options_in(const std::filesystem::path& dir) {
-  ServerOptions o;
+inline server::ServerOptions options_in(const std::filesystem::path& dir) {
+  server::ServerOptions o;
   o.db = dir / "clinic.db";
   o.export_dir = dir / "exports";
   return o;
 }
 
-}  // namespace legtune::server::testing
+}  // namespace legtune::test

@@ -11,7 +11,16 @@
 // The API against a real server (docs/api.md): every status code, generate / preview / revert,
 // profiles, export, sessions. One server for the file; each test makes its own patient.
 
-namespace legtune::server::testing {
+namespace legtune::server {
+
+using test::Client;
+using test::Id;
+using test::Reply;
+using test::RunningServer;
+using test::fresh_dir;
+using nlohmann::json;
+using test::options_in;
+
 namespace {
 
 RunningServer& shared() {
@@ -419,4 +428,4 @@ TEST(ServerApi, NamesAreDataNeverPaths) {
 }
 
 }  // namespace
-}  // namespace legtune::server::testing
+}  // namespace legtune::server

@@ -18,7 +18,13 @@
 #include "api_client.hpp"
 #include "sqlite.hpp"
 
-namespace legtune::server::testing {
+namespace legtune::server {
+
+using test::Client;
+using test::Id;
+using test::Reply;
+using test::fresh_dir;
+
 namespace {
 
 /// `legtune serve` in a child process; its stdout is read for the port it bound.
@@ -139,4 +145,4 @@ TEST(ServerKill, ClinicRecordsSurviveSigkillDuringWrites) {
 }
 
 }  // namespace
-}  // namespace legtune::server::testing
+}  // namespace legtune::server

@@ -9,7 +9,16 @@
 // What needs a server of its own: restart persistence, the token, SSE to a second client, the
 // blinded assessment end to end, and 503 while no baseline exists.
 
-namespace legtune::server::testing {
+namespace legtune::server {
+
+using test::Client;
+using test::Id;
+using test::Reply;
+using test::RunningServer;
+using test::fresh_dir;
+using nlohmann::json;
+using test::options_in;
+
 namespace {
 
 std::string patient_path(Id id, const std::string& rest = "") {
@@ -224,4 +233,4 @@ TEST(ServerLifecycle, WithoutABaselineModelEndpointsAnswer503) {
 }
 
 }  // namespace
-}  // namespace legtune::server::testing
+}  // namespace legtune::server
