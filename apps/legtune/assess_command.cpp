@@ -109,7 +109,7 @@ void run_assess(const AssessOptions& o) {
 void register_assess_command(CLI::App& app) {
   auto o = std::make_shared<AssessOptions>();
   auto* cmd = app.add_subcommand(
-      "assess", "replay reference kinematics through two models and compare what they command");
+      "assess", "run reference kinematics through two models and compare what they command");
   cmd->add_option("--model-a", o->model_a, "model file A (e.g. the untuned baseline)")->required();
   cmd->add_option("--model-b", o->model_b, "model file B (e.g. the tuned model)")->required();
   add_data_option(cmd, o->data);

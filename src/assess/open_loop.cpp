@@ -29,6 +29,12 @@ ReferenceTask reference_at(const Dataset& data, const Task& task,
   return ref;
 }
 
+void store_impedance(OpenLoopJoint& joint, int k, const ImpedanceParams& p) {
+  joint.stiffness[k] = p.stiffness;
+  joint.damping[k] = p.damping;
+  joint.equilibrium[k] = p.equilibrium;
+}
+
 OpenLoopJoint empty_joint() {
   const double nan = std::nan("");
   return {Curve::Constant(nan), Curve::Constant(nan), Curve::Constant(nan), Curve::Constant(nan),
@@ -65,8 +71,8 @@ Curve commanded_torque(const GaitModel& model, int joint, const ReferenceTask& r
   return torque;
 }
 
-OpenLoopTask replay_walking(const GaitModel& model, const ReferenceTask& ref,
-                          const AssessSettings& settings) {
+OpenLoopTask open_loop_walking(const GaitModel& model, const ReferenceTask& ref,
+                               const AssessSettings& settings) {
   OpenLoopTask out;
   out.task = ref.task;
   const double v = ref.task.speed_mps, g = ref.task.incline_deg;
@@ -77,12 +83,7 @@ OpenLoopTask replay_walking(const GaitModel& model, const ReferenceTask& ref,
     for (int k = 0; k < kN; ++k) {
       const double s = phase_at(static_cast<std::size_t>(k));
       r.swing_reference[k] = evaluate_swing(model.swing[i], s, v, g);
-      if (s < out.toe_off_phase) {
-        const ImpedanceParams p = evaluate_stance(model.stance[i], s, v, g);
-        r.stiffness[k] = p.stiffness;
-        r.damping[k] = p.damping;
-        r.equilibrium[k] = p.equilibrium;
-      }
+      if (s < out.toe_off_phase) store_impedance(r, k, evaluate_stance(model.stance[i], s, v, g));
     }
     r.torque = commanded_torque(model, prosthesis_index(j), ref, out.toe_off_phase, settings);
     out.joints[i] = r;
@@ -90,8 +91,8 @@ OpenLoopTask replay_walking(const GaitModel& model, const ReferenceTask& ref,
   return out;
 }
 
-OpenLoopTask replay_sit_stand(const GaitModel& model, const ReferenceTask& ref,
-                            const AssessSettings& settings) {
+OpenLoopTask open_loop_sit_stand(const GaitModel& model, const ReferenceTask& ref,
+                                 const AssessSettings& settings) {
   OpenLoopTask out;
   out.task = ref.task;
   out.toe_off_phase = std::nan("");
@@ -100,10 +101,7 @@ OpenLoopTask replay_sit_stand(const GaitModel& model, const ReferenceTask& ref,
     OpenLoopJoint r = empty_joint();
     for (int k = 0; k < kN; ++k) {
       const double s = model.sit_stand_phase.phase(ref.thigh[k]);
-      const ImpedanceParams p = evaluate_sit_stand(model.sit_stand[i], s, ref.joints[i].velocity[k]);
-      r.stiffness[k] = p.stiffness;
-      r.damping[k] = p.damping;
-      r.equilibrium[k] = p.equilibrium;
+      store_impedance(r, k, evaluate_sit_stand(model.sit_stand[i], s, ref.joints[i].velocity[k]));
     }
     r.torque = commanded_torque(model, prosthesis_index(j), ref, out.toe_off_phase, settings);
     out.joints[i] = r;
@@ -128,8 +126,9 @@ OpenLoopRun run_open_loop(const GaitModel& model, const std::vector<ReferenceTas
                    const AssessSettings& settings) {
   OpenLoopRun out;
   for (const ReferenceTask& ref : reference) {
-    out.tasks.push_back(ref.task.activity == Activity::kWalk ? replay_walking(model, ref, settings)
-                                                            : replay_sit_stand(model, ref, settings));
+    out.tasks.push_back(ref.task.activity == Activity::kWalk
+                            ? open_loop_walking(model, ref, settings)
+                            : open_loop_sit_stand(model, ref, settings));
   }
   return out;
 }

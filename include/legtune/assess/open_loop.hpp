@@ -8,7 +8,7 @@
 #include "legtune/core/gait_model.hpp"
 #include "legtune/data/dataset.hpp"
 
-// Offline assessment: replay reference kinematics through a controller model and record what the
+// Offline assessment: run reference kinematics through a controller model and record what the
 // prosthesis would command. The reference is open-loop: the recorded angles and
 // velocities drive the model; nothing is simulated.
 
