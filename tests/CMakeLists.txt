@@ -30,3 +30,8 @@ foreach(kind unit integration)
   endforeach()
 endforeach()
 add_subdirectory(e2e)
+
+# The include rule of docs/ARCHITECTURE.md: no area includes a higher one.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME lint_include_graph
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-includes ${PROJECT_SOURCE_DIR})
