@@ -152,78 +152,118 @@ ReplayTrace run_trial(control::Controller& controller, const Trial& trial, doubl
   return trace;
 }
 
-ReplayReport replay_dataset(control::Controller& controller, const Dataset& data,
-                            std::optional<std::size_t> subject, const ReplaySettings& settings) {
-  ReplayReport report;
-  report.rate_hz = settings.rate_hz;
-  report.warmup_strides = settings.warmup_strides;
-  const double package_mass = controller.active_model().user_mass_kg;
-  double phase_sq = 0.0;
-  TimingAccumulator hs, to;
-  std::map<std::pair<Task, int>, TorqueAccumulator> torque;
-  for (const Trial& trial : data.trials()) {
-    if (trial.task.activity != Activity::kWalk) continue;
-    if (subject && trial.subject != *subject) continue;
-    if (trial.stride_count() <= settings.warmup_strides + 1) continue;
-    const ReplayTrace trace =
-        run_trial(controller, trial, data.subjects()[trial.subject].mass_kg, settings);
-    ++report.trials;
-    report.strides += trial.stride_count() - settings.warmup_strides;
+namespace {
+
+/// What the replay sums over the trials it runs, turned into the report at the end.
+class ReplayTotals {
+ public:
+  ReplayTotals(const ReplaySettings& settings, double package_mass_kg)
+      : settings_(settings), package_mass_kg_(package_mass_kg) {
+    report_.rate_hz = settings.rate_hz;
+    report_.warmup_strides = settings.warmup_strides;
+  }
+
+  void add(const Trial& trial, const ReplayTrace& trace) {
+    ++report_.trials;
+    report_.strides += trial.stride_count() - settings_.warmup_strides;
+    add_event_timing(trial, trace);
+    add_ticks(trial, trace);
+  }
+
+  ReplayReport finish() {
+    if (report_.trials == 0) {
+      throw_unexpected("replay", "trials",
+                       "at least one walking trial with more strides than the warm-up", "none");
+    }
+    report_.phase_rmse_pct =
+        100.0 * std::sqrt(phase_sq_ / static_cast<double>(std::max<std::size_t>(report_.ticks, 1)));
+    report_.heel_strike = heel_strike_.result();
+    report_.toe_off = toe_off_.result();
+    for (const auto& [key, acc] : torque_) {
+      const double n = static_cast<double>(std::max<std::size_t>(acc.n, 1));
+      report_.torque.push_back({key.first, key.second == 0 ? Joint::kKnee : Joint::kAnkle,
+                                std::sqrt(acc.sq_error / n), std::sqrt(acc.sq_reference / n),
+                                acc.n});
+    }
+    return report_;
+  }
+
+ private:
+  /// Heel-strike and toe-off detection against the recorded events of the strides after warm-up.
+  void add_event_timing(const Trial& trial, const ReplayTrace& trace) {
     std::vector<double> to_stance, to_swing;
     switch_times(trace, to_stance, to_swing);
-    double start = 0.0, trial_sq = 0.0;
-    std::size_t trial_n = 0;
+    double start = 0.0;
     for (Eigen::Index j = 0; j < static_cast<Eigen::Index>(trial.stride_count()); ++j) {
       const double duration = trial.stride_duration_s[j];
-      if (static_cast<std::size_t>(j) >= settings.warmup_strides) {
-        hs.add(start, to_stance, duration / 4);
-        to.add(start + trial.toe_off_phase[j] * duration, to_swing, duration / 4);
+      if (static_cast<std::size_t>(j) >= settings_.warmup_strides) {
+        heel_strike_.add(start, to_stance, duration / 4);
+        toe_off_.add(start + trial.toe_off_phase[j] * duration, to_swing, duration / 4);
       }
       start += duration;
     }
+  }
+
+  /// Safety events over every tick; phase and torque errors over the ticks after warm-up.
+  void add_ticks(const Trial& trial, const ReplayTrace& trace) {
+    double trial_sq = 0.0;
+    std::size_t trial_n = 0;
     bool faulted = false;
     for (std::size_t k = 0; k < trace.ticks.size(); ++k) {
       const ReplayTick& t = trace.ticks[k];
       const ControllerOutputs& o = trace.outputs[k];
       const bool fault = (o.status_flags & control::kFaultMask) != 0;
-      if (fault && !faulted) ++report.safety_events;
-      if (fault) ++report.fault_ticks;
+      if (fault && !faulted) ++report_.safety_events;
+      if (fault) ++report_.fault_ticks;
       faulted = fault;
-      if (t.stride < settings.warmup_strides) continue;
-      ++report.ticks;
+      if (t.stride < settings_.warmup_strides) continue;
+      ++report_.ticks;
       const double e = wrapped(o.phase - t.true_phase);
       trial_sq += e * e;
       ++trial_n;
-      const double ref[2] = {t.knee_moment_Nm_per_kg, t.ankle_moment_Nm_per_kg};
-      for (int j = 0; j < 2; ++j) {
-        TorqueAccumulator& acc = torque[{trial.task, j}];
-        const double commanded = o.joints[static_cast<std::size_t>(j)].torque_Nm / package_mass;
-        acc.sq_error += (commanded - ref[j]) * (commanded - ref[j]);
-        acc.sq_reference += ref[j] * ref[j];
-        ++acc.n;
-      }
+      add_torque_errors(trial.task, t, o);
     }
-    phase_sq += trial_sq;
+    phase_sq_ += trial_sq;
     if (trial_n) {
-      report.worst_trial_phase_rmse_pct =
-          std::max(report.worst_trial_phase_rmse_pct,
+      report_.worst_trial_phase_rmse_pct =
+          std::max(report_.worst_trial_phase_rmse_pct,
                    100.0 * std::sqrt(trial_sq / static_cast<double>(trial_n)));
     }
   }
-  if (report.trials == 0) {
-    throw_unexpected("replay", "trials",
-                     "at least one walking trial with more strides than the warm-up", "none");
+
+  /// Commanded against recorded moment, per kg of the package's user, for knee and ankle.
+  void add_torque_errors(const Task& task, const ReplayTick& t, const ControllerOutputs& o) {
+    const double ref[2] = {t.knee_moment_Nm_per_kg, t.ankle_moment_Nm_per_kg};
+    for (int j = 0; j < 2; ++j) {
+      TorqueAccumulator& acc = torque_[{task, j}];
+      const double commanded = o.joints[static_cast<std::size_t>(j)].torque_Nm / package_mass_kg_;
+      acc.sq_error += (commanded - ref[j]) * (commanded - ref[j]);
+      acc.sq_reference += ref[j] * ref[j];
+      ++acc.n;
+    }
   }
-  report.phase_rmse_pct =
-      100.0 * std::sqrt(phase_sq / static_cast<double>(std::max<std::size_t>(report.ticks, 1)));
-  report.heel_strike = hs.result();
-  report.toe_off = to.result();
-  for (const auto& [key, acc] : torque) {
-    const double n = static_cast<double>(std::max<std::size_t>(acc.n, 1));
-    report.torque.push_back({key.first, key.second == 0 ? Joint::kKnee : Joint::kAnkle,
-                             std::sqrt(acc.sq_error / n), std::sqrt(acc.sq_reference / n), acc.n});
+
+  const ReplaySettings& settings_;
+  double package_mass_kg_;
+  ReplayReport report_;
+  double phase_sq_ = 0.0;
+  TimingAccumulator heel_strike_, toe_off_;
+  std::map<std::pair<Task, int>, TorqueAccumulator> torque_;
+};
+
+}  // namespace
+
+ReplayReport replay_dataset(control::Controller& controller, const Dataset& data,
+                            std::optional<std::size_t> subject, const ReplaySettings& settings) {
+  ReplayTotals totals(settings, controller.active_model().user_mass_kg);
+  for (const Trial& trial : data.trials()) {
+    if (trial.task.activity != Activity::kWalk) continue;
+    if (subject && trial.subject != *subject) continue;
+    if (trial.stride_count() <= settings.warmup_strides + 1) continue;
+    totals.add(trial,
+               run_trial(controller, trial, data.subjects()[trial.subject].mass_kg, settings));
   }
-  return report;
+  return totals.finish();
 }
 
 nlohmann::json to_json(const ReplayReport& r) {
