@@ -74,71 +74,51 @@ void draw_synthetic_notice(Document& doc, const IkcStudy& study, double x, doubl
 
 }  // namespace
 
-std::string ikc_trajectories_svg(const IkcStudy& study, const IkcMeans& means,
-                                 std::size_t subject) {
-  if (subject >= study.subject_ids.size()) {
-    throw_out_of_bounds("ikc figure", "subject index", static_cast<double>(subject), 0,
-                        static_cast<double>(study.subject_ids.size()) - 1);
+namespace {
+
+/// One task's contribution curve in a joint's panel, in display units.
+struct ContributionLine {
+  Task task;
+  std::vector<double> y;
+  bool baseline;
+};
+
+/// A joint's contribution curves for `subject`, the baseline task last (drawn on top), and the
+/// y range covering all of them and zero.
+std::pair<std::vector<ContributionLine>, std::pair<double, double>> contribution_lines(
+    const IkcMeans& means, std::size_t subject, Joint joint, double scale) {
+  std::vector<ContributionLine> lines;
+  double lo = 0.0, hi = 0.0;
+  for (std::size_t t = 0; t < means.tasks().size(); ++t) {
+    if (!means.has(subject, t) || means.subjects_with(t) < 2) continue;
+    const Curve c = means.contribution(subject, t, joint) * scale;
+    lines.push_back({means.tasks()[t], std::vector<double>(c.data(), c.data() + c.size()),
+                     t == means.baseline_task()});
+    lo = std::min(lo, c.minCoeff());
+    hi = std::max(hi, c.maxCoeff());
   }
-  const IkcKind kind = study.settings.kind;
-  const double scale = display_scale(kind);
-  constexpr double kPanelWidth = 330, kPanelHeight = 300, kLeft = 80, kTop = 90, kGap = 85;
-  const double width = kLeft + 3 * kPanelWidth + 2 * kGap + 200;
-  Document doc(width, kTop + kPanelHeight + 80);
-  doc.text(width / 2, 28,
-           fmt::format("Individual {} contributions of {} across walking tasks (LOO = other {} "
-                       "subjects)",
-                       kind == IkcKind::kKinetic ? "kinetic" : "kinematic",
-                       study.subject_ids[subject], study.subject_ids.size() - 1),
-           16, "middle", 0, true);
-  draw_synthetic_notice(doc, study, width / 2, 48);
-  for (std::size_t p = 0; p < kIkcJoints.size(); ++p) {
-    const Joint joint = kIkcJoints[p];
-    // Collect curves first: the panel's y range must cover all of them.
-    struct Line {
-      Task task;
-      std::vector<double> y;
-      bool baseline;
-    };
-    std::vector<Line> lines;
-    double lo = 0.0, hi = 0.0;
-    for (std::size_t t = 0; t < means.tasks().size(); ++t) {
-      if (!means.has(subject, t) || means.subjects_with(t) < 2) continue;
-      const Curve c = means.contribution(subject, t, joint) * scale;
-      lines.push_back({means.tasks()[t], std::vector<double>(c.data(), c.data() + c.size()),
-                       t == means.baseline_task()});
-      lo = std::min(lo, c.minCoeff());
-      hi = std::max(hi, c.maxCoeff());
+  std::stable_sort(lines.begin(), lines.end(),
+                   [](const auto& a, const auto& b) { return !a.baseline && b.baseline; });
+  return {std::move(lines), {lo, hi}};
+}
+
+void draw_contribution_lines(Document& doc, const Frame& f,
+                             const std::vector<ContributionLine>& lines, double baseline_speed) {
+  doc.line(f.px(0), f.py(0), f.px(100), f.py(0), {"#444444", 0.8, "4,3"});
+  for (const ContributionLine& l : lines) {
+    std::vector<std::pair<double, double>> pts;
+    for (std::size_t k = 0; k < l.y.size(); ++k) {
+      pts.emplace_back(f.px(100.0 * phase_at(k)), f.py(l.y[k]));
     }
-    const auto [y_lo, y_hi] = plot::nice_range(lo, hi);
-    const Frame f{kLeft + static_cast<double>(p) * (kPanelWidth + kGap),
-                  kTop,
-                  kPanelWidth,
-                  kPanelHeight,
-                  0.0,
-                  100.0,
-                  y_lo,
-                  y_hi};
-    f.draw_axes(doc, capitalized(to_string(joint)), "Gait phase (% of stride)",
-                fmt::format("IKC ({})", pretty_unit(kind)));
-    doc.line(f.px(0), f.py(0), f.px(100), f.py(0), {"#444444", 0.8, "4,3"});
-    // Baseline last, so it is drawn on top.
-    std::stable_sort(lines.begin(), lines.end(),
-                     [](const Line& a, const Line& b) { return !a.baseline && b.baseline; });
-    for (const Line& l : lines) {
-      std::vector<std::pair<double, double>> pts;
-      for (std::size_t k = 0; k < l.y.size(); ++k) {
-        pts.emplace_back(f.px(100.0 * phase_at(k)), f.py(l.y[k]));
-      }
-      const Stroke s = l.baseline ? Stroke{"#000000", 3.2, ""}
-                                  : Stroke{incline_color(l.task.incline_deg), 1.3,
-                                           speed_dash(l.task.speed_mps, study.baseline.speed_mps)};
-      doc.polyline(pts, s);
-    }
+    const Stroke s = l.baseline ? Stroke{"#000000", 3.2, ""}
+                                : Stroke{incline_color(l.task.incline_deg), 1.3,
+                                         speed_dash(l.task.speed_mps, baseline_speed)};
+    doc.polyline(pts, s);
   }
-  // Legend: inclines (colour), speeds (dash), the baseline task (bold).
-  double lx = kLeft + 3 * kPanelWidth + 2 * kGap + 25;
-  double ly = kTop + 10;
+}
+
+/// Legend at (lx, ly): inclines (colour), speeds (dash), the baseline task (bold).
+void draw_task_legend(Document& doc, const IkcStudy& study, double lx, double ly) {
   doc.text(lx, ly, "Incline (colour)", 12, "start", 0, true);
   std::vector<double> inclines, speeds;
   for (const Task& t : study.tasks) {
@@ -166,6 +146,44 @@ std::string ikc_trajectories_svg(const IkcStudy& study, const IkcMeans& means,
   doc.text(lx + 34, ly, "baseline task", 11, "start", 0, true);
   ly += 16;
   doc.text(lx + 34, ly, describe(study.baseline), 10);
+}
+
+}  // namespace
+
+std::string ikc_trajectories_svg(const IkcStudy& study, const IkcMeans& means,
+                                 std::size_t subject) {
+  if (subject >= study.subject_ids.size()) {
+    throw_out_of_bounds("ikc figure", "subject index", static_cast<double>(subject), 0,
+                        static_cast<double>(study.subject_ids.size()) - 1);
+  }
+  const IkcKind kind = study.settings.kind;
+  constexpr double kPanelWidth = 330, kPanelHeight = 300, kLeft = 80, kTop = 90, kGap = 85;
+  const double width = kLeft + 3 * kPanelWidth + 2 * kGap + 200;
+  Document doc(width, kTop + kPanelHeight + 80);
+  doc.text(width / 2, 28,
+           fmt::format("Individual {} contributions of {} across walking tasks (LOO = other {} "
+                       "subjects)",
+                       kind == IkcKind::kKinetic ? "kinetic" : "kinematic",
+                       study.subject_ids[subject], study.subject_ids.size() - 1),
+           16, "middle", 0, true);
+  draw_synthetic_notice(doc, study, width / 2, 48);
+  for (std::size_t p = 0; p < kIkcJoints.size(); ++p) {
+    const Joint joint = kIkcJoints[p];
+    const auto [lines, range] = contribution_lines(means, subject, joint, display_scale(kind));
+    const auto [y_lo, y_hi] = plot::nice_range(range.first, range.second);
+    const Frame f{kLeft + static_cast<double>(p) * (kPanelWidth + kGap),
+                  kTop,
+                  kPanelWidth,
+                  kPanelHeight,
+                  0.0,
+                  100.0,
+                  y_lo,
+                  y_hi};
+    f.draw_axes(doc, capitalized(to_string(joint)), "Gait phase (% of stride)",
+                fmt::format("IKC ({})", pretty_unit(kind)));
+    draw_contribution_lines(doc, f, lines, study.baseline.speed_mps);
+  }
+  draw_task_legend(doc, study, kLeft + 3 * kPanelWidth + 2 * kGap + 25, kTop + 10);
   return doc.str();
 }
 
