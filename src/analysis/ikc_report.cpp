@@ -156,35 +156,41 @@ IkcReport analyse_ikc(const Dataset& data, const IkcMeans& means, const IkcSetti
   return r;
 }
 
-json ikc_report_json(const IkcReport& r) {
-  const IkcKind kind = r.study.settings.kind;
-  const double scale = display_scale(kind);
-  const std::string unit(display_unit(kind));
-  json j;
-  j["analysis"] = "ikc";
-  j["kind"] = std::string(to_string(kind));
-  j["data"] = {{"source", r.study.source}, {"synthetic", r.study.synthetic}};
-  if (r.study.synthetic) j["data"]["notice"] = kSyntheticLabel;
-  j["baseline"] = {{"speed_mps", r.study.baseline.speed_mps},
-                   {"incline_deg", r.study.baseline.incline_deg}};
-  j["units"] = {{"rmse", unit},
-                {"improvement_abs", unit},
-                {"improvement_pct", "%"},
-                {"anova_ss", "(" + unit + ")^2"},
-                {"anova_ms", "(" + unit + ")^2"},
-                {"tukey_difference", unit},
-                {"share_improved", "fraction of (subject, joint) cells"},
-                {"share_improved_rows", "fraction of (subject, task, joint) rows"}};
+namespace {
+
+json units_json(const std::string& unit) {
+  return {{"rmse", unit},
+          {"improvement_abs", unit},
+          {"improvement_pct", "%"},
+          {"anova_ss", "(" + unit + ")^2"},
+          {"anova_ms", "(" + unit + ")^2"},
+          {"tukey_difference", unit},
+          {"share_improved", "fraction of (subject, joint) cells"},
+          {"share_improved_rows", "fraction of (subject, task, joint) rows"}};
+}
+
+json rows_json(const IkcStudy& study, double scale) {
   json rows = json::array();
-  for (const IkcRow& row : r.study.rows) {
-    rows.push_back({{"subject", r.study.subject_ids[row.subject]},
+  for (const IkcRow& row : study.rows) {
+    rows.push_back({{"subject", study.subject_ids[row.subject]},
                     {"joint", std::string(to_string(row.joint))},
                     {"speed_mps", row.task.speed_mps},
                     {"incline_deg", row.task.incline_deg},
                     {"individualized_rmse", row.individualized_rmse * scale},
                     {"untuned_rmse", row.untuned_rmse * scale}});
   }
-  j["rows"] = std::move(rows);
+  return rows;
+}
+
+json ttest_json(const TTestResult& t, std::string_view over) {
+  return {{"t", t.t},     {"df", t.df},
+          {"p", t.p},     {"pairs", t.pairs},
+          {"over", over}, {"alternative", "individualized < untuned (one-tailed, paired)"}};
+}
+
+/// The Appendix table's cells (subject × joint), its Average row, the improvement and the
+/// paired t-tests of each joint.
+void add_table_json(json& j, const IkcReport& r, double scale) {
   const GroupSummary& all = r.summary.all;
   for (std::size_t s = 0; s < all.cells.size(); ++s) {
     for (std::size_t k = 0; k < kIkcJoints.size(); ++k) {
@@ -196,46 +202,59 @@ json ikc_report_json(const IkcReport& r) {
     j["average"][joint_name(k)] = method_means_json(js.average, scale);
     j["improvement"][joint_name(k)] = {{"abs", js.improvement.abs * scale},
                                        {"pct", js.improvement.pct}};
-    const TTestResult& ts = r.statistics.ttest_subjects[k];
-    j["ttest_subjects"][joint_name(k)] = {
-        {"t", ts.t},
-        {"df", ts.df},
-        {"p", ts.p},
-        {"pairs", ts.pairs},
-        {"over", "subjects' averages over tasks (the table's cells)"},
-        {"alternative", "individualized < untuned (one-tailed, paired)"}};
-    const TTestResult& t = r.statistics.ttest[k];
-    j["ttest"][joint_name(k)] = {{"t", t.t},
-                                 {"df", t.df},
-                                 {"p", t.p},
-                                 {"pairs", t.pairs},
-                                 {"over", "(subject, task) rows (not independent)"},
-                                 {"alternative", "individualized < untuned (one-tailed, paired)"}};
+    j["ttest_subjects"][joint_name(k)] = ttest_json(
+        r.statistics.ttest_subjects[k], "subjects' averages over tasks (the table's cells)");
+    j["ttest"][joint_name(k)] =
+        ttest_json(r.statistics.ttest[k], "(subject, task) rows (not independent)");
   }
   j["share_improved"] = all.share_improved;
   j["share_improved_rows"] = all.share_improved_rows;
-  j["by_incline"] = json::array();
-  for (const GroupSummary& g : r.summary.by_incline) {
+}
+
+/// The summaries by incline or by speed, each group tagged with its value under `key`.
+json groups_json(const std::vector<GroupSummary>& groups, const char* key,
+                 double GroupSummary::*value, double scale) {
+  json out = json::array();
+  for (const GroupSummary& g : groups) {
     json gj = group_json(g, scale);
-    gj["incline_deg"] = g.incline_deg;
-    j["by_incline"].push_back(std::move(gj));
+    gj[key] = g.*value;
+    out.push_back(std::move(gj));
   }
-  j["by_speed"] = json::array();
-  for (const GroupSummary& g : r.summary.by_speed) {
-    json gj = group_json(g, scale);
-    gj["speed_mps"] = g.speed_mps;
-    j["by_speed"].push_back(std::move(gj));
+  return out;
+}
+
+json tukey_json(const IkcStatistics& statistics, double scale) {
+  json rows = tukey_rows(statistics.tukey_method, "method within joint", scale);
+  for (auto& row : tukey_rows(statistics.tukey_incline, "incline", scale)) {
+    rows.push_back(std::move(row));
   }
+  return {{"method", "Tukey-Kramer, error term = ANOVA residual"},
+          {"confidence", statistics.confidence},
+          {"error_ms", statistics.anova.residual.ms * scale * scale},
+          {"error_df", statistics.anova.residual.df},
+          {"rows", std::move(rows)}};
+}
+
+}  // namespace
+
+json ikc_report_json(const IkcReport& r) {
+  const IkcKind kind = r.study.settings.kind;
+  const double scale = display_scale(kind);
+  json j;
+  j["analysis"] = "ikc";
+  j["kind"] = std::string(to_string(kind));
+  j["data"] = {{"source", r.study.source}, {"synthetic", r.study.synthetic}};
+  if (r.study.synthetic) j["data"]["notice"] = kSyntheticLabel;
+  j["baseline"] = {{"speed_mps", r.study.baseline.speed_mps},
+                   {"incline_deg", r.study.baseline.incline_deg}};
+  j["units"] = units_json(std::string(display_unit(kind)));
+  j["rows"] = rows_json(r.study, scale);
+  add_table_json(j, r, scale);
+  j["by_incline"] =
+      groups_json(r.summary.by_incline, "incline_deg", &GroupSummary::incline_deg, scale);
+  j["by_speed"] = groups_json(r.summary.by_speed, "speed_mps", &GroupSummary::speed_mps, scale);
   j["anova"] = anova_json(r.statistics.anova, scale * scale);
-  json tukey_all = tukey_rows(r.statistics.tukey_method, "method within joint", scale);
-  for (auto& row : tukey_rows(r.statistics.tukey_incline, "incline", scale)) {
-    tukey_all.push_back(std::move(row));
-  }
-  j["tukey"] = {{"method", "Tukey-Kramer, error term = ANOVA residual"},
-                {"confidence", r.statistics.confidence},
-                {"error_ms", r.statistics.anova.residual.ms * scale * scale},
-                {"error_df", r.statistics.anova.residual.df},
-                {"rows", std::move(tukey_all)}};
+  j["tukey"] = tukey_json(r.statistics, scale);
   j["notes"] = r.study.notes;
   return j;
 }
