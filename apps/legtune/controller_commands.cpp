@@ -112,14 +112,93 @@ void register_export(CLI::App& app) {
   });
 }
 
+struct ReplayOptions {
+  std::string package, data = "synthetic", subject, trace_out, trace_task = "1.0,0";
+  double rate_hz = 200.0;
+  std::size_t warmup = 3;
+  bool json = false;
+};
+
+std::optional<std::size_t> replay_subject(const Dataset& data, const std::string& id) {
+  if (id.empty()) return std::nullopt;
+  const auto subject = data.subject_index(id);
+  if (!subject) throw_unexpected("replay", "--subject", "a subject of the data set", id);
+  return subject;
+}
+
+/// Runs one trial again, tick by tick, and writes its trace CSV; returns what the report says of
+/// it.
+nlohmann::json write_replay_trace(control::Controller& controller, const Dataset& data,
+                                  std::size_t subject, const Task& task,
+                                  const assess::ReplaySettings& settings, const std::string& out) {
+  const Trial* trial = data.find(subject, task);
+  if (!trial)
+    throw_unexpected("replay", "--trace-task", "a task the subject walked", describe(task));
+  const assess::ReplayTrace trace =
+      assess::run_trial(controller, *trial, data.subjects()[subject].mass_kg, settings);
+  write_file_atomically(out, assess::trace_csv(trace));
+  return {{"file", out},
+          {"subject", data.subjects()[subject].id},
+          {"task", describe(task)},
+          {"ticks", trace.ticks.size()}};
+}
+
+void print_replay_report(const assess::ReplayReport& report, const std::string& package,
+                         const Dataset& data) {
+  std::printf("replay of %zu trials (%zu scored strides, %.0f Hz) through %s\n", report.trials,
+              report.strides, report.rate_hz, package.c_str());
+  std::printf("  phase estimate RMSE: %.2f %% of the cycle (worst trial %.2f %%)\n",
+              report.phase_rmse_pct, report.worst_trial_phase_rmse_pct);
+  std::printf("  heel strike timing: mean %.1f ms, max %.1f ms, %zu missed\n",
+              report.heel_strike.mean_abs_ms, report.heel_strike.max_abs_ms,
+              report.heel_strike.missed);
+  std::printf("  toe-off timing:     mean %.1f ms, max %.1f ms, %zu missed\n",
+              report.toe_off.mean_abs_ms, report.toe_off.max_abs_ms, report.toe_off.missed);
+  std::printf("  safety events: %zu (%zu ticks with a fault flag)\n", report.safety_events,
+              report.fault_ticks);
+  std::printf("  commanded torque RMSE vs the able-bodied reference (N*m/kg):\n");
+  for (const assess::TaskJointTorqueError& e : report.torque) {
+    std::printf("    %-24s %-5s %.3f (reference RMS %.3f)\n", describe(e.task).c_str(),
+                std::string(to_string(e.joint)).c_str(), e.rmse_Nm_per_kg,
+                e.reference_rms_Nm_per_kg);
+  }
+  if (data.synthetic()) std::printf("  data: %s\n", kSyntheticLabel);
+}
+
+void run_replay(const ReplayOptions& o) {
+  const Task trace_task = parse_task(o.trace_task);  // checked before anything runs
+  const io::LoadedPackage p = io::read_controller_package(o.package);
+  if (!p.model->activities.walking) {
+    throw Error("replay: " + o.package +
+                " has no walking model (activities.walking = false: "
+                "it was fitted without walking trials); replay walks only, so export a model "
+                "fitted with walking trials");
+  }
+  const Dataset data = load_dataset(o.data);
+  const std::optional<std::size_t> subject = replay_subject(data, o.subject);
+  assess::ReplaySettings settings;
+  settings.rate_hz = o.rate_hz;
+  settings.warmup_strides = o.warmup;
+  auto controller = std::make_unique<control::Controller>(*p.model);
+  const assess::ReplayReport report = assess::replay_dataset(*controller, data, subject, settings);
+  nlohmann::json j = assess::to_json(report);
+  j["package"] = o.package;
+  j["model_crc32"] = io::crc32_hex(p.summary.model_crc32);
+  j["data"] = data.source();
+  if (data.synthetic()) j["data_label"] = kSyntheticLabel;
+  if (!o.trace_out.empty()) {
+    j["trace"] = write_replay_trace(*controller, data, subject.value_or(0), trace_task, settings,
+                                    o.trace_out);
+  }
+  if (o.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    print_replay_report(report, o.package, data);
+  }
+}
+
 void register_replay(CLI::App& app) {
-  struct Options {
-    std::string package, data = "synthetic", subject, trace_out, trace_task = "1.0,0";
-    double rate_hz = 200.0;
-    std::size_t warmup = 3;
-    bool json = false;
-  };
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<ReplayOptions>();
   auto* replay = app.add_subcommand(
       "replay", "run recorded walking trials through the exported controller tick by tick");
   replay->add_option("--package", o->package, "controller package directory")->required();
@@ -132,69 +211,7 @@ void register_replay(CLI::App& app) {
   replay->add_option("--trace-task", o->trace_task,
                      "the trial traced: SPEED_MPS,INCLINE_DEG of the (first) subject");
   replay->add_flag("--json", o->json, "print JSON");
-  replay->callback([o] {
-    const Task trace_task = parse_task(o->trace_task);  // checked before anything runs
-    const io::LoadedPackage p = io::read_controller_package(o->package);
-    if (!p.model->activities.walking) {
-      throw Error("replay: " + o->package + " has no walking model (activities.walking = false: "
-                  "it was fitted without walking trials); replay walks only, so export a model "
-                  "fitted with walking trials");
-    }
-    const Dataset data = load_dataset(o->data);
-    std::optional<std::size_t> subject;
-    if (!o->subject.empty()) {
-      subject = data.subject_index(o->subject);
-      if (!subject)
-        throw_unexpected("replay", "--subject", "a subject of the data set", o->subject);
-    }
-    assess::ReplaySettings settings;
-    settings.rate_hz = o->rate_hz;
-    settings.warmup_strides = o->warmup;
-    auto controller = std::make_unique<control::Controller>(*p.model);
-    const assess::ReplayReport report =
-        assess::replay_dataset(*controller, data, subject, settings);
-    nlohmann::json j = assess::to_json(report);
-    j["package"] = o->package;
-    j["model_crc32"] = io::crc32_hex(p.summary.model_crc32);
-    j["data"] = data.source();
-    if (data.synthetic()) j["data_label"] = kSyntheticLabel;
-    if (!o->trace_out.empty()) {
-      const Task& task = trace_task;
-      const std::size_t s = subject.value_or(0);
-      const Trial* trial = data.find(s, task);
-      if (!trial)
-        throw_unexpected("replay", "--trace-task", "a task the subject walked", describe(task));
-      const assess::ReplayTrace trace =
-          assess::run_trial(*controller, *trial, data.subjects()[s].mass_kg, settings);
-      write_file_atomically(o->trace_out, assess::trace_csv(trace));
-      j["trace"] = {{"file", o->trace_out},
-                    {"subject", data.subjects()[s].id},
-                    {"task", describe(task)},
-                    {"ticks", trace.ticks.size()}};
-    }
-    if (o->json) {
-      std::cout << j.dump(2) << "\n";
-      return;
-    }
-    std::printf("replay of %zu trials (%zu scored strides, %.0f Hz) through %s\n", report.trials,
-                report.strides, report.rate_hz, o->package.c_str());
-    std::printf("  phase estimate RMSE: %.2f %% of the cycle (worst trial %.2f %%)\n",
-                report.phase_rmse_pct, report.worst_trial_phase_rmse_pct);
-    std::printf("  heel strike timing: mean %.1f ms, max %.1f ms, %zu missed\n",
-                report.heel_strike.mean_abs_ms, report.heel_strike.max_abs_ms,
-                report.heel_strike.missed);
-    std::printf("  toe-off timing:     mean %.1f ms, max %.1f ms, %zu missed\n",
-                report.toe_off.mean_abs_ms, report.toe_off.max_abs_ms, report.toe_off.missed);
-    std::printf("  safety events: %zu (%zu ticks with a fault flag)\n", report.safety_events,
-                report.fault_ticks);
-    std::printf("  commanded torque RMSE vs the able-bodied reference (N*m/kg):\n");
-    for (const assess::TaskJointTorqueError& e : report.torque) {
-      std::printf("    %-24s %-5s %.3f (reference RMS %.3f)\n", describe(e.task).c_str(),
-                  std::string(to_string(e.joint)).c_str(), e.rmse_Nm_per_kg,
-                  e.reference_rms_Nm_per_kg);
-    }
-    if (data.synthetic()) std::printf("  data: %s\n", kSyntheticLabel);
-  });
+  replay->callback([o] { run_replay(*o); });
 }
 
 }  // namespace
