@@ -77,17 +77,65 @@ struct FitOptions {
   std::string subject;
 };
 
-void run_fit(const FitOptions& o) {
-  // Read and validate the profile before the long work: fail fast, write nothing.
-  const std::optional<tuning::Profile> profile =
-      o.profile.empty() ? std::nullopt : std::optional(io::load_profile(o.profile));
-  const Dataset data = load_dataset(o.data);
+/// The fit's headline: what was fitted, how long it took, the VAF and LOTO figures per activity.
+void print_fit_headline(const fit::FitReport& report, std::size_t walking_tasks) {
+  int excluded = 0;
+  for (const auto& row : report.stance) excluded += row.excluded() ? 1 : 0;
+  const ModelActivities& a = report.activities;
+  std::cout << fmt::format("fitted {} in {:.2f} ms (statistics built beforehand)\n",
+                           a.walking && a.sit_stand ? "the walking and sit-stand models"
+                           : a.walking              ? "the walking model"
+                                                    : "the sit-stand model",
+                           report.fit_ms);
+  if (a.walking) {
+    const auto loto = [&](int j) {
+      const double r = report.swing[j].loto_rmse_rad;
+      return std::isnan(r) ? std::string("n/a (one task)") : fmt::format("{:.2f} deg", rad_to_deg(r));
+    };
+    std::cout << fmt::format(
+        "walking: {} tasks x 2 joints ({} excluded); stance VAF knee {:.3f} ankle {:.3f}; swing "
+        "LOTO RMSE knee {} ankle {}\n",
+        walking_tasks, excluded, report.stance_vaf[0], report.stance_vaf[1], loto(0), loto(1));
+  }
+  if (a.sit_stand) {
+    std::cout << fmt::format("sit-stand: VAF knee {:.3f} ankle {:.3f}\n", report.sit_stand[0].vaf,
+                             report.sit_stand[1].vaf);
+  }
+}
+
+/// The fit's notes, the trajectories each stance fit left out, and the swing degrees lowered.
+void print_fit_notes(const fit::FitReport& report) {
+  for (const std::string& note : report.notes) std::cout << note << "\n";
+  for (const auto& row : report.stance) {
+    if (row.result.excluded_trajectories.empty()) continue;
+    std::vector<std::string> who;
+    for (const auto& e : row.result.excluded_trajectories) who.push_back(e.subject_id);
+    std::cout << fmt::format("{} {}: left out {} of {} trajectories ({}){}\n", to_string(row.joint),
+                             describe(row.task), who.size(), row.result.trajectories_total,
+                             fmt::join(who, ", "),
+                             row.excluded() ? "; no trajectory met the limit: bridged" : "");
+  }
+  for (const auto& s : report.swing) {
+    if (!s.degree_note.empty()) std::cout << s.degree_note << "\n";
+  }
+}
+
+fit::ModelFitSettings fit_settings(const FitOptions& o) {
   fit::ModelFitSettings settings;
   settings.training.source = fit::parse_training_source(o.training);
   settings.training.subject_id = o.subject;
   if (settings.training.source == fit::TrainingSource::kOneSubject && o.subject.empty()) {
     throw Error("fit: --training one_subject needs --subject ID");
   }
+  return settings;
+}
+
+void run_fit(const FitOptions& o) {
+  // Read and validate the profile before the long work: fail fast, write nothing.
+  const std::optional<tuning::Profile> profile =
+      o.profile.empty() ? std::nullopt : std::optional(io::load_profile(o.profile));
+  const Dataset data = load_dataset(o.data);
+  const fit::ModelFitSettings settings = fit_settings(o);
   tuning::TuningSession session(data, settings);
   const tuning::Regeneration regen =
       session.apply(profile ? profile->parameters : tuning::ClinicalParameters{});
@@ -109,42 +157,8 @@ void run_fit(const FitOptions& o) {
   if (!o.report.empty()) write_file_atomically(o.report, report_j.dump(2) + "\n");
   write_file_atomically(o.out, model_text);
 
-  int excluded = 0;
-  for (const auto& row : report.stance) excluded += row.excluded() ? 1 : 0;
-  const ModelActivities& a = report.activities;
-  std::cout << fmt::format("fitted {} in {:.2f} ms (statistics built beforehand)\n",
-                           a.walking && a.sit_stand ? "the walking and sit-stand models"
-                           : a.walking              ? "the walking model"
-                                                    : "the sit-stand model",
-                           report.fit_ms);
-  if (a.walking) {
-    const auto loto = [&](int j) {
-      const double r = report.swing[j].loto_rmse_rad;
-      return std::isnan(r) ? std::string("n/a (one task)") : fmt::format("{:.2f} deg", rad_to_deg(r));
-    };
-    std::cout << fmt::format(
-        "walking: {} tasks x 2 joints ({} excluded); stance VAF knee {:.3f} ankle {:.3f}; swing "
-        "LOTO RMSE knee {} ankle {}\n",
-        fitter.walking_tasks().size(), excluded, report.stance_vaf[0], report.stance_vaf[1],
-        loto(0), loto(1));
-  }
-  if (a.sit_stand) {
-    std::cout << fmt::format("sit-stand: VAF knee {:.3f} ankle {:.3f}\n", report.sit_stand[0].vaf,
-                             report.sit_stand[1].vaf);
-  }
-  for (const std::string& note : report.notes) std::cout << note << "\n";
-  for (const auto& row : report.stance) {
-    if (row.result.excluded_trajectories.empty()) continue;
-    std::vector<std::string> who;
-    for (const auto& e : row.result.excluded_trajectories) who.push_back(e.subject_id);
-    std::cout << fmt::format("{} {}: left out {} of {} trajectories ({}){}\n", to_string(row.joint),
-                             describe(row.task), who.size(), row.result.trajectories_total,
-                             fmt::join(who, ", "),
-                             row.excluded() ? "; no trajectory met the limit: bridged" : "");
-  }
-  for (const auto& s : report.swing) {
-    if (!s.degree_note.empty()) std::cout << s.degree_note << "\n";
-  }
+  print_fit_headline(report, fitter.walking_tasks().size());
+  print_fit_notes(report);
   if (profile) {
     std::cout << fmt::format("profile '{}' applied: regenerated [{}], reused [{}] in {:.2f} ms\n",
                              profile->name, fmt::join(regen.regenerated(), ", "),
@@ -169,48 +183,37 @@ json impedance_json(const ImpedanceParams& p) {
           {"equilibrium_deg", rad_to_deg(p.equilibrium)}};
 }
 
-void run_eval(const EvalOptions& o) {
-  const bool walking = o.activity == "walk";
-  if (!walking && o.activity != "sit_stand") {
-    throw_unexpected("eval", "--activity", "walk or sit_stand", o.activity);
+/// Refuses a model without the asked activity, saying why from the fit's own note when the file
+/// has one.
+void require_activity(const io::ModelFile& file, const std::string& path, bool walking) {
+  const ModelActivities& a = file.model.activities;
+  if (walking ? a.walking : a.sit_stand) return;
+  std::string why = walking ? "it was fitted from data without walking trials"
+                            : "it was fitted from data without sit-stand trials";
+  const json notes =
+      file.fit_summary.is_object() ? file.fit_summary.value("notes", json::array()) : json::array();
+  for (const json& n : notes) {
+    if (n.is_string() && n.get<std::string>().rfind(walking ? "walking" : "sit-stand", 0) == 0)
+      why = n.get<std::string>();
   }
-  if (!std::isfinite(o.phase) || o.phase < 0.0 || (walking ? o.phase >= 1.0 : o.phase > 1.0)) {
-    throw Error(fmt::format("eval: --phase = {} is outside [0, 1{}", format_number(o.phase),
-                            walking ? ")" : "] (sit-stand phase)"));
+  throw Error(
+      fmt::format("eval: {} has no {} model (model.activities.{} = false; {}); refit "
+                  "with {} to evaluate it",
+                  path, walking ? "walking" : "sit-stand", walking ? "walking" : "sit_stand", why,
+                  walking ? "walking trials" : "sit_to_stand and stand_to_sit trials"));
+}
+
+void add_sit_stand_eval(json& out, const GaitModel& m, const EvalOptions& o) {
+  out["knee_velocity_deg_s"] = o.knee_velocity_deg_s;
+  for (Joint j : kProsthesisJoints) {
+    const auto& jm = m.sit_stand[static_cast<std::size_t>(prosthesis_index(j))];
+    out[std::string(to_string(j))] =
+        impedance_json(evaluate_sit_stand(jm, o.phase, deg_to_rad(o.knee_velocity_deg_s)));
   }
-  const io::ModelFile file = io::load_model_file(o.model);
-  const GaitModel& m = file.model;
-  if (!(walking ? m.activities.walking : m.activities.sit_stand)) {
-    // Say why, from the fit's own note when the file has one.
-    std::string why = walking ? "it was fitted from data without walking trials"
-                              : "it was fitted from data without sit-stand trials";
-    const json notes = file.fit_summary.is_object() ? file.fit_summary.value("notes", json::array())
-                                                     : json::array();
-    for (const json& n : notes) {
-      if (n.is_string() && n.get<std::string>().rfind(walking ? "walking" : "sit-stand", 0) == 0)
-        why = n.get<std::string>();
-    }
-    throw Error(fmt::format("eval: {} has no {} model (model.activities.{} = false; {}); refit "
-                            "with {} to evaluate it",
-                            o.model, walking ? "walking" : "sit-stand",
-                            walking ? "walking" : "sit_stand", why,
-                            walking ? "walking trials" : "sit_to_stand and stand_to_sit trials"));
-  }
-  json out;
-  out["model"] = o.model;
-  out["activity"] = o.activity;
-  out["activities"] = {{"walking", m.activities.walking}, {"sit_stand", m.activities.sit_stand}};
-  out["phase"] = o.phase;
-  if (!walking) {
-    out["knee_velocity_deg_s"] = o.knee_velocity_deg_s;
-    for (Joint j : kProsthesisJoints) {
-      const auto& jm = m.sit_stand[static_cast<std::size_t>(prosthesis_index(j))];
-      out[std::string(to_string(j))] =
-          impedance_json(evaluate_sit_stand(jm, o.phase, deg_to_rad(o.knee_velocity_deg_s)));
-    }
-    std::cout << out.dump(2) << "\n";
-    return;
-  }
+}
+
+/// Walking: the task is clamped to the trained range (never extrapolated, and said so).
+void add_walking_eval(json& out, const GaitModel& m, const EvalOptions& o) {
   if (!std::isfinite(o.speed_mps) || !std::isfinite(o.incline_deg)) {
     throw Error("eval: --speed and --incline must be finite numbers");
   }
@@ -241,6 +244,30 @@ void run_eval(const EvalOptions& o) {
     json jj = impedance_json(evaluate_stance(m.stance[i], o.phase, v, g));
     jj["swing_angle_deg"] = rad_to_deg(evaluate_swing(m.swing[i], o.phase, v, g));
     out[std::string(to_string(j))] = jj;
+  }
+}
+
+void run_eval(const EvalOptions& o) {
+  const bool walking = o.activity == "walk";
+  if (!walking && o.activity != "sit_stand") {
+    throw_unexpected("eval", "--activity", "walk or sit_stand", o.activity);
+  }
+  if (!std::isfinite(o.phase) || o.phase < 0.0 || (walking ? o.phase >= 1.0 : o.phase > 1.0)) {
+    throw Error(fmt::format("eval: --phase = {} is outside [0, 1{}", format_number(o.phase),
+                            walking ? ")" : "] (sit-stand phase)"));
+  }
+  const io::ModelFile file = io::load_model_file(o.model);
+  require_activity(file, o.model, walking);
+  const GaitModel& m = file.model;
+  json out;
+  out["model"] = o.model;
+  out["activity"] = o.activity;
+  out["activities"] = {{"walking", m.activities.walking}, {"sit_stand", m.activities.sit_stand}};
+  out["phase"] = o.phase;
+  if (walking) {
+    add_walking_eval(out, m, o);
+  } else {
+    add_sit_stand_eval(out, m, o);
   }
   std::cout << out.dump(2) << "\n";
 }
