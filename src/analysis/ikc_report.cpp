@@ -259,22 +259,11 @@ json ikc_report_json(const IkcReport& r) {
   return j;
 }
 
-std::string ikc_report_text(const IkcReport& r) {
-  const IkcKind kind = r.study.settings.kind;
-  const double scale = display_scale(kind);
-  const std::string unit(display_unit(kind));
-  std::string out;
-  if (r.study.synthetic) out += fmt::format("*** {} ***\n", kSyntheticLabel);
-  out += fmt::format("IKC validation study ({}), data: {}\n", to_string(kind), r.study.source);
-  out += fmt::format(
-      "Baseline task {}; {} subjects, {} walking tasks, {} rows. RMSE in {} over "
-      "{} phase points.\n\n",
-      describe(r.study.baseline), r.study.subject_ids.size(), r.study.tasks.size(),
-      r.study.rows.size(), unit, kPhasePoints);
-  append_table(out, r, scale);
-  out += fmt::format(
-      "* individualized below LOO: one-tailed paired t-test over the subjects' averages p < {}\n\n",
-      kSignificanceLevel);
+namespace {
+
+/// Each joint's improvement with its two t-tests, and the shares of cells and rows improved.
+void append_improvement(std::string& out, const IkcReport& r, double scale,
+                        const std::string& unit) {
   const GroupSummary& all = r.summary.all;
   out += "Improvement (LOO − individualized, positive = better fit):\n";
   for (std::size_t k = 0; k < kIkcJoints.size(); ++k) {
@@ -293,11 +282,9 @@ std::string ikc_report_text(const IkcReport& r) {
       "The per-row test treats a subject's tasks as independent (pseudo-replication); the "
       "headline test is over the subjects' averages.\n\n",
       100.0 * all.share_improved, 100.0 * all.share_improved_rows);
-  out += "By incline:\n";
-  append_groups(out, r.summary.by_incline, scale, unit);
-  out += "By speed:\n";
-  append_groups(out, r.summary.by_speed, scale, unit);
-  const AnovaTable& a = r.statistics.anova;
+}
+
+void append_anova(std::string& out, const AnovaTable& a, double scale, const std::string& unit) {
   out += fmt::format(
       "\nN-way ANOVA, main effects, type II sums of squares ({} observations; "
       "SS in ({})^2):\n",
@@ -311,15 +298,46 @@ std::string ikc_report_text(const IkcReport& r) {
   }
   out += fmt::format("  {:<10}{:>12.5f}{:>6.0f}{:>12.5f}\n", a.residual.source,
                      a.residual.ss * scale * scale, a.residual.df, a.residual.ms * scale * scale);
+}
+
+void append_tukey_families(std::string& out, const IkcStatistics& statistics, double scale,
+                           const std::string& unit) {
   out += fmt::format(
       "\nTukey-Kramer ({:.0f} % family-wise), method within joint (family of 6 "
       "joint x method cells; diff in {}):\n",
-      100.0 * r.statistics.confidence, unit);
-  append_tukey(out, r.statistics.tukey_method, scale);
-  if (!r.statistics.tukey_incline.empty()) {
+      100.0 * statistics.confidence, unit);
+  append_tukey(out, statistics.tukey_method, scale);
+  if (!statistics.tukey_incline.empty()) {
     out += fmt::format("Tukey-Kramer between inclines (RMSE of both methods; diff in {}):\n", unit);
-    append_tukey(out, r.statistics.tukey_incline, scale);
+    append_tukey(out, statistics.tukey_incline, scale);
   }
+}
+
+}  // namespace
+
+std::string ikc_report_text(const IkcReport& r) {
+  const IkcKind kind = r.study.settings.kind;
+  const double scale = display_scale(kind);
+  const std::string unit(display_unit(kind));
+  std::string out;
+  if (r.study.synthetic) out += fmt::format("*** {} ***\n", kSyntheticLabel);
+  out += fmt::format("IKC validation study ({}), data: {}\n", to_string(kind), r.study.source);
+  out += fmt::format(
+      "Baseline task {}; {} subjects, {} walking tasks, {} rows. RMSE in {} over "
+      "{} phase points.\n\n",
+      describe(r.study.baseline), r.study.subject_ids.size(), r.study.tasks.size(),
+      r.study.rows.size(), unit, kPhasePoints);
+  append_table(out, r, scale);
+  out += fmt::format(
+      "* individualized below LOO: one-tailed paired t-test over the subjects' averages p < {}\n\n",
+      kSignificanceLevel);
+  append_improvement(out, r, scale, unit);
+  out += "By incline:\n";
+  append_groups(out, r.summary.by_incline, scale, unit);
+  out += "By speed:\n";
+  append_groups(out, r.summary.by_speed, scale, unit);
+  append_anova(out, r.statistics.anova, scale, unit);
+  append_tukey_families(out, r.statistics, scale, unit);
   if (!r.study.notes.empty()) {
     out += "\nNotes:\n";
     for (const std::string& n : r.study.notes) out += "  - " + n + "\n";
