@@ -114,61 +114,75 @@ json fit_gauges_json(const fit::FitReport& r) {
           {"excluded", excluded_tasks_json(r)}};
 }
 
+namespace {
+
+json stance_row_json(const fit::StanceTaskReport& row) {
+  const auto& res = row.result;
+  return {{"joint", to_string(row.joint)},
+          {"speed_mps", row.task.speed_mps},
+          {"incline_deg", row.task.incline_deg},
+          {"status", fit::to_string(res.status)},
+          {"qp_status", qp::to_string(res.qp_status)},
+          {"excluded", row.excluded()},
+          {"reason", res.reason},
+          {"trajectories_total", res.trajectories_total},
+          {"trajectories_kept", res.trajectories_kept},
+          {"excluded_trajectories", left_out_of(res)},
+          {"vaf", res.vaf},
+          {"reference_vaf", res.reference_vaf},
+          {"rmse_Nm_kg", res.rmse_Nm_kg},
+          {"sample_rmse_Nm_kg", res.sample_rmse_Nm_kg},
+          {"normalized_error_pct", res.normalized_error_pct},
+          {"iterations", res.iterations},
+          {"active_constraints", res.active_set.size()},
+          {"solve_time_us", 1e6 * res.solve_time_s}};
+}
+
+json swing_json(const fit::SwingFitResult& k) {
+  return {{"speed_degree", k.model.speed_degree},
+          {"incline_degree", k.model.incline_degree},
+          {"degree_note", k.degree_note},
+          {"vaf", k.vaf},
+          {"rmse_deg", rad_to_deg(k.rmse_rad)},
+          {"loto_rmse_deg", rad_to_deg(k.loto_rmse_rad)},
+          {"loto_max_rmse_deg", rad_to_deg(k.loto_max_rmse_rad)}};
+}
+
+/// Where each stance node's coefficients came from (fitted, bridged, nearest) and with what
+/// weights.
+json continuity_json(const std::vector<fit::NodeSource>& sources) {
+  json nodes = json::array();
+  for (const auto& n : sources) {
+    json w = json::array();
+    for (const auto& [node, weight] : n.weights) w.push_back({{"node", node}, {"weight", weight}});
+    nodes.push_back(
+        {{"speed_mps", n.speed_mps}, {"incline_deg", n.incline_deg}, {"how", n.how}, {"from", w}});
+  }
+  return nodes;
+}
+
+void add_sit_stand_json(json& section, const std::string& joint, const fit::SitStandFitResult& ss) {
+  section["vaf"][joint] = ss.vaf;
+  section["vaf_sit_to_stand"][joint] = ss.vaf_sit_to_stand;
+  section["vaf_stand_to_sit"][joint] = ss.vaf_stand_to_sit;
+  section["rmse_Nm_kg"][joint] = ss.rmse_Nm_kg;
+  section["iterations"][joint] = ss.iterations;
+}
+
+}  // namespace
+
 json report_json(const fit::FitReport& r) {
   json j;
   j["stance"] = json::array();
-  for (const auto& row : r.stance) {
-    const auto& res = row.result;
-    const json left_out = left_out_of(res);
-    j["stance"].push_back({{"joint", to_string(row.joint)},
-                           {"speed_mps", row.task.speed_mps},
-                           {"incline_deg", row.task.incline_deg},
-                           {"status", fit::to_string(res.status)},
-                           {"qp_status", qp::to_string(res.qp_status)},
-                           {"excluded", row.excluded()},
-                           {"reason", res.reason},
-                           {"trajectories_total", res.trajectories_total},
-                           {"trajectories_kept", res.trajectories_kept},
-                           {"excluded_trajectories", left_out},
-                           {"vaf", res.vaf},
-                           {"reference_vaf", res.reference_vaf},
-                           {"rmse_Nm_kg", res.rmse_Nm_kg},
-                           {"sample_rmse_Nm_kg", res.sample_rmse_Nm_kg},
-                           {"normalized_error_pct", res.normalized_error_pct},
-                           {"iterations", res.iterations},
-                           {"active_constraints", res.active_set.size()},
-                           {"solve_time_us", 1e6 * res.solve_time_s}});
-  }
+  for (const auto& row : r.stance) j["stance"].push_back(stance_row_json(row));
   j["vaf"] = {{"knee", r.stance_vaf[0]}, {"ankle", r.stance_vaf[1]}};
   j["reference_vaf"] = {{"knee", r.stance_reference_vaf[0]}, {"ankle", r.stance_reference_vaf[1]}};
   for (Joint joint : kProsthesisJoints) {
     const auto i = static_cast<std::size_t>(prosthesis_index(joint));
     const std::string name(to_string(joint));
-    const auto& k = r.swing[i];
-    j["kinematic"][name] = {{"speed_degree", k.model.speed_degree},
-                            {"incline_degree", k.model.incline_degree},
-                            {"degree_note", k.degree_note},
-                            {"vaf", k.vaf},
-                            {"rmse_deg", rad_to_deg(k.rmse_rad)},
-                            {"loto_rmse_deg", rad_to_deg(k.loto_rmse_rad)},
-                            {"loto_max_rmse_deg", rad_to_deg(k.loto_max_rmse_rad)}};
-    const auto& ss = r.sit_stand[i];
-    j["sit_stand"]["vaf"][name] = ss.vaf;
-    j["sit_stand"]["vaf_sit_to_stand"][name] = ss.vaf_sit_to_stand;
-    j["sit_stand"]["vaf_stand_to_sit"][name] = ss.vaf_stand_to_sit;
-    j["sit_stand"]["rmse_Nm_kg"][name] = ss.rmse_Nm_kg;
-    j["sit_stand"]["iterations"][name] = ss.iterations;
-    json nodes = json::array();
-    for (const auto& n : r.stance_nodes[i]) {
-      json w = json::array();
-      for (const auto& [node, weight] : n.weights)
-        w.push_back({{"node", node}, {"weight", weight}});
-      nodes.push_back({{"speed_mps", n.speed_mps},
-                       {"incline_deg", n.incline_deg},
-                       {"how", n.how},
-                       {"from", w}});
-    }
-    j["continuity"][name] = nodes;
+    j["kinematic"][name] = swing_json(r.swing[i]);
+    add_sit_stand_json(j["sit_stand"], name, r.sit_stand[i]);
+    j["continuity"][name] = continuity_json(r.stance_nodes[i]);
   }
   j["sit_stand"]["thigh_seated_deg"] = rad_to_deg(r.sit_stand_phase.thigh_seated_rad);
   j["sit_stand"]["thigh_standing_deg"] = rad_to_deg(r.sit_stand_phase.thigh_standing_rad);
