@@ -6,6 +6,10 @@
 #include "legtune/control/joint_law.hpp"
 
 namespace legtune::assess {
+
+using data::Curve;
+using data::Dataset;
+
 namespace {
 
 constexpr int kN = static_cast<int>(kPhasePoints);
@@ -23,6 +27,12 @@ ReferenceTask reference_at(const Dataset& data, const Task& task,
   ref.thigh = k.thigh;
   ref.stride_period_s = k.stride_period_s;
   return ref;
+}
+
+void store_impedance(OpenLoopJoint& joint, int k, const ImpedanceParams& p) {
+  joint.stiffness[k] = p.stiffness;
+  joint.damping[k] = p.damping;
+  joint.equilibrium[k] = p.equilibrium;
 }
 
 OpenLoopJoint empty_joint() {
@@ -61,8 +71,8 @@ Curve commanded_torque(const GaitModel& model, int joint, const ReferenceTask& r
   return torque;
 }
 
-OpenLoopTask replay_walking(const GaitModel& model, const ReferenceTask& ref,
-                          const AssessSettings& settings) {
+OpenLoopTask open_loop_walking(const GaitModel& model, const ReferenceTask& ref,
+                               const AssessSettings& settings) {
   OpenLoopTask out;
   out.task = ref.task;
   const double v = ref.task.speed_mps, g = ref.task.incline_deg;
@@ -73,12 +83,7 @@ OpenLoopTask replay_walking(const GaitModel& model, const ReferenceTask& ref,
     for (int k = 0; k < kN; ++k) {
       const double s = phase_at(static_cast<std::size_t>(k));
       r.swing_reference[k] = evaluate_swing(model.swing[i], s, v, g);
-      if (s < out.toe_off_phase) {
-        const ImpedanceParams p = evaluate_stance(model.stance[i], s, v, g);
-        r.stiffness[k] = p.stiffness;
-        r.damping[k] = p.damping;
-        r.equilibrium[k] = p.equilibrium;
-      }
+      if (s < out.toe_off_phase) store_impedance(r, k, evaluate_stance(model.stance[i], s, v, g));
     }
     r.torque = commanded_torque(model, prosthesis_index(j), ref, out.toe_off_phase, settings);
     out.joints[i] = r;
@@ -86,8 +91,8 @@ OpenLoopTask replay_walking(const GaitModel& model, const ReferenceTask& ref,
   return out;
 }
 
-OpenLoopTask replay_sit_stand(const GaitModel& model, const ReferenceTask& ref,
-                            const AssessSettings& settings) {
+OpenLoopTask open_loop_sit_stand(const GaitModel& model, const ReferenceTask& ref,
+                                 const AssessSettings& settings) {
   OpenLoopTask out;
   out.task = ref.task;
   out.toe_off_phase = std::nan("");
@@ -96,10 +101,7 @@ OpenLoopTask replay_sit_stand(const GaitModel& model, const ReferenceTask& ref,
     OpenLoopJoint r = empty_joint();
     for (int k = 0; k < kN; ++k) {
       const double s = model.sit_stand_phase.phase(ref.thigh[k]);
-      const ImpedanceParams p = evaluate_sit_stand(model.sit_stand[i], s, ref.joints[i].velocity[k]);
-      r.stiffness[k] = p.stiffness;
-      r.damping[k] = p.damping;
-      r.equilibrium[k] = p.equilibrium;
+      store_impedance(r, k, evaluate_sit_stand(model.sit_stand[i], s, ref.joints[i].velocity[k]));
     }
     r.torque = commanded_torque(model, prosthesis_index(j), ref, out.toe_off_phase, settings);
     out.joints[i] = r;
@@ -124,8 +126,9 @@ OpenLoopRun run_open_loop(const GaitModel& model, const std::vector<ReferenceTas
                    const AssessSettings& settings) {
   OpenLoopRun out;
   for (const ReferenceTask& ref : reference) {
-    out.tasks.push_back(ref.task.activity == Activity::kWalk ? replay_walking(model, ref, settings)
-                                                            : replay_sit_stand(model, ref, settings));
+    out.tasks.push_back(ref.task.activity == Activity::kWalk
+                            ? open_loop_walking(model, ref, settings)
+                            : open_loop_sit_stand(model, ref, settings));
   }
   return out;
 }
