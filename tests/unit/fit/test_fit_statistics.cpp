@@ -130,53 +130,25 @@ TEST(FitStatistics, SitStandNormalMatrixFromPowerSumsEqualsTheDenseProduct) {
   }
 }
 
-TEST(FitStatistics, SitStandTauSumsEqualRepetitionByRepetitionSumsAtEveryOrder) {
-  // Σ over repetitions of τ·g_a·s^p at each sample, summed repetition after repetition: equal to
-  // the last bit, for every order and both block layouts (ankle: no f).
-  const Trial& t = *population().find(2, sit_stand_task(Activity::kStandToSit));
-  const SitStandPhaseMap map = sit_stand_phase_map(population());
-  for (int order = 0; order <= kMaxPolynomialOrder; ++order) {
-    for (Joint joint : kProsthesisJoints) {
-      SitStandSums sums(order, joint == Joint::kKnee);
-      const StrideBlock w = joint_velocity(t, angle_channel(joint));
-      const StrideBlock& q = t.channel(angle_channel(joint));
-      const StrideBlock& f = t.channel(moment_channel(joint));
-      std::vector<Curve> s(static_cast<std::size_t>(q.cols())), fk = s;
-      for (Eigen::Index r = 0; r < q.cols(); ++r) {
-        for (int k = 0; k < static_cast<int>(kPhasePoints); ++k) {
-          s[r][k] = map.phase(t.channel(Channel::kThighAngle)(k, r));
-          fk[r][k] = 0.1 * (k % 11);  // any f in [0, 1]
-        }
-        sums.add_repetition(SitStandSums::phase_powers(s[r], order), fk[r], q.col(r), w.col(r),
-                            f.col(r));
-      }
-      const int m = order + 1;
-      for (int k = 0; k < static_cast<int>(kPhasePoints); k += 7) {
-        for (int a = 0; a < sums.blocks(); ++a) {
-          for (int p = 0; p <= order; ++p) {
-            double brute = 0.0;
-            for (Eigen::Index r = 0; r < q.cols(); ++r) {
-              const double g = a == 0                    ? -q(k, r)
-                               : a == 1                  ? 1.0
-                               : a == sums.blocks() - 1 ? -w(k, r)
-                                                         : fk[r][k];
-              brute += g * f(k, r) * std::pow(s[r][k], p);
-            }
-            EXPECT_NEAR(sums.tau_moments(k, a * m + p), brute, 1e-14 * (1.0 + std::abs(brute)))
-                << "order " << order << " block " << a << " power " << p;
-          }
-        }
-      }
-    }
+/// Σ over repetitions of τ·g_a·s^p at sample k (column a·(order + 1) + p), by brute force.
+double tau_moment_brute(const SitStandSums& sums, const std::vector<Curve>& s,
+                        const std::vector<Curve>& f, const StrideBlock& q, const StrideBlock& w,
+                        const StrideBlock& tau, int k, int a, int p) {
+  double out = 0.0;
+  for (Eigen::Index r = 0; r < q.cols(); ++r) {
+    const double g = a == 0 ? -q(k, r) : a == 1 ? 1.0 : a == sums.blocks() - 1 ? -w(k, r) : f[r][k];
+    out += g * tau(k, r) * std::pow(s[r][k], p);
   }
+  return out;
 }
 
-TEST(FitStatistics, SitStandPairSumsEqualEigensMatrixProductToTheLastBit) {
+TEST(FitStatistics, SitStandRepetitionSumsAtEveryOrder) {
   // The pair sums Σ g_a g_b s^p are accumulated without forming the product pairsᵀ·powers, in the
   // order Eigen's product sums it (the fitted models were computed that way before, and the
-  // sit-stand normal matrix has condition ~1e10). Against that product, repetition by
-  // repetition, at every order and both block layouts. It would fail if a single sum were
-  // reordered (measured: splitting the last two rows' sums differently changes them).
+  // sit-stand normal matrix has condition ~1e10): against that product, repetition by
+  // repetition, to the last bit (it fails if a single sum is reordered: measured by splitting the
+  // last two rows' sums otherwise). The τ sums Σ τ·g_a·s^p per sample against brute force. At
+  // every order and both block layouts (the ankle has no f).
   const Trial& t = *population().find(1, sit_stand_task(Activity::kSitToStand));
   const SitStandPhaseMap map = sit_stand_phase_map(population());
   for (int order = 0; order <= kMaxPolynomialOrder; ++order) {
@@ -186,19 +158,20 @@ TEST(FitStatistics, SitStandPairSumsEqualEigensMatrixProductToTheLastBit) {
       Eigen::MatrixXd product = Eigen::MatrixXd::Zero(b * (b + 1) / 2, 2 * order + 1);
       const StrideBlock w = joint_velocity(t, angle_channel(joint));
       const StrideBlock& q = t.channel(angle_channel(joint));
+      const StrideBlock& tau = t.channel(moment_channel(joint));
+      std::vector<Curve> s(static_cast<std::size_t>(q.cols())), f = s;
       for (Eigen::Index r = 0; r < q.cols(); ++r) {
-        Curve s, f;
         for (int k = 0; k < static_cast<int>(kPhasePoints); ++k) {
-          s[k] = map.phase(t.channel(Channel::kThighAngle)(k, r));
-          f[k] = std::clamp(w(k, r), 0.0, 1.0);
+          s[r][k] = map.phase(t.channel(Channel::kThighAngle)(k, r));
+          f[r][k] = std::clamp(w(k, r), 0.0, 1.0);
         }
-        const SitStandSums::PhasePowers pw = SitStandSums::phase_powers(s, order);
-        sums.add_repetition(pw, f, q.col(r), w.col(r), t.channel(moment_channel(joint)).col(r));
+        const SitStandSums::PhasePowers pw = SitStandSums::phase_powers(s[r], order);
+        sums.add_repetition(pw, f[r], q.col(r), w.col(r), tau.col(r));
         // As the sums were formed before: fixed-capacity blocks and one product per repetition.
         SitStandSums::PhasePowers g(kPhasePoints, b), pairs(kPhasePoints, b * (b + 1) / 2);
         g.col(0) = -q.col(r);
         g.col(1).setOnes();
-        if (b == 4) g.col(2) = f;
+        if (b == 4) g.col(2) = f[r];
         g.col(b - 1) = -w.col(r);
         for (int a = 0, row = 0; a < b; ++a) {
           for (int c = a; c < b; ++c, ++row) pairs.col(row) = g.col(a).cwiseProduct(g.col(c));
@@ -210,6 +183,16 @@ TEST(FitStatistics, SitStandPairSumsEqualEigensMatrixProductToTheLastBit) {
         EXPECT_LT(relative_difference(sums.pair_moments, product), 1e-14) << to_string(joint);
       else
         EXPECT_EQ(sums.pair_moments, product) << "order " << order << " " << to_string(joint);
+      for (int k = 0; k < static_cast<int>(kPhasePoints); k += 7) {
+        for (int a = 0; a < b; ++a) {
+          for (int p = 0; p <= order; ++p) {
+            const double brute = tau_moment_brute(sums, s, f, q, w, tau, k, a, p);
+            EXPECT_NEAR(sums.tau_moments(k, a * (order + 1) + p), brute,
+                        1e-14 * (1.0 + std::abs(brute)))
+                << "order " << order << " block " << a << " power " << p;
+          }
+        }
+      }
     }
   }
 }
