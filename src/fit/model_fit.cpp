@@ -147,9 +147,9 @@ void GaitModelFitter::build_walking(const Dataset& data) {
   stance_.reserve(tasks_.size() * 2);
   for (const Task& task : tasks_) {
     for (Joint joint : kProsthesisJoints) {
-      const StanceFitCache& c = stance_.emplace_back(
-          joint, stance_trajectories(data, task, joint, settings.training), settings.stance,
-          mean_of_subjects, rows[joint_slot(joint)]);
+      const StanceFitCache& c =
+          stance_.emplace_back(joint, stance_trajectories(data, task, joint, settings.training),
+                               settings.stance, mean_of_subjects, rows[joint_slot(joint)]);
       const StanceStatistics& st = c.statistics();
       swing_trajectories[joint_slot(joint)].push_back(st.theta.cwiseQuotient(st.count));
       swing_strides[joint_slot(joint)].push_back(st.count[0]);

@@ -196,7 +196,9 @@ namespace {
 using PairSamples = Eigen::Matrix<double, Eigen::Dynamic, kN, Eigen::ColMajor, 10, kN>;
 using Packet = Eigen::Array2d;
 
-Packet load(const double* p) { return Eigen::Map<const Packet>(p); }
+Packet load(const double* p) {
+  return Eigen::Map<const Packet>(p);
+}
 
 /// Σ_k pairs(i.., k)·s_k^p for `Cols` columns from p and 2·`RowPackets` rows from i, added to
 /// `out` — in the order Eigen 3.4's matrix product sums pairsᵀ·s^p (gebp kernel, SSE2 doubles:
@@ -213,10 +215,12 @@ template <int RowPackets, int Cols, bool Split>
 void add_pair_block(const PairSamples& pairs, const SitStandSums::PhasePowers& pw, int i, int p,
                     Eigen::MatrixXd& out) {
   Packet c[RowPackets][Cols], d[RowPackets][Cols];
-  for (auto& r : c) for (Packet& x : r) x.setZero();
-  for (auto& r : d) for (Packet& x : r) x.setZero();
+  for (auto& r : c)
+    for (Packet& x : r) x.setZero();
+  for (auto& r : d)
+    for (Packet& x : r) x.setZero();
   const int rows = static_cast<int>(pairs.rows());
-  auto step = [&](int k, Packet (&acc)[RowPackets][Cols]) {
+  auto step = [&](int k, Packet(&acc)[RowPackets][Cols]) {
     for (int q = 0; q < RowPackets; ++q) {
       const Packet a = load(pairs.data() + k * rows + i + 2 * q);
       for (int j = 0; j < Cols; ++j) acc[q][j] += a * pw(k, p + j);

@@ -207,11 +207,10 @@ void add_angle_rows(const StrideGroup& g, Eigen::Index k, Curve& sum) {
 
 template <int B>
 void add_product_rows(const StrideGroup& g, Eigen::Index k, StanceStatistics& s) {
-  SumRows<B> sq = s.theta.segment<B>(k), sw = s.theta_dot.segment<B>(k),
-             st = s.tau.segment<B>(k), sqq = s.theta2.segment<B>(k),
-             sqw = s.theta_theta_dot.segment<B>(k), sww = s.theta_dot2.segment<B>(k),
-             stq = s.tau_theta.segment<B>(k), stw = s.tau_theta_dot.segment<B>(k),
-             stt = s.tau2.segment<B>(k);
+  SumRows<B> sq = s.theta.segment<B>(k), sw = s.theta_dot.segment<B>(k), st = s.tau.segment<B>(k),
+             sqq = s.theta2.segment<B>(k), sqw = s.theta_theta_dot.segment<B>(k),
+             sww = s.theta_dot2.segment<B>(k), stq = s.tau_theta.segment<B>(k),
+             stw = s.tau_theta_dot.segment<B>(k), stt = s.tau2.segment<B>(k);
   for (Eigen::Index j = 0; j < g.strides; ++j) {
     const SumRows<B> a = rows_of<B>(g.angle, j, k), v = rows_of<B>(g.velocity, j, k),
                      f = rows_of<B>(g.moment, j, k);
@@ -257,7 +256,8 @@ Prefetch group_after(const Trial& trial, Eigen::Index from, Eigen::Index group, 
   const Trial* t = &trial;
   if (from >= trial.channel(angle_channel(joint)).cols()) t = following, from = 0;
   if (t == nullptr) return {nullptr, nullptr};
-  const StrideBlock &theta = t->channel(angle_channel(joint)), &moment = t->channel(moment_channel(joint));
+  const StrideBlock &theta = t->channel(angle_channel(joint)),
+                    &moment = t->channel(moment_channel(joint));
   const Eigen::Index n = std::min(group, theta.cols() - from);
   return {reinterpret_cast<const char*>(theta.col(from).data()),
           reinterpret_cast<const char*>(moment.col(from).data()),
@@ -433,8 +433,7 @@ void add_bernstein_rows(int m, int order, const StanceConstraintTables& tables,
 
 }  // namespace
 
-bool StanceConstraintRows::built_for(const StanceFitSettings& s,
-                                     const StanceJointBounds& b) const {
+bool StanceConstraintRows::built_for(const StanceFitSettings& s, const StanceJointBounds& b) const {
   return order == s.order && grid_points == s.constraint_grid_points &&
          between_grid_points == s.bound_between_grid_points && bounds == b;
 }
@@ -455,7 +454,8 @@ std::shared_ptr<const StanceConstraintRows> stance_constraint_rows(
   out->matrix.setZero(stance_constraint_row_count(settings), kKinds * n);
   out->rhs.resize(out->matrix.rows());
   const StanceConstraintTables tables = stance_constraint_tables(bounds, m);
-  // The layout documented at StanceConstraint: block `kind` of m grid rows, then the Bernstein rows.
+  // The layout documented at StanceConstraint: block `kind` of m grid rows, then the Bernstein
+  // rows.
   for (int i = 0; i < m; ++i) {
     const double x = static_cast<double>(i) / (m - 1);
     const Eigen::VectorXd phi = legendre_row(x, settings.order);
@@ -558,7 +558,9 @@ void StanceFitCache::rebuild_linear() {
   set_scaled_linear(moment_, sample_count_, scaling_, problem_);
 }
 
-int StanceFitCache::constraint_rows() const { return stance_constraint_row_count(settings_); }
+int StanceFitCache::constraint_rows() const {
+  return stance_constraint_row_count(settings_);
+}
 
 void StanceFitCache::rebuild_constraints(std::shared_ptr<const StanceConstraintRows> rows) {
   if (!(rows && rows->built_for(settings_, bounds_)))

@@ -79,10 +79,14 @@ TEST(FitStatistics, OneTrialsSumsEqualBruteForceOnAnyNumberOfRows) {
           }
           EXPECT_EQ(s.theta[k], theta) << k;
           const bool in = k < rows;
-          for (const auto& [sum, brute] :
-               {std::pair{s.theta_dot[k], w1}, {s.tau[k], f1}, {s.theta2[k], qq},
-                {s.theta_theta_dot[k], qw}, {s.theta_dot2[k], ww}, {s.tau_theta[k], fq},
-                {s.tau_theta_dot[k], fw}, {s.tau2[k], ff}})
+          for (const auto& [sum, brute] : {std::pair{s.theta_dot[k], w1},
+                                           {s.tau[k], f1},
+                                           {s.theta2[k], qq},
+                                           {s.theta_theta_dot[k], qw},
+                                           {s.theta_dot2[k], ww},
+                                           {s.tau_theta[k], fq},
+                                           {s.tau_theta_dot[k], fw},
+                                           {s.tau2[k], ff}})
             EXPECT_EQ(sum, in ? brute : 0.0) << k << " of " << rows;
         }
       }
