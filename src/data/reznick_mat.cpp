@@ -578,48 +578,44 @@ std::string incline_key(double incline_deg) {
   return key;
 }
 
-Dataset read_reznick_mat(const std::filesystem::path& path, const LoadSettings& settings) {
-  validate(settings);
-  const MatVar root = read_normalized(path);
-  ReadContext ctx{path.string(), settings, {}, 0, 0, {}};
-  MassSource masses(settings);
+namespace {
+
+/// What the file's subjects hold, in the file's order.
+struct FileContents {
   std::vector<Subject> subjects;
   std::vector<Trial> trials;
   bool any_sit_stand_mode = false;
-  for (const std::string& id : field_names(root.get())) {
-    matvar_t* node = field(root.get(), id.c_str());
+};
+
+FileContents read_subjects(matvar_t* root, ReadContext& ctx, MassSource& masses) {
+  FileContents out;
+  for (const std::string& id : field_names(root)) {
+    matvar_t* node = field(root, id.c_str());
     if (node == nullptr || node->class_type != MAT_C_STRUCT) {
       ctx.skipped.push_back(id + " (not a subject struct)");
       continue;
     }
-    const SubjectRead s{id, node, subjects.size(), masses.mass_kg(id, node)};
-    const std::size_t before = trials.size();
-    read_walk(s, ctx, trials);
-    any_sit_stand_mode = any_sit_stand_mode || field(node, kSitStandMode) != nullptr;
-    read_sit_stand(s, ctx, trials);
-    if (trials.size() == before) {
+    const SubjectRead s{id, node, out.subjects.size(), masses.mass_kg(id, node)};
+    const std::size_t before = out.trials.size();
+    read_walk(s, ctx, out.trials);
+    out.any_sit_stand_mode = out.any_sit_stand_mode || field(node, kSitStandMode) != nullptr;
+    read_sit_stand(s, ctx, out.trials);
+    if (out.trials.size() == before) {
       ctx.skipped.push_back(id + " (no trials)");
       continue;
     }
-    subjects.push_back({id, s.mass_kg});
+    out.subjects.push_back({id, s.mass_kg});
   }
-  if (trials.empty()) {
+  if (out.trials.empty()) {
     throw_unexpected(ctx.file, "Normalized",
                      "subjects with Walk.<speed>.<incline> or SitStand trials", "no trial data");
   }
-  detail::ToeOffTally toe_off;
-  std::size_t strides = 0;
-  for (Trial& t : trials) {
-    detail::fill_toe_off(t, toe_off);
-    strides += t.stride_count();
-  }
-  Dataset data(std::move(subjects), std::move(trials), ctx.file, false);
-  detail::check_plausible(data, settings);
-  data.add_note("Normalized.mat read with sign convention " +
-                std::string(to_string(settings.mat_sign_convention)) +
-                " (angles deg -> rad; moments N*m/kg; vertical force = -Force(:,2,:) / (mass * " +
-                format_number(settings.gravity_mps2) + " m/s^2))");
-  data.add_note(detail::duration_note(strides, "are not in Normalized.mat", settings));
+  return out;
+}
+
+/// What the reader derived, assumed, skipped or dropped, said in the data set's notes.
+void add_reading_notes(Dataset& data, const ReadContext& ctx, const MassSource& masses,
+                       bool any_sit_stand_mode) {
   for (auto& n : masses.notes()) data.add_note(std::move(n));
   for (auto& n : ctx.missing.notes()) data.add_note(std::move(n));
   if (ctx.thigh_derived > 0) {
@@ -643,6 +639,30 @@ Dataset read_reznick_mat(const std::filesystem::path& path, const LoadSettings& 
     data.add_note(std::to_string(ctx.dropped_strides) +
                   " strides with NaN or Inf samples dropped (non_finite_strides = drop)");
   }
+}
+
+}  // namespace
+
+Dataset read_reznick_mat(const std::filesystem::path& path, const LoadSettings& settings) {
+  validate(settings);
+  const MatVar root = read_normalized(path);
+  ReadContext ctx{path.string(), settings, {}, 0, 0, {}};
+  MassSource masses(settings);
+  FileContents contents = read_subjects(root.get(), ctx, masses);
+  detail::ToeOffTally toe_off;
+  std::size_t strides = 0;
+  for (Trial& t : contents.trials) {
+    detail::fill_toe_off(t, toe_off);
+    strides += t.stride_count();
+  }
+  Dataset data(std::move(contents.subjects), std::move(contents.trials), ctx.file, false);
+  detail::check_plausible(data, settings);
+  data.add_note("Normalized.mat read with sign convention " +
+                std::string(to_string(settings.mat_sign_convention)) +
+                " (angles deg -> rad; moments N*m/kg; vertical force = -Force(:,2,:) / (mass * " +
+                format_number(settings.gravity_mps2) + " m/s^2))");
+  data.add_note(detail::duration_note(strides, "are not in Normalized.mat", settings));
+  add_reading_notes(data, ctx, masses, contents.any_sit_stand_mode);
   for (auto& n : detail::toe_off_notes(toe_off)) data.add_note(std::move(n));
   for (auto& n : sign_check_notes(check_signs(data))) data.add_note(std::move(n));
   return data;
