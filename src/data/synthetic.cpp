@@ -377,6 +377,59 @@ void centre_slope_deviations(std::vector<WalkingDraw*>& draws) {
   }
 }
 
+/// The task's mean tables and the subject's deviated ones (mean + scaled personal, slope and own
+/// deviations).
+CanonicalTables walking_tables(const WalkingDraw& draw, double scale) {
+  CanonicalTables tables;
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    tables.mean[c] = draw.mean[c];
+    for (std::size_t i = 0; i < PeriodicTable::kPoints; ++i) {
+      tables.deviated[c].values[i] =
+          draw.mean[c].values[i] +
+          scale * (draw.personal[c].values[i] + draw.slope[c].values[i] + draw.own[c].values[i]);
+    }
+  }
+  return tables;
+}
+
+/// One stride of duration T with toe-off at `to`: the tables warped to it, stride noise, the
+/// thigh following the hip, torque coupled to angle, and the force zero in swing. Draws from
+/// `rng` in a fixed order, so a seed gives the same population.
+std::array<Curve, kChannelCount> walking_stride(const CanonicalTables& tables, double T, double to,
+                                                Rng& rng, double noise) {
+  const Warp warp{to};
+  Curve u;
+  for (std::size_t k = 0; k < kPhasePoints; ++k) u[static_cast<int>(k)] = warp(phase_at(k));
+  std::array<Curve, kChannelCount> x;
+  std::array<Curve, kChannelCount> mean;
+  for (Channel c : kAllChannels) {
+    for (int k = 0; k < static_cast<int>(kPhasePoints); ++k) {
+      x[index_of(c)][k] = tables.deviated[index_of(c)].at(u[k]);
+      mean[index_of(c)][k] = tables.mean[index_of(c)].at(u[k]);
+    }
+  }
+  for (Channel c : {Channel::kHipAngle, Channel::kKneeAngle, Channel::kAnkleAngle}) {
+    add_stride_noise(rng, noise, x[index_of(c)], deg_to_rad(1.2));
+  }
+  // The thigh follows the hip (same stride), plus its own small pelvis motion.
+  x[index_of(Channel::kThighAngle)] +=
+      x[index_of(Channel::kHipAngle)] - mean[index_of(Channel::kHipAngle)];
+  add_stride_noise(rng, noise, x[index_of(Channel::kThighAngle)], deg_to_rad(0.5));
+  for (Channel c : {Channel::kHipMoment, Channel::kKneeMoment, Channel::kAnkleMoment}) {
+    add_stride_noise(rng, noise, x[index_of(c)], c == Channel::kHipMoment ? 0.04 : 0.015);
+  }
+  for (Joint jt : kProsthesisJoints) {
+    couple_torque_to_angle(jt, x[index_of(angle_channel(jt))], mean[index_of(angle_channel(jt))], T,
+                           to, x[index_of(moment_channel(jt))]);
+  }
+  Curve& grf = x[index_of(Channel::kVerticalGrf)];
+  for (std::size_t k = 0; k < kPhasePoints; ++k) {
+    const int i = static_cast<int>(k);
+    grf[i] = phase_at(k) < to ? grf[i] * (1.0 + 0.03 * noise * rng.normal()) : 0.0;
+  }
+  return x;
+}
+
 Trial make_walking_trial(std::size_t subject, const SubjectTraits& traits, WalkingDraw& draw,
                          const SyntheticSettings& settings) {
   const double v = draw.v, g = draw.g;
@@ -387,17 +440,7 @@ Trial make_walking_trial(std::size_t subject, const SubjectTraits& traits, Walki
   for (auto& block : t.channels) block.resize(static_cast<int>(kPhasePoints), strides);
   t.stride_duration_s.resize(strides);
   t.toe_off_phase.resize(strides);
-
-  CanonicalTables tables;
-  const double scale = settings.individuality_scale;
-  for (std::size_t c = 0; c < kChannelCount; ++c) {
-    tables.mean[c] = draw.mean[c];
-    for (std::size_t i = 0; i < PeriodicTable::kPoints; ++i) {
-      tables.deviated[c].values[i] =
-          draw.mean[c].values[i] +
-          scale * (draw.personal[c].values[i] + draw.slope[c].values[i] + draw.own[c].values[i]);
-    }
-  }
+  const CanonicalTables tables = walking_tables(draw, settings.individuality_scale);
   const double noise = settings.stride_noise_scale;
   Rng& stride_rng = draw.stride_rng;
   for (int j = 0; j < strides; ++j) {
@@ -406,38 +449,10 @@ Trial make_walking_trial(std::size_t subject, const SubjectTraits& traits, Walki
     const double to = std::clamp(estimated_toe_off_phase(v) + traits.toe_off_offset +
                                      0.003 * noise * stride_rng.normal(),
                                  0.5, 0.7);
-    const Warp warp{to};
-    Curve u;
-    for (std::size_t k = 0; k < kPhasePoints; ++k) u[static_cast<int>(k)] = warp(phase_at(k));
-    std::array<Curve, kChannelCount> x;
-    std::array<Curve, kChannelCount> mean;
-    for (Channel c : kAllChannels) {
-      for (int k = 0; k < static_cast<int>(kPhasePoints); ++k) {
-        x[index_of(c)][k] = tables.deviated[index_of(c)].at(u[k]);
-        mean[index_of(c)][k] = tables.mean[index_of(c)].at(u[k]);
-      }
-    }
-    for (Channel c : {Channel::kHipAngle, Channel::kKneeAngle, Channel::kAnkleAngle}) {
-      add_stride_noise(stride_rng, noise, x[index_of(c)], deg_to_rad(1.2));
-    }
-    // The thigh follows the hip (same stride), plus its own small pelvis motion.
-    x[index_of(Channel::kThighAngle)] += x[index_of(Channel::kHipAngle)] - mean[index_of(Channel::kHipAngle)];
-    add_stride_noise(stride_rng, noise, x[index_of(Channel::kThighAngle)], deg_to_rad(0.5));
-    for (Channel c : {Channel::kHipMoment, Channel::kKneeMoment, Channel::kAnkleMoment}) {
-      add_stride_noise(stride_rng, noise, x[index_of(c)], c == Channel::kHipMoment ? 0.04 : 0.015);
-    }
-    for (Joint jt : kProsthesisJoints) {
-      couple_torque_to_angle(jt, x[index_of(angle_channel(jt))], mean[index_of(angle_channel(jt))],
-                             T, to, x[index_of(moment_channel(jt))]);
-    }
-    Curve& grf = x[index_of(Channel::kVerticalGrf)];
-    for (std::size_t k = 0; k < kPhasePoints; ++k) {
-      const int i = static_cast<int>(k);
-      grf[i] = phase_at(k) < to ? grf[i] * (1.0 + 0.03 * noise * stride_rng.normal()) : 0.0;
-    }
+    const std::array<Curve, kChannelCount> x = walking_stride(tables, T, to, stride_rng, noise);
     for (Channel c : kAllChannels) t.channels[index_of(c)].col(j) = x[index_of(c)];
     t.stride_duration_s[j] = T;
-    t.toe_off_phase[j] = detect_toe_off(grf).value_or(to);
+    t.toe_off_phase[j] = detect_toe_off(x[index_of(Channel::kVerticalGrf)]).value_or(to);
   }
   return t;
 }
