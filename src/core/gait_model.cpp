@@ -120,12 +120,6 @@ double interpolate_nodes(const TaskWeights& w, int incline_count, std::span<cons
   return (1.0 - w.speed_t) * lo + w.speed_t * hi;
 }
 
-double SitStandPhaseMap::phase(double thigh_rad) const noexcept {
-  const double span = thigh_seated_rad - thigh_standing_rad;
-  if (!(std::abs(span) > 1e-9) || !std::isfinite(thigh_rad)) return 0.0;
-  return std::clamp((thigh_seated_rad - thigh_rad) / span, 0.0, 1.0);
-}
-
 double evaluate_toe_off(const StanceJointView& m, double speed, double incline) noexcept {
   if (m.toe_off_phase.empty()) return 0.6;
   const TaskWeights w = task_weights(m.speeds_mps, m.inclines_deg, speed, incline);

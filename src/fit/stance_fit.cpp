@@ -516,9 +516,10 @@ StanceFitCache::StanceFitCache(Joint joint, std::vector<StanceTrajectory> trajec
   const int n = settings_.order + 1;
   basis_.resize(stats_.stance_points, n);
   for (int k = 0; k < stats_.stance_points; ++k) {
-    basis_.row(k) =
-        legendre_row(phase_at(static_cast<std::size_t>(k)) / stats_.toe_off_phase, settings_.order)
-            .transpose();
+    double phi[kMaxPolynomialOrder + 1];  // on the stack: one sample at a time, no allocation
+    shifted_legendre(phase_at(static_cast<std::size_t>(k)) / stats_.toe_off_phase,
+                     settings_.order, phi);
+    basis_.row(k) = Eigen::Map<const Eigen::RowVectorXd>(phi, n);
   }
   sample_count_ = stats_.count.head(stats_.stance_points).sum();
   solver_.reserve(kKinds * n, 0, constraint_rows());

@@ -1,6 +1,7 @@
 #pragma once
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <span>
 #include <type_traits>
 #include <vector>
@@ -137,8 +138,13 @@ struct SitStandJointModelTpl {
 struct SitStandPhaseMap {
   double thigh_seated_rad = 1.5;    ///< thigh angle that maps to s = 0
   double thigh_standing_rad = 0.0;  ///< thigh angle that maps to s = 1
-  /// s = (seated − thigh) / (seated − standing), clamped to [0, 1].
-  double phase(double thigh_rad) const noexcept;
+  /// s = (seated − thigh) / (seated − standing), clamped to [0, 1]; 0 for a degenerate map or a
+  /// non-finite angle. Inline: the sit-stand fit maps every sample of every repetition.
+  double phase(double thigh_rad) const noexcept {
+    const double span = thigh_seated_rad - thigh_standing_rad;
+    if (!(std::abs(span) > 1e-9) || !std::isfinite(thigh_rad)) return 0.0;
+    return std::clamp((thigh_seated_rad - thigh_rad) / span, 0.0, 1.0);
+  }
 };
 
 /// A knee piece and an ankle piece, each naming its joint.
