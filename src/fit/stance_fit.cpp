@@ -566,13 +566,13 @@ int StanceFitCache::constraint_rows() const {
 void StanceFitCache::rebuild_constraints(std::shared_ptr<const StanceConstraintRows> rows) {
   if (!(rows && rows->built_for(settings_, bounds_)))
     rows = stance_constraint_rows(settings_, bounds_);
-  rows_ = std::move(rows);
   const int nu = kKinds * (settings_.order + 1);
   problem_.equality_matrix.resize(0, nu);
   problem_.equality_rhs.resize(0);
-  // In the scaled variables (coefficients = D·y): column j times D_j, once for all rows.
-  problem_.inequality_matrix = rows_->matrix * scaling_.asDiagonal();
-  problem_.inequality_rhs = rows_->rhs;
+  // In the scaled variables (coefficients = D·y): column j times D_j, once for all rows. The
+  // unscaled rows are not kept: the scaling never changes after construction.
+  problem_.inequality_matrix = rows->matrix * scaling_.asDiagonal();
+  problem_.inequality_rhs = rows->rhs;
 }
 
 void StanceFitCache::set_torque_offset(const Curve& offset) {

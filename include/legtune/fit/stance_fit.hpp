@@ -229,7 +229,6 @@ class StanceFitCache {
   data::Curve offset_ = data::Curve::Zero();
   StanceStatistics full_stats_;  ///< every trajectory
   StanceStatistics stats_, offset_stats_;  ///< the kept ones, without and with the offset
-  std::shared_ptr<const StanceConstraintRows> rows_;  ///< unscaled, for the current bounds
   Eigen::MatrixXd basis_;                             ///< stance_points × (order + 1), at x_k
   Eigen::MatrixXd normal_;  ///< Σ over samples of aaᵀ (unscaled, unnormalized)
   Eigen::VectorXd moment_;  ///< Σ over samples of a·τ
