@@ -79,8 +79,9 @@ void expect_optimal(const QpProblem& p, const QpResult& r, Rng& rng, double scal
   EXPECT_LE(v.complementarity, tol);
   // Only listed constraints carry a multiplier.
   for (Eigen::Index c = 0; c < r.inequality_multipliers.size(); ++c) {
-    if (std::find(r.active_set.begin(), r.active_set.end(), c) == r.active_set.end())
+    if (std::find(r.active_set.begin(), r.active_set.end(), c) == r.active_set.end()) {
       EXPECT_EQ(r.inequality_multipliers[c], 0.0) << c;
+    }
   }
   if (p.equality_rhs.size() == 0) {
     const double f0 = objective(p, r.x);
