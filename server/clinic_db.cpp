@@ -78,6 +78,15 @@ CREATE TABLE assessment_trials (
   recorded_utc TEXT NOT NULL,
   PRIMARY KEY (assessment_id, trial));
 )sql",
+    // 2: which assessment a trial export belongs to (a trial is recorded only after both its
+    // presentations were on the leg); corrections of recorded trials; abandoned assessments;
+    // edited and archived patients.
+    R"sql(
+ALTER TABLE exports ADD COLUMN assessment_id INTEGER REFERENCES assessments(id);
+ALTER TABLE assessment_trials ADD COLUMN corrections_json TEXT NOT NULL DEFAULT '[]';
+ALTER TABLE assessments ADD COLUMN abandoned_utc TEXT;
+ALTER TABLE patients ADD COLUMN updated_utc TEXT;
+)sql",
 };
 
 constexpr int kSchemaVersion = static_cast<int>(std::size(kMigrations));
@@ -209,6 +218,22 @@ std::optional<PatientRecord> ClinicDb::patient(Id id) {
   q.bind(1, id);
   if (!q.step()) return std::nullopt;
   return read_patient(q);
+}
+
+void ClinicDb::update_patient(const PatientRecord& patient) {
+  std::lock_guard lock(mutex_);
+  sql::Transaction t(db_);
+  sql::Statement(db_,
+                 "UPDATE patients SET name = ?, mass_kg = ?, side = ?, notes = ?, updated_utc = ? "
+                 "WHERE id = ?")
+      .bind(1, patient.name)
+      .bind(2, patient.mass_kg)
+      .bind(3, patient.side)
+      .bind(4, patient.notes)
+      .bind(5, io::utc_now_iso8601())
+      .bind(6, patient.id)
+      .run();
+  t.commit();
 }
 
 SessionRecord ClinicDb::add_session(const SessionRecord& session) {
@@ -356,8 +381,8 @@ void ClinicDb::add_export(Id patient_id, const ExportRecord& r) {
   std::lock_guard lock(mutex_);
   sql::Transaction t(db_);
   sql::Statement(db_,
-                 "INSERT INTO exports (patient_id, revision, kind, name, path, crc32, created_utc) "
-                 "VALUES (?, ?, ?, ?, ?, ?, ?)")
+                 "INSERT INTO exports (patient_id, revision, kind, name, path, crc32, created_utc, "
+                 "assessment_id) VALUES (?, ?, ?, ?, ?, ?, ?, ?)")
       .bind(1, patient_id)
       .bind(2, r.revision)
       .bind(3, r.kind)
@@ -365,6 +390,7 @@ void ClinicDb::add_export(Id patient_id, const ExportRecord& r) {
       .bind(5, r.path)
       .bind(6, r.crc32)
       .bind(7, r.created_utc)
+      .bind(8, r.assessment_id)
       .run();
   t.commit();
 }
@@ -372,13 +398,13 @@ void ClinicDb::add_export(Id patient_id, const ExportRecord& r) {
 std::vector<ExportRecord> ClinicDb::exports(Id patient_id) {
   std::lock_guard lock(mutex_);
   sql::Statement q(db_,
-                   "SELECT path, crc32, created_utc, kind, revision, name FROM exports "
-                   "WHERE patient_id = ? ORDER BY id");
+                   "SELECT path, crc32, created_utc, kind, revision, name, assessment_id "
+                   "FROM exports WHERE patient_id = ? ORDER BY id");
   q.bind(1, patient_id);
   std::vector<ExportRecord> out;
   while (q.step()) {
-    out.push_back(
-        {q.text(0), q.text(1), q.text(2), q.text(3), static_cast<int>(q.integer(4)), q.text(5)});
+    out.push_back({q.text(0), q.text(1), q.text(2), q.text(3), static_cast<int>(q.integer(4)),
+                   q.text(5), q.optional_integer(6)});
   }
   return out;
 }
@@ -415,13 +441,15 @@ AssessmentRecord ClinicDb::add_assessment(AssessmentRecord a) {
 }
 
 std::vector<TrialRecord> ClinicDb::trials(Id assessment_id) {
-  sql::Statement q(db_,
-                   "SELECT trial, condition_order, preference, recorded_utc, measures_json "
-                   "FROM assessment_trials WHERE assessment_id = ? ORDER BY trial");
+  sql::Statement q(
+      db_,
+      "SELECT trial, condition_order, preference, recorded_utc, measures_json, "
+      "corrections_json FROM assessment_trials WHERE assessment_id = ? ORDER BY trial");
   q.bind(1, assessment_id);
   std::vector<TrialRecord> out;
   while (q.step()) {
-    out.push_back({static_cast<int>(q.integer(0)), q.text(1), q.text(2), q.text(3), q.text(4)});
+    out.push_back(
+        {static_cast<int>(q.integer(0)), q.text(1), q.text(2), q.text(3), q.text(4), q.text(5)});
   }
   return out;
 }
@@ -444,7 +472,8 @@ std::optional<AssessmentRecord> ClinicDb::assessment(Id patient_id, Id assessmen
   std::lock_guard lock(mutex_);
   sql::Statement q(db_,
                    "SELECT id, patient_id, profile_a, profile_b, profile_a_json, profile_b_json, "
-                   "created_utc, COALESCE(revealed_utc, '') FROM assessments "
+                   "created_utc, COALESCE(revealed_utc, ''), COALESCE(abandoned_utc, '') "
+                   "FROM assessments "
                    "WHERE id = ? AND patient_id = ?");
   q.bind(1, assessment_id).bind(2, patient_id);
   if (!q.step()) return std::nullopt;
@@ -457,6 +486,7 @@ std::optional<AssessmentRecord> ClinicDb::assessment(Id patient_id, Id assessmen
   a.b = profile_of(q.text(5));
   a.created_utc = q.text(6);
   a.revealed_utc = q.text(7);
+  a.abandoned_utc = q.text(8);
   a.trials = trials(a.id);
   return a;
 }
@@ -464,14 +494,16 @@ std::optional<AssessmentRecord> ClinicDb::assessment(Id patient_id, Id assessmen
 void ClinicDb::record_trial(Id assessment_id, const TrialRecord& trial) {
   std::lock_guard lock(mutex_);
   sql::Transaction t(db_);
-  sql::Statement(db_,
-                 "UPDATE assessment_trials SET preference = ?, measures_json = ?, recorded_utc = ? "
-                 "WHERE assessment_id = ? AND trial = ?")
+  sql::Statement(
+      db_,
+      "UPDATE assessment_trials SET preference = ?, measures_json = ?, recorded_utc = ?, "
+      "corrections_json = ? WHERE assessment_id = ? AND trial = ?")
       .bind(1, trial.preference)
       .bind(2, trial.measures_json)
       .bind(3, trial.recorded_utc)
-      .bind(4, assessment_id)
-      .bind(5, trial.index)
+      .bind(4, trial.corrections_json)
+      .bind(5, assessment_id)
+      .bind(6, trial.index)
       .run();
   t.commit();
 }
@@ -481,6 +513,16 @@ void ClinicDb::reveal(Id assessment_id, const std::string& revealed_utc) {
   sql::Transaction t(db_);
   sql::Statement(db_, "UPDATE assessments SET revealed_utc = ? WHERE id = ?")
       .bind(1, revealed_utc)
+      .bind(2, assessment_id)
+      .run();
+  t.commit();
+}
+
+void ClinicDb::abandon(Id assessment_id, const std::string& abandoned_utc) {
+  std::lock_guard lock(mutex_);
+  sql::Transaction t(db_);
+  sql::Statement(db_, "UPDATE assessments SET abandoned_utc = ? WHERE id = ?")
+      .bind(1, abandoned_utc)
       .bind(2, assessment_id)
       .run();
   t.commit();

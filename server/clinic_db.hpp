@@ -58,6 +58,7 @@ struct ExportRecord {
   std::string path, crc32, created_utc, kind = "export";  ///< kind: "export" or "trial"
   int revision = 0;
   std::string name;  ///< the manifest's profile name (neutral for a trial)
+  std::optional<Id> assessment_id;  ///< the assessment of a trial export
 };
 
 struct TrialRecord {
@@ -66,6 +67,9 @@ struct TrialRecord {
   std::string preference;  ///< "", "first", "second", "none"
   std::string recorded_utc;
   std::string measures_json = "{}";  ///< {"first": {...}, "second": {...}}
+  /// What the trial held before each correction, oldest first: [{"preference", "measures",
+  /// "recorded_utc", "corrected_utc"}].
+  std::string corrections_json = "[]";
 };
 
 struct AssessmentRecord {
@@ -73,6 +77,7 @@ struct AssessmentRecord {
   std::string profile_a, profile_b;
   tuning::Profile a, b;  ///< the parameter sets, fixed when the assessment was created
   std::string created_utc, revealed_utc;
+  std::string abandoned_utc;  ///< set when the clinician abandoned it (kept, never deleted)
   std::vector<TrialRecord> trials;
 };
 
@@ -87,6 +92,8 @@ class ClinicDb {
   PatientRecord add_patient(const PatientRecord& patient);
   std::vector<PatientRecord> patients();
   std::optional<PatientRecord> patient(Id id);
+  /// Replaces the patient's name, mass, side and notes (the id and creation time stay).
+  void update_patient(const PatientRecord& patient);
 
   SessionRecord add_session(const SessionRecord& session);
   std::vector<SessionRecord> sessions(Id patient_id);
@@ -111,6 +118,7 @@ class ClinicDb {
   std::optional<AssessmentRecord> assessment(Id patient_id, Id assessment_id);
   void record_trial(Id assessment_id, const TrialRecord& trial);
   void reveal(Id assessment_id, const std::string& revealed_utc);
+  void abandon(Id assessment_id, const std::string& abandoned_utc);
 
  private:
   void migrate();

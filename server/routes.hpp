@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "baseline.hpp"
@@ -31,6 +32,7 @@ struct ApiContext {
 using JsonHandler = std::function<nlohmann::json(const httplib::Request&, httplib::Response&)>;
 void get_json(httplib::Server& http, const std::string& pattern, JsonHandler handler);
 void post_json(httplib::Server& http, const std::string& pattern, JsonHandler handler);
+void patch_json(httplib::Server& http, const std::string& pattern, JsonHandler handler);
 void send_json(httplib::Response& res, int status, const nlohmann::json& body);
 
 /// With the charset parameter on purpose: cpp-httplib 0.11 compresses every `text/*` and exact
@@ -54,7 +56,12 @@ tuning::Profile resolve_profile(ApiContext& ctx, Id patient, const std::string& 
 /// manifest; records it. The caller holds the patient's lock.
 ExportRecord write_patient_package(ApiContext& ctx, const PatientRecord& patient,
                                    const tuning::TuningSession& session, int revision,
-                                   const std::string& profile_name, const std::string& kind);
+                                   const std::string& profile_name, const std::string& kind,
+                                   std::optional<Id> assessment_id = std::nullopt);
+
+/// Whether a revealed assessment's trial exports may show their checksums: a trial's CRC would
+/// tell blinded conditions apart until the assessment is revealed.
+bool trial_export_revealed(ApiContext& ctx, Id patient, const ExportRecord& record);
 
 /// Every assessment of the patient, hidden until revealed (with the summary once revealed).
 nlohmann::json assessments_json(ApiContext& ctx, Id patient);

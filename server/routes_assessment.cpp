@@ -1,4 +1,7 @@
+#include <array>
+#include <optional>
 #include <random>
+#include <vector>
 
 #include "http_error.hpp"
 #include "legtune/assess/blinded_trials.hpp"
@@ -82,30 +85,49 @@ json summary_json(const AssessmentRecord& a) {
   return j;
 }
 
-json trial_json(const TrialRecord& t, bool revealed) {
+/// When each presentation of trial `index` of assessment `id` was last put on the leg, if ever.
+std::array<std::optional<std::string>, 2> presentation_exports(
+    const std::vector<ExportRecord>& exports, Id id, int index) {
+  std::array<std::optional<std::string>, 2> out;
+  for (const ExportRecord& r : exports) {
+    if (r.kind != "trial" || r.assessment_id != id) continue;
+    for (std::size_t p = 0; p < 2; ++p)
+      if (r.name == trial_name(index, p)) out[p] = r.created_utc;
+  }
+  return out;
+}
+
+json trial_json(const TrialRecord& t, bool revealed, const std::vector<ExportRecord>& exports,
+                Id assessment_id) {
   json j{{"index", t.index},
          {"preference", t.preference.empty() ? json(nullptr) : json(t.preference)},
          {"recorded_utc", t.recorded_utc.empty() ? json(nullptr) : json(t.recorded_utc)},
-         {"measures", measures_of(t)}};
+         {"measures", measures_of(t)},
+         {"corrections", json::parse(t.corrections_json)}};
+  const auto exported = presentation_exports(exports, assessment_id, t.index);
   for (std::size_t p = 0; p < 2; ++p) {
-    json presentation{{"name", trial_name(t.index, p)}};
+    json presentation{{"name", trial_name(t.index, p)},
+                      {"exported_utc", exported[p] ? json(*exported[p]) : json(nullptr)}};
     if (revealed) presentation["condition"] = std::string(1, t.order[p]);
     j[kPresentations[p]] = presentation;
   }
   return j;
 }
 
-json assessment_json(const AssessmentRecord& a) {
+json assessment_json(const AssessmentRecord& a, const std::vector<ExportRecord>& exports) {
   const bool revealed = !a.revealed_utc.empty();
+  const bool abandoned = !a.abandoned_utc.empty();
   json trials = json::array();
-  for (const TrialRecord& t : a.trials) trials.push_back(trial_json(t, revealed));
+  for (const TrialRecord& t : a.trials) trials.push_back(trial_json(t, revealed, exports, a.id));
   json j{{"id", a.id},
          {"profile_a", a.profile_a},
          {"profile_b", a.profile_b},
          {"trials", trials},
          {"created_utc", a.created_utc},
          {"revealed", revealed},
-         {"revealed_utc", revealed ? json(a.revealed_utc) : json(nullptr)}};
+         {"revealed_utc", revealed ? json(a.revealed_utc) : json(nullptr)},
+         {"abandoned", abandoned},
+         {"abandoned_utc", abandoned ? json(a.abandoned_utc) : json(nullptr)}};
   if (revealed) j["summary"] = summary_json(a);
   return j;
 }
@@ -123,6 +145,16 @@ TrialRecord& require_trial(AssessmentRecord& a, const httplib::Request& req) {
     if (t.index == n) return t;
   throw_not_found("trial",
                   "assessment " + std::to_string(a.id) + " has no trial " + std::to_string(n));
+}
+
+/// 409 once the assessment is revealed or abandoned: its trials are closed.
+void require_open(const AssessmentRecord& a) {
+  if (!a.revealed_utc.empty())
+    throw_conflict({{"error", "The assessment has been revealed: its trials are closed."},
+                    {"field", "assessment_id"}});
+  if (!a.abandoned_utc.empty())
+    throw_conflict({{"error", "The assessment was abandoned: its trials are closed."},
+                    {"field", "assessment_id"}});
 }
 
 std::size_t presentation_field(const json& body) {
@@ -151,13 +183,14 @@ json create(ApiContext& ctx, const httplib::Request& req, httplib::Response& res
   a = ctx.db.add_assessment(a);
   ctx.hub.publish(patient_topic(patient.id), "assessment", {{"id", a.id}, {"event", "created"}});
   res.status = 201;
-  return assessment_json(a);
+  return assessment_json(a, {});
 }
 
 json export_trial(ApiContext& ctx, const httplib::Request& req) {
   const PatientRecord patient = require_patient(ctx, req);
   AssessmentRecord a = require_assessment(ctx, req, patient.id);
   const TrialRecord& trial = require_trial(a, req);
+  require_open(a);
   const json body = parse_body(req.body);
   require_known_keys(body, {"presentation"});
   const std::size_t p = presentation_field(body);
@@ -168,7 +201,7 @@ json export_trial(ApiContext& ctx, const httplib::Request& req) {
   tuning->session.apply(profile.parameters);
   const std::string name = trial_name(trial.index, p);
   const ExportRecord r =
-      write_patient_package(ctx, patient, tuning->session, tuning->revision, name, "trial");
+      write_patient_package(ctx, patient, tuning->session, tuning->revision, name, "trial", a.id);
   ctx.hub.publish(patient_topic(patient.id), "export", {{"name", name}});
   return {{"name", name}, {"path", r.path}, {"created_utc", r.created_utc}};
 }
@@ -190,17 +223,52 @@ json measures_from(const json& body, std::string_view key) {
   return m;
 }
 
+/// 409 unless both presentations of the trial were put on the leg (a preference between two
+/// conditions the patient did not both walk on records nothing real).
+void require_both_presented(const std::vector<ExportRecord>& exports, const AssessmentRecord& a,
+                            const TrialRecord& trial) {
+  const auto exported = presentation_exports(exports, a.id, trial.index);
+  for (std::size_t p = 0; p < 2; ++p) {
+    if (exported[p]) continue;
+    throw_conflict({{"error", "Trial " + std::to_string(trial.index) + "'s " + kPresentations[p] +
+                                  " condition has not been put on the leg yet: put it on the "
+                                  "leg and let the patient try it before recording the trial."},
+                    {"field", kPresentations[p]},
+                    {"missing", kPresentations[p]}});
+  }
+}
+
+/// A recorded trial is corrected only on purpose (`replace`); what it held is kept.
+void keep_correction(TrialRecord& trial, bool replace) {
+  if (trial.recorded_utc.empty()) return;
+  if (!replace) {
+    throw_conflict({{"error", "Trial " + std::to_string(trial.index) +
+                                  " is already recorded. To correct it, send the corrected "
+                                  "values with replace: true; the earlier record is kept."},
+                    {"field", "replace"},
+                    {"recorded_utc", trial.recorded_utc}});
+  }
+  json corrections = json::parse(trial.corrections_json);
+  corrections.push_back({{"preference", trial.preference},
+                         {"measures", measures_of(trial)},
+                         {"recorded_utc", trial.recorded_utc},
+                         {"corrected_utc", io::utc_now_iso8601()}});
+  trial.corrections_json = corrections.dump();
+}
+
 json record_trial(ApiContext& ctx, const httplib::Request& req) {
   const PatientRecord patient = require_patient(ctx, req);
   AssessmentRecord a = require_assessment(ctx, req, patient.id);
   TrialRecord& trial = require_trial(a, req);
-  if (!a.revealed_utc.empty())
-    throw_conflict({{"error", "the assessment has been revealed"}, {"field", "assessment_id"}});
+  require_open(a);
   const json body = parse_body(req.body);
-  require_known_keys(body, {"preference", "first", "second"});
+  require_known_keys(body, {"preference", "first", "second", "replace"});
   const std::string preference = *text_field(body, "preference", true, 10);
   if (preference != "first" && preference != "second" && preference != "none")
     throw_bad_request("preference", "preference must be first, second or none");
+  const auto exports = ctx.db.exports(patient.id);
+  require_both_presented(exports, a, trial);
+  keep_correction(trial, bool_field(body, "replace").value_or(false));
   trial.preference = preference;
   trial.measures_json =
       json{{"first", measures_from(body, "first")}, {"second", measures_from(body, "second")}}
@@ -209,26 +277,54 @@ json record_trial(ApiContext& ctx, const httplib::Request& req) {
   ctx.db.record_trial(a.id, trial);
   ctx.hub.publish(patient_topic(patient.id), "assessment",
                   {{"id", a.id}, {"event", "trial"}, {"trial", trial.index}});
-  return trial_json(trial, false);
+  return trial_json(trial, false, exports, a.id);
+}
+
+json abandon(ApiContext& ctx, const httplib::Request& req) {
+  const PatientRecord patient = require_patient(ctx, req);
+  AssessmentRecord a = require_assessment(ctx, req, patient.id);
+  require_known_keys(parse_body(req.body), {});
+  if (!a.revealed_utc.empty())
+    throw_conflict(
+        {{"error", "The assessment has been revealed: it is complete and stays as it is."},
+         {"field", "assessment_id"}});
+  if (a.abandoned_utc.empty()) {
+    a.abandoned_utc = io::utc_now_iso8601();
+    ctx.db.abandon(a.id, a.abandoned_utc);
+    ctx.hub.publish(patient_topic(patient.id), "assessment",
+                    {{"id", a.id}, {"event", "abandoned"}});
+  }
+  return assessment_json(a, ctx.db.exports(patient.id));
 }
 
 json reveal(ApiContext& ctx, const httplib::Request& req) {
   const PatientRecord patient = require_patient(ctx, req);
   AssessmentRecord a = require_assessment(ctx, req, patient.id);
+  if (!a.abandoned_utc.empty())
+    throw_conflict({{"error", "The assessment was abandoned: it cannot be revealed."},
+                    {"field", "assessment_id"}});
   if (a.revealed_utc.empty()) {
     a.revealed_utc = io::utc_now_iso8601();
     ctx.db.reveal(a.id, a.revealed_utc);
     ctx.hub.publish(patient_topic(patient.id), "assessment", {{"id", a.id}, {"event", "revealed"}});
   }
-  return assessment_json(a);
+  return assessment_json(a, ctx.db.exports(patient.id));
 }
 
 }  // namespace
 
 json assessments_json(ApiContext& ctx, Id patient) {
+  const auto exports = ctx.db.exports(patient);
   json list = json::array();
-  for (const AssessmentRecord& a : ctx.db.assessments(patient)) list.push_back(assessment_json(a));
+  for (const AssessmentRecord& a : ctx.db.assessments(patient))
+    list.push_back(assessment_json(a, exports));
   return list;
+}
+
+bool trial_export_revealed(ApiContext& ctx, Id patient, const ExportRecord& record) {
+  if (!record.assessment_id) return false;
+  const auto a = ctx.db.assessment(patient, *record.assessment_id);
+  return a && !a->revealed_utc.empty();
 }
 
 void register_assessment_routes(httplib::Server& http, ApiContext& ctx) {
@@ -238,12 +334,15 @@ void register_assessment_routes(httplib::Server& http, ApiContext& ctx) {
     return json{{"assessments", assessments_json(ctx, require_patient(ctx, req).id)}};
   });
   get_json(http, base + "/([^/]+)", [&ctx](const auto& req, auto&) {
-    return assessment_json(require_assessment(ctx, req, require_patient(ctx, req).id));
+    const Id patient = require_patient(ctx, req).id;
+    return assessment_json(require_assessment(ctx, req, patient), ctx.db.exports(patient));
   });
   post_json(http, base + "/([^/]+)/trials/([^/]+)/export",
             [&ctx](const auto& req, auto&) { return export_trial(ctx, req); });
   post_json(http, base + "/([^/]+)/trials/([^/]+)",
             [&ctx](const auto& req, auto&) { return record_trial(ctx, req); });
+  post_json(http, base + "/([^/]+)/abandon",
+            [&ctx](const auto& req, auto&) { return abandon(ctx, req); });
   post_json(http, base + "/([^/]+)/reveal",
             [&ctx](const auto& req, auto&) { return reveal(ctx, req); });
 }

@@ -38,6 +38,10 @@ void post_json(httplib::Server& http, const std::string& pattern, JsonHandler ha
   http.Post(pattern, wrap(std::move(handler)));
 }
 
+void patch_json(httplib::Server& http, const std::string& pattern, JsonHandler handler) {
+  http.Patch(pattern, wrap(std::move(handler)));
+}
+
 long long path_integer(const httplib::Request& req, int group, std::string_view field) {
   const std::string text = req.matches[group].str();
   long long value = 0;

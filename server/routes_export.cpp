@@ -14,7 +14,8 @@ using nlohmann::json;
 
 ExportRecord write_patient_package(ApiContext& ctx, const PatientRecord& patient,
                                    const tuning::TuningSession& session, int revision,
-                                   const std::string& profile_name, const std::string& kind) {
+                                   const std::string& profile_name, const std::string& kind,
+                                   std::optional<Id> assessment_id) {
   // The directory name comes from the patient's id only, never from user text.
   const std::filesystem::path dir = ctx.export_dir / ("patient-" + std::to_string(patient.id));
   const auto compiled = std::make_unique<control::ControllerModel>(
@@ -31,6 +32,7 @@ ExportRecord write_patient_package(ApiContext& ctx, const PatientRecord& patient
   record.kind = kind;
   record.revision = revision;
   record.name = profile_name;
+  record.assessment_id = assessment_id;
   ctx.db.add_export(patient.id, record);
   return record;
 }
@@ -65,6 +67,29 @@ json exports_list(ApiContext& ctx, const PatientRecord& patient) {
   return list;
 }
 
+/// What the leg holds: the patient's latest export (all of them go to one package directory),
+/// and whether it is the current revision. A blinded trial's checksum and revision are withheld.
+json leg_state(ApiContext& ctx, const PatientRecord& patient) {
+  const auto exports = ctx.db.exports(patient.id);
+  const int current = ctx.db.current_revision(patient.id);
+  json on_leg = nullptr;
+  bool current_exported = false;
+  if (!exports.empty()) {
+    const ExportRecord& last = exports.back();
+    const bool trial = last.kind == "trial";
+    const bool shown = !trial || trial_export_revealed(ctx, patient.id, last);
+    on_leg = {{"kind", trial ? "trial" : "revision"},
+              {"revision", trial ? json(nullptr) : json(last.revision)},
+              {"crc32", shown ? json(last.crc32) : json(nullptr)},
+              {"exported_utc", last.created_utc},
+              {"name", last.name},
+              {"assessment_id", last.assessment_id ? json(*last.assessment_id) : json(nullptr)}};
+    current_exported = !trial && last.revision == current;
+  }
+  return {
+      {"on_leg", on_leg}, {"current_revision", current}, {"current_exported", current_exported}};
+}
+
 }  // namespace
 
 json report_data(ApiContext& ctx, const PatientRecord& patient);
@@ -75,6 +100,8 @@ void register_export_routes(httplib::Server& http, ApiContext& ctx) {
   get_json(http, R"(/api/patients/([^/]+)/exports)", [&ctx](const auto& req, auto&) {
     return json{{"exports", exports_list(ctx, require_patient(ctx, req))}};
   });
+  get_json(http, R"(/api/patients/([^/]+)/leg)",
+           [&ctx](const auto& req, auto&) { return leg_state(ctx, require_patient(ctx, req)); });
   get_json(http, R"(/api/patients/([^/]+)/report)",
            [&ctx](const auto& req, auto&) { return report_data(ctx, require_patient(ctx, req)); });
 }

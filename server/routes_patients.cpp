@@ -1,3 +1,5 @@
+#include <fmt/format.h>
+
 #include "http_error.hpp"
 #include "legtune/control/controller_model.hpp"
 #include "legtune/io/model_file.hpp"
@@ -28,17 +30,47 @@ json patient_summary(ApiContext& ctx, const PatientRecord& p) {
   return patient_json(p, revision, revision, last_export_json(ctx, p.id));
 }
 
-PatientRecord patient_from_body(const json& body) {
+/// The fields of `body` that it holds, read into `p`, with the rules of a new patient; `creating`
+/// requires name and mass.
+void read_patient_fields(const json& body, PatientRecord& p, bool creating) {
   require_known_keys(body, {"name", "mass_kg", "side", "notes"});
+  if (const auto name = text_field(body, "name", creating, kMaxNameChars)) p.name = *name;
+  if (const auto mass = number_field(body, "mass_kg", creating)) {
+    require_in_range("mass_kg", *mass, control::kMinUserMassKg, control::kMaxUserMassKg);
+    p.mass_kg = *mass;
+  }
+  if (const auto side = text_field(body, "side", false, 20)) {
+    if (*side != "left" && *side != "right" && *side != "unspecified")
+      throw_bad_request("side", "side must be left, right or unspecified");
+    p.side = *side;
+  }
+  if (const auto notes = text_field(body, "notes", false, kMaxNotesChars)) p.notes = *notes;
+}
+
+PatientRecord patient_from_body(const json& body) {
   PatientRecord p;
-  p.name = *text_field(body, "name", true, kMaxNameChars);
-  p.mass_kg = *number_field(body, "mass_kg", true);
-  require_in_range("mass_kg", p.mass_kg, control::kMinUserMassKg, control::kMaxUserMassKg);
-  p.side = text_field(body, "side", false, 20).value_or("unspecified");
-  if (p.side != "left" && p.side != "right" && p.side != "unspecified")
-    throw_bad_request("side", "side must be left, right or unspecified");
-  p.notes = text_field(body, "notes", false, kMaxNotesChars).value_or("");
+  read_patient_fields(body, p, /*creating=*/true);
   return p;
+}
+
+/// PATCH: the given fields replace the recorded ones. A new mass changes the torque scale of the
+/// next export (the model on the leg keeps the old one until then), which the answer says.
+json update_patient(ApiContext& ctx, const httplib::Request& req) {
+  const PatientRecord before = require_patient(ctx, req);
+  PatientRecord after = before;
+  read_patient_fields(parse_body(req.body), after, /*creating=*/false);
+  ctx.db.update_patient(after);
+  json j = patient_summary(ctx, after);
+  json warnings = json::array();
+  if (after.mass_kg != before.mass_kg) {
+    warnings.push_back(fmt::format(
+        "The mass changed from {:g} kg to {:g} kg: the next export scales every torque to "
+        "{:g} kg; the leg keeps the old scale until then.",
+        before.mass_kg, after.mass_kg, after.mass_kg));
+  }
+  j["warnings"] = warnings;
+  ctx.hub.publish(patient_topic(after.id), "patient", patient_summary(ctx, after));
+  return j;
 }
 
 json session_json(const SessionRecord& s) {
@@ -57,7 +89,11 @@ json patient_detail(ApiContext& ctx, const PatientRecord& p) {
   auto tuning = ctx.sessions.get(p.id);
   std::lock_guard lock(tuning->mutex);
   const tuning::Regeneration regen = tuning->apply_recorded();
-  j.update(tuning_state_json(tuning->recorded, fit_json(tuning->session, regen)));
+  json state = tuning_state_json(tuning->recorded, fit_json(tuning->session, regen));
+  // The fit's notes (what the data cannot fit) must not hide the patient's own notes.
+  state["fit_notes"] = std::move(state["notes"]);
+  state.erase("notes");
+  j.update(state);
   return j;
 }
 
@@ -87,6 +123,8 @@ void register_patient_routes(httplib::Server& http, ApiContext& ctx) {
   get_json(http, R"(/api/patients/([^/]+))", [&ctx](const auto& req, auto&) {
     return patient_detail(ctx, require_patient(ctx, req));
   });
+  patch_json(http, R"(/api/patients/([^/]+))",
+             [&ctx](const auto& req, auto&) { return update_patient(ctx, req); });
   http.Get(R"(/api/patients/([^/]+)/events)",
            [&ctx](const httplib::Request& req, httplib::Response& res) {
              try {

@@ -71,9 +71,11 @@ json commit(ApiContext& ctx, Id patient, PatientTuning& tuning, const Change& ch
   record.revision = tuning.revision + 1;
   record.kind = change.kind;
   record.profile = change.profile;
-  // A recorded profile needs a name (profiles are validated when read back): an unnamed change
-  // is named after the iteration it becomes.
-  if (record.profile.name.empty()) record.profile.name = "revision " + std::to_string(record.revision);
+  // A recorded profile needs a name (profiles are validated when read back). A loaded profile
+  // keeps its own; every other change is named after the iteration it becomes, never after the
+  // one before it (the name reaches the package's manifest).
+  if (change.kind != IterationKind::kProfile || record.profile.name.empty())
+    record.profile.name = "revision " + std::to_string(record.revision);
   record.fit_json = fit.dump();
   record.reverted_to = change.reverted_to;
   record = ctx.db.add_iteration(record);

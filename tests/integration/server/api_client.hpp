@@ -44,6 +44,9 @@ class Client {
   Reply post_text(const std::string& path, const std::string& text) {
     return reply(http_.Post(path.c_str(), headers(), text, "application/json"));
   }
+  Reply patch(const std::string& path, const json& body) {
+    return reply(http_.Patch(path.c_str(), headers(), body.dump(), "application/json"));
+  }
   httplib::Client& raw() { return http_; }
 
  private:
