@@ -3,9 +3,10 @@
 // screen per patient at #/tune/{id}; #/tune picks a patient.
 import { api, subscribe, throttleLatest, ApiError } from './api.js';
 import { registerView, go } from './router.js';
-import { h, toast, errorText, unitText, signed, percent, clock, when, whenShort } from './ui.js';
+import { h, toast, errorText, unitText, signed, percent, clock, when } from './ui.js';
 import { renderPlots } from './tuning-plots.js';
 import { loadUPlot } from './plots.js';
+import { legStateView, crcText } from './leg-state.js';
 
 // At most one preview request in flight, the next at least this long after: a refit takes about a
 // millisecond and the round trip a few, so a dragged slider updates the screen ~15 times a second.
@@ -91,7 +92,6 @@ function mountTuning(section, patientId) {
     shown: null,        // the result on screen (a preview or the generated one)
     iterations: 0,
     sessionStart: Date.now(),
-    lastExport: null,
     separation: null,   // max |sit_to_stand − stand_to_sit| when the API publishes it
     disposed: false,
   };
@@ -258,8 +258,11 @@ function mountTuning(section, patientId) {
       ...s.presets.map((p) => h('option', { value: p.name }, p.name)));
     ui.generate = h('button', { type: 'button', class: 'primary generate', id: 'generate', onclick: generate }, 'Generate');
     ui.generateHint = h('div', { class: 'small muted', id: 'generate-hint', 'aria-live': 'polite' });
-    ui.exportBtn = h('button', { type: 'button', id: 'export', onclick: exportToLeg }, 'Export to leg');
+    ui.exportBtn = h('button', { type: 'button', id: 'export', class: 'grow', onclick: exportToLeg }, 'Export to leg');
+    ui.tryBtn = h('button', { type: 'button', id: 'try-on-leg', class: 'grow', onclick: tryOnLeg,
+      title: 'Generate the values shown (if changed) and put the model on the leg' }, 'Try on leg');
     ui.exportInfo = h('div', { class: 'small num export-info', id: 'export-info', 'aria-live': 'polite' }, 'Not exported yet');
+    ui.leg = legStateView(ui.exportInfo, base, exportToLeg);
     ui.walkFieldset = h('fieldset', { class: 'group' }, h('legend', {}, 'Walking'), ...walking.map((p) => parameterRow(p)));
     return h('aside', { class: 'controls', 'aria-label': 'Tuning parameters' },
       h('div', { class: 'controls-params' }, ui.walkFieldset, ui.sitFieldset),
@@ -270,7 +273,7 @@ function mountTuning(section, patientId) {
         h('button', { type: 'button', id: 'save-profile', class: 'grow', onclick: openSave, 'aria-label': 'Save profile' }, 'Save…'),
         h('button', { type: 'button', id: 'load-profile', class: 'grow', onclick: openLoad, 'aria-label': 'Load profile' }, 'Load…')),
       h('div', { class: 'actions-block' }, ui.generate, ui.generateHint),
-      h('div', { class: 'actions-block' }, ui.exportBtn, ui.exportInfo)));
+      h('div', { class: 'actions-block' }, h('div', { class: 'row' }, ui.tryBtn, ui.exportBtn), ui.exportInfo)));
   }
 
   /// One parameter: label, typed value with unit, bounded slider with the normative value marked.
@@ -443,13 +446,23 @@ function mountTuning(section, patientId) {
       });
       recorded(result);
       toast(`Iteration ${s.iterations} recorded`, 'info', 2500);
+      return true;
     } catch (error) {
       if (error instanceof ApiError && error.status === 409) await staleRevision(snapshot());
       else reportError(error);
+      return false;
     } finally {
       ui.generate.textContent = 'Generate';
       updateDirty();
     }
+  }
+
+  /// The paper's loop in one action: generate what the controls show (when it differs from the
+  /// recorded model), then put it on the leg for the patient to walk on.
+  async function tryOnLeg() {
+    const dirty = !s.generated || !sameValues(s.values, s.generated.parameters);
+    if (dirty && !(await generate())) return;
+    await exportToLeg();
   }
 
   /// A generate, revert or profile load answered: it is the new recorded model.
@@ -463,6 +476,7 @@ function mountTuning(section, patientId) {
     s.bitesAt = null;
     syncControls();
     show(result, { preview: false });
+    refreshLeg();
   }
 
   /// Someone else generated a newer revision (409 here, or an SSE push): show theirs instead of
@@ -507,7 +521,7 @@ function mountTuning(section, patientId) {
     for (const p of s.table) s.values[p.key] = Number(values[p.key] ?? p.normative);
     s.generated = { revision: state.revision ?? 0, parameters: snapshot(), result: state };
     s.iterations = state.iterations ?? s.iterations;
-    if (state.last_export) showExport(state.last_export);
+    refreshLeg();
     syncControls();
     show(state, { preview: false });
     if (!quiet) toast('Updated from another screen', 'info');
@@ -716,7 +730,7 @@ function mountTuning(section, patientId) {
     ui.exportBtn.disabled = true;
     try {
       const result = await api.post(`${base}/export`, {});
-      showExport(result);
+      refreshLeg();
       toast(`Exported: checksum ${crcText(result.crc32)}`, 'info');
     } catch (error) {
       reportError(error);
@@ -725,12 +739,8 @@ function mountTuning(section, patientId) {
     }
   }
 
-  function showExport(e) {
-    s.lastExport = e;
-    ui.exportInfo.replaceChildren(
-      h('span', {}, 'Last export '), h('strong', { id: 'export-crc' }, crcText(e.crc32)),
-      h('span', { class: 'muted' }, ` · ${whenShort(e.created_utc)}`));
-    ui.exportInfo.title = `${when(e.created_utc)}${e.path ? `\n${e.path}` : ''}`;
+  function refreshLeg() {
+    ui.leg.refresh().catch(reportError);
   }
 
   // ---- live updates from other screens
@@ -748,7 +758,7 @@ function mountTuning(section, patientId) {
       open: () => (ui.conn.textContent = '● live', ui.conn.classList.remove('off')),
       error: () => (ui.conn.textContent = '○ reconnecting', ui.conn.classList.add('off')),
       iteration: onChange,
-      export: (e) => e && e.crc32 !== undefined && showExport(e),
+      export: refreshLeg,
     });
     return close;
   }
@@ -841,7 +851,3 @@ export function taskText(t) {
   return speed !== undefined ? `${slopeText} at ${speed} m/s` : slopeText;
 }
 
-function crcText(crc) {
-  if (typeof crc === 'number') return `0x${crc.toString(16).toUpperCase().padStart(8, '0')}`;
-  return String(crc ?? '');
-}

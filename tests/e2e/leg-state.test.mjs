@@ -1,0 +1,91 @@
+// What the leg holds, on the tuning screen: "Try on the leg" generates and exports in one action,
+// the screen says when the current revision is generated but not on the leg, and after a blinded
+// trial put a condition on the leg it says so and puts the tuned model back in one click. Each
+// state is checked against the service's record and the package on disk.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { crc32 } from 'node:zlib';
+import { skipUnlessRunnable, startServer, launchBrowser, openPage } from './lib.mjs';
+
+skipUnlessRunnable();
+
+let server;
+let browser;
+let patient;
+let page;
+
+before(async () => {
+  server = await startServer();
+  browser = await launchBrowser();
+  patient = (await server.api('POST', '/api/patients', { name: 'Leg', mass_kg: 80, side: 'left' })).body;
+  page = await openPage(browser, server);
+  await page.goto(`${server.url}/#/tune/${patient.id}`);
+  await page.waitForSelector('html[data-tuning-complete="true"]', { timeout: 30000 });
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.stop();
+});
+
+const leg = () => server.api('GET', `/api/patients/${patient.id}/leg`).then((r) => r.body);
+const info = () => page.locator('#export-info');
+
+/// The CRC-32 of the model file in the patient's package directory, computed here.
+function crcOnDisk() {
+  const dir = join(server.exportDir, `patient-${patient.id}`);
+  const manifest = JSON.parse(readFileSync(join(dir, 'manifest.json'), 'utf8'));
+  const model = readFileSync(join(dir, manifest.files.model));
+  const value = crc32(Buffer.concat([model.subarray(0, 12), model.subarray(16)]));
+  return `0x${value.toString(16).toUpperCase().padStart(8, '0')}`;
+}
+
+test('Try on the leg generates the values shown and puts them on the leg', async () => {
+  assert.equal(await info().getAttribute('data-on-leg'), 'none');
+  await page.locator('#p-push_off_pct').focus();
+  for (let i = 0; i < 3; i++) await page.keyboard.press('ArrowRight');
+  await page.waitForSelector('section.is-preview, .is-preview');
+  await page.click('#try-on-leg');
+  await page.waitForSelector('#export-info[data-current-exported="true"]');
+  const state = await leg();
+  assert.equal(state.on_leg.kind, 'revision');
+  assert.equal(state.on_leg.revision, 1);
+  assert.equal(state.current_exported, true);
+  assert.equal(await page.locator('#export-crc').textContent(), crcOnDisk());
+  assert.equal(state.on_leg.crc32, crcOnDisk());
+  const { iterations } = (await server.api('GET', `/api/patients/${patient.id}/iterations`)).body;
+  assert.equal(iterations.length, 1, 'one action, one recorded iteration');
+  assert.equal(iterations[0].parameters.push_off_pct, 3);
+});
+
+test('a generated revision that is not exported is said to be off the leg', async () => {
+  await page.locator('#p-push_off_pct').focus();
+  await page.keyboard.press('ArrowRight');
+  await page.click('#generate');
+  await page.waitForSelector('#export-info[data-current-exported="false"] #leg-pending');
+  assert.match(await page.locator('#leg-pending').textContent(), /Revision 2 is generated but not on the leg/);
+  assert.match(await info().textContent(), /On the leg: revision 1/);
+  assert.equal((await leg()).current_exported, false);
+});
+
+test('after a blinded trial the screen says a trial condition is on the leg and puts the tuned model back', async () => {
+  const created = await server.api('POST', `/api/patients/${patient.id}/assessments`,
+    { profile_a: 'baseline', profile_b: 'push-off-high', trials: 1 });
+  assert.equal(created.status, 201, JSON.stringify(created.body));
+  const exported = await server.api('POST', `/api/patients/${patient.id}/assessments/${created.body.id}/trials/1/export`,
+    { presentation: 'first' });
+  assert.equal(exported.status, 200, JSON.stringify(exported.body));
+  // The page learns of the trial export from the patient's event stream, not from a reload.
+  await page.waitForSelector('#export-info[data-on-leg="trial"]');
+  assert.match(await info().textContent(), /a blinded trial condition \(trial-1-first\)/);
+  assert.equal(await page.locator('#export-crc').count(), 0, 'no checksum while blinded');
+  assert.match(await page.locator('#leg-pending').textContent(), /Put revision 2 back/);
+  await page.click('#leg-put-back');
+  await page.waitForSelector('#export-info[data-on-leg="revision"][data-current-exported="true"]');
+  const state = await leg();
+  assert.equal(state.on_leg.revision, 2);
+  assert.equal(state.on_leg.crc32, crcOnDisk());
+  assert.deepEqual(page.errors, []);
+});
