@@ -21,7 +21,7 @@ using test::RunningServer;
 namespace {
 
 RunningServer& shared() {
-  static const auto dir = fresh_dir("records");
+  static const auto dir = fresh_dir("clinic-session");
   static RunningServer server(options_in(dir));
   return server;
 }
@@ -41,7 +41,7 @@ std::string crc_on_disk(const std::string& dir) {
   return io::crc32_hex(io::read_controller_package(dir).summary.model_crc32);
 }
 
-TEST(ServerRecords, PatientNotesAreTheRecordedOnesAndAnEditChangesOnlyWhatItNames) {
+TEST(ServerClinicSession, PatientNotesAreTheRecordedOnesAndAnEditChangesOnlyWhatItNames) {
   Client c = shared().client();
   const Id id = new_patient(c, {{"name", "N.T."}, {"mass_kg", 80}, {"notes", "left TF, K3"}});
   EXPECT_EQ(c.get(patient_path(id)).body["notes"], "left TF, K3");
@@ -66,7 +66,7 @@ TEST(ServerRecords, PatientNotesAreTheRecordedOnesAndAnEditChangesOnlyWhatItName
   EXPECT_EQ(c.patch(patient_path(999999), {{"name", "x"}}).status, 404);
 }
 
-TEST(ServerRecords, AnEditedMassScalesTheNextExport) {
+TEST(ServerClinicSession, AnEditedMassScalesTheNextExport) {
   Client c = shared().client();
   const Id id = new_patient(c, {{"name", "M.S."}, {"mass_kg", 60}});
   const std::string path = c.post(patient_path(id, "/export"), json::object()).body["path"];
@@ -77,7 +77,7 @@ TEST(ServerRecords, AnEditedMassScalesTheNextExport) {
   EXPECT_DOUBLE_EQ(io::read_controller_package(path).model->user_mass_kg, 90.0);
 }
 
-TEST(ServerRecords, EachRevisionsPackageNamesThatRevision) {
+TEST(ServerClinicSession, EachRevisionsPackageNamesThatRevision) {
   Client c = shared().client();
   const Id id = new_patient(c, {{"name", "P.N."}, {"mass_kg", 75}});
   for (int revision = 1; revision <= 3; ++revision) {
@@ -90,7 +90,7 @@ TEST(ServerRecords, EachRevisionsPackageNamesThatRevision) {
   }
 }
 
-TEST(ServerRecords, TheLegStateIsTheLastPackageWrittenAndSaysWhenItIsNotTheCurrentRevision) {
+TEST(ServerClinicSession, TheLegStateIsTheLastPackageWrittenAndSaysWhenItIsNotTheCurrentRevision) {
   Client c = shared().client();
   const Id id = new_patient(c, {{"name", "L.S."}, {"mass_kg", 70}});
   json leg = c.get(patient_path(id, "/leg")).body;
@@ -135,7 +135,7 @@ Reply put_on_leg(Client& c, const Assessment& a, int trial, const char* presenta
                 {{"presentation", presentation}});
 }
 
-TEST(ServerRecords, ATrialRecordsOnlyAfterBothItsConditionsWereOnTheLeg) {
+TEST(ServerClinicSession, ATrialRecordsOnlyAfterBothItsConditionsWereOnTheLeg) {
   Client c = shared().client();
   const Assessment a = new_assessment(c, 2);
   Reply r = c.post(a.base + "/trials/1", {{"preference", "first"}});
@@ -160,7 +160,7 @@ TEST(ServerRecords, ATrialRecordsOnlyAfterBothItsConditionsWereOnTheLeg) {
   EXPECT_FALSE(leg["current_exported"]);
 }
 
-TEST(ServerRecords, ARecordedTrialIsCorrectedOnlyOnPurposeAndTheEarlierRecordIsKept) {
+TEST(ServerClinicSession, ARecordedTrialIsCorrectedOnlyOnPurposeAndTheEarlierRecordIsKept) {
   Client c = shared().client();
   const Assessment a = new_assessment(c, 1);
   put_on_leg(c, a, 1, "first");
@@ -186,7 +186,7 @@ TEST(ServerRecords, ARecordedTrialIsCorrectedOnlyOnPurposeAndTheEarlierRecordIsK
   EXPECT_EQ(trial["corrections"][0]["measures"]["first"]["sit_to_stand_s"], 14.0);
 }
 
-TEST(ServerRecords, AnAbandonedAssessmentIsKeptMarkedAndClosed) {
+TEST(ServerClinicSession, AnAbandonedAssessmentIsKeptMarkedAndClosed) {
   Client c = shared().client();
   const Assessment a = new_assessment(c, 1);
   const Reply abandoned = c.post(a.base + "/abandon", json::object());
