@@ -107,6 +107,7 @@ tuning::Profile profile_of(const std::string& text) {
 IterationKind iteration_kind(const std::string& text) {
   if (text == "revert") return IterationKind::kRevert;
   if (text == "profile") return IterationKind::kProfile;
+  if (text == "preset") return IterationKind::kPreset;
   return IterationKind::kGenerate;
 }
 
@@ -136,6 +137,8 @@ std::string_view to_string(IterationKind kind) {
       return "revert";
     case IterationKind::kProfile:
       return "profile";
+    case IterationKind::kPreset:
+      return "preset";
     case IterationKind::kGenerate:
       break;
   }

@@ -34,7 +34,8 @@ struct SessionRecord {
   int iterations = 0;
 };
 
-enum class IterationKind { kGenerate, kRevert, kProfile };
+/// kPreset: a generate of a built-in preset's values, recorded under the preset's name.
+enum class IterationKind { kGenerate, kRevert, kProfile, kPreset };
 std::string_view to_string(IterationKind kind);
 
 struct IterationRecord {

@@ -1,3 +1,5 @@
+#include <fmt/format.h>
+
 #include "http_error.hpp"
 #include "legtune/assess/plot_data.hpp"
 #include "legtune/tuning/presets.hpp"
@@ -74,7 +76,8 @@ json commit(ApiContext& ctx, Id patient, PatientTuning& tuning, const Change& ch
   // A recorded profile needs a name (profiles are validated when read back). A loaded profile
   // keeps its own; every other change is named after the iteration it becomes, never after the
   // one before it (the name reaches the package's manifest).
-  if (change.kind != IterationKind::kProfile || record.profile.name.empty())
+  const bool named = change.kind == IterationKind::kProfile || change.kind == IterationKind::kPreset;
+  if (!named || record.profile.name.empty())
     record.profile.name = "revision " + std::to_string(record.revision);
   record.fit_json = fit.dump();
   record.reverted_to = change.reverted_to;
@@ -119,6 +122,32 @@ json preview(ApiContext& ctx, const httplib::Request& req) {
   json out = tuning_state_json(candidate, fit_json(tuning->session, regen));
   out["plots"] = plots_json(ctx, tuning->session);
   return out;
+}
+
+/// A generate that says it is preset `name`: recorded as that preset when the values sent are the
+/// preset's, except those this session's data cannot fit, which stay normative (404 for an
+/// unknown preset, 422 naming the first value that differs).
+void mark_preset(const tuning::TuningSession& session, const std::string& name, Change& change) {
+  const tuning::Preset* preset = tuning::find_preset(name);
+  if (preset == nullptr) throw_not_found("preset", "there is no built-in preset '" + name + "'");
+  for (const auto& info : tuning::kParameters) {
+    const double sent = tuning::value_of(change.profile.parameters, info);
+    const double wanted = tuning::value_of(preset->parameters, info);
+    if (sent == wanted) continue;
+    tuning::ClinicalParameters alone;
+    tuning::value_of(alone, info) = wanted;
+    if (sent == info.default_value && session.find_unfitted(alone)) continue;  // not available
+    const std::string_view unit = info.unit == "deg" ? "°" : " %";
+    throw HttpError(422, {{"error", fmt::format("These values are not the preset {}: {} is {:g}{}, "
+                                                "the preset's is {:g}{}.",
+                                                preset->label, info.label, sent, unit, wanted,
+                                                unit)},
+                          {"field", "preset"},
+                          {"value", sent}});
+  }
+  change.kind = IterationKind::kPreset;
+  change.profile.name = std::string(preset->name);
+  change.profile.notes = std::string(preset->description);
 }
 
 Change revert_change(ApiContext& ctx, Id patient, const json& body) {
@@ -177,9 +206,14 @@ json save_profile(ApiContext& ctx, const httplib::Request& req, httplib::Respons
 
 void register_tuning_routes(httplib::Server& http, ApiContext& ctx) {
   post_json(http, R"(/api/patients/([^/]+)/generate)", [&ctx](const auto& req, auto&) {
-    return change_route(ctx, req, {"parameters", "split_sit_stand", "revision"},
+    return change_route(ctx, req, {"parameters", "split_sit_stand", "revision", "preset"},
                         [](const json& body, const PatientTuning& tuning) {
-                          return Change{candidate_profile(tuning.recorded, body), IterationKind::kGenerate, std::nullopt};
+                          Change change{candidate_profile(tuning.recorded, body),
+                                        IterationKind::kGenerate, std::nullopt};
+                          if (const auto preset =
+                                  text_field(body, "preset", false, kMaxProfileNameChars))
+                            mark_preset(tuning.session, *preset, change);
+                          return change;
                         });
   });
   post_json(http, R"(/api/patients/([^/]+)/preview)",

@@ -2,6 +2,7 @@
 
 #include "http_error.hpp"
 #include "legtune/io/fit_json.hpp"
+#include "legtune/tuning/presets.hpp"
 #include "request_json.hpp"
 
 namespace legtune::server {
@@ -30,6 +31,13 @@ json tuning_state_json(const tuning::Profile& profile, const json& fit) {
   return j;
 }
 
+/// The clinical name of the preset a preset iteration recorded (null for other kinds).
+json preset_label(const IterationRecord& r) {
+  if (r.kind != IterationKind::kPreset) return nullptr;
+  const tuning::Preset* preset = tuning::find_preset(r.profile.name);
+  return preset == nullptr ? json(r.profile.name) : json(preset->label);
+}
+
 json iteration_json(const IterationRecord& r) {
   json fit = json::parse(r.fit_json);
   return {{"revision", r.revision},
@@ -42,7 +50,10 @@ json iteration_json(const IterationRecord& r) {
           {"split_sit_stand", r.profile.advanced.split_sit_stand},
           {"fit", fit},
           {"reverted_to", r.reverted_to ? json(*r.reverted_to) : json(nullptr)},
-          {"profile", r.kind == IterationKind::kProfile ? json(r.profile.name) : json(nullptr)}};
+          {"profile", r.kind == IterationKind::kProfile || r.kind == IterationKind::kPreset
+                          ? json(r.profile.name)
+                          : json(nullptr)},
+          {"preset_label", preset_label(r)}};
 }
 
 json iteration_history_json(const std::vector<IterationRecord>& iterations) {

@@ -13,22 +13,29 @@ namespace {
 struct PresetTable {
   std::vector<std::string> names;
   std::vector<std::string> descriptions;
+  std::vector<std::string> labels;
   std::vector<Preset> presets;
 };
 
 PresetTable build_presets() {
   PresetTable t;
-  t.names.reserve(2 * kParameters.size() + 2);
-  t.descriptions.reserve(2 * kParameters.size() + 2);
-  auto add = [&t](std::string name, std::string description, ClinicalParameters values) {
+  constexpr std::size_t kCount = 2 * kParameters.size() + 2;
+  t.names.reserve(kCount);
+  t.descriptions.reserve(kCount);
+  t.labels.reserve(kCount);
+  auto add = [&t](std::string name, std::string description, std::string label,
+                  ClinicalParameters values, std::string_view key = {},
+                  PresetLevel level = PresetLevel::kNone) {
     t.names.push_back(std::move(name));
     t.descriptions.push_back(std::move(description));
+    t.labels.push_back(std::move(label));
     // Sit-stand values that differ need the two directions split (profile.hpp's rule).
     const AdvancedSettings advanced{.split_sit_stand =
                                         values.sit_to_stand_pct != values.stand_to_sit_pct};
-    t.presets.push_back({t.names.back(), t.descriptions.back(), values, advanced});
+    t.presets.push_back(
+        {t.names.back(), t.descriptions.back(), values, advanced, t.labels.back(), key, level});
   };
-  add("baseline", "all parameters zero: the untuned, normative controller", {});
+  add("baseline", "all parameters zero: the untuned, normative controller", "Baseline", {});
   for (const auto& info : kParameters) {
     for (const bool high : {true, false}) {
       ClinicalParameters values;
@@ -37,7 +44,8 @@ PresetTable build_presets() {
       add(std::string(info.preset_stem) + (high ? "-high" : "-low"),
           std::string(info.label) + (high ? " HIGH" : " LOW") + ": " + std::string(info.key) +
               " at 80 % of its " + (high ? "upper" : "lower") + " bound, the others zero",
-          values);
+          std::string(info.label) + (high ? " HIGH" : " LOW"), values, info.key,
+          high ? PresetLevel::kHigh : PresetLevel::kLow);
     }
   }
   // Reznick, Best, Gregg: the final tuning of the transfemoral participant (their Fig. 5/6):
@@ -45,6 +53,7 @@ PresetTable build_presets() {
   add("case-study-TF01",
       "the paper's final tuning for its participant: push-off +50 %, stance flexion resistance "
       "+25 %, sit-to-stand +20 %, the others zero",
+      "Case study TF01 (the paper's)",
       {.stance_flexion_resistance_pct = 25.0,
        .swing_knee_flexion_deg = 0.0,
        .push_off_pct = 50.0,
@@ -54,6 +63,18 @@ PresetTable build_presets() {
 }
 
 }  // namespace
+
+std::string_view to_string(PresetLevel level) {
+  switch (level) {
+    case PresetLevel::kHigh:
+      return "high";
+    case PresetLevel::kLow:
+      return "low";
+    case PresetLevel::kNone:
+      break;
+  }
+  return "";
+}
 
 std::span<const Preset> builtin_presets() {
   static const PresetTable table = build_presets();  // immutable after construction

@@ -87,7 +87,8 @@ test('walking-only data: sit-stand is not available, walking tunes and exports',
     const { body: table } = await server.api('GET', '/api/parameters');
     const tf01 = table.presets.find((p) => p.name === 'case-study-TF01');
     assert.notEqual(tf01.values.sit_to_stand_pct, 0, 'the preset should tune sit-stand for this test to mean anything');
-    await page.selectOption('#preset', 'case-study-TF01');
+    await page.click('#preset');
+    await page.click('[data-preset="case-study-TF01"]');
     assert.equal(Number(await page.locator('#p-push_off_pct-num').inputValue()), tf01.values.push_off_pct);
     assert.equal(Number(await page.locator('#p-sit_to_stand_pct-num').inputValue()), 0);
     const generated = page.waitForResponse((r) => r.url().endsWith('/generate'));

@@ -40,6 +40,7 @@ export function kindText(iteration) {
     return iteration.reverted_to === 0 ? 'revert to baseline' : `revert to ${iteration.reverted_to}`;
   }
   if (iteration.kind === 'profile') return `profile ${iteration.profile || ''}`.trim();
+  if (iteration.kind === 'preset') return `preset ${iteration.preset_label || iteration.profile || ''}`.trim();
   return 'generate';
 }
 

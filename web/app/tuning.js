@@ -7,6 +7,7 @@ import { h, toast, errorText, unitText, signed, percent, clock, when } from './u
 import { renderPlots } from './tuning-plots.js';
 import { loadUPlot } from './plots.js';
 import { legStateView, crcText } from './leg-state.js';
+import { openPresetPicker, presetLabel } from './preset-picker.js';
 
 // At most one preview request in flight, the next at least this long after: a refit takes about a
 // millisecond and the round trip a few, so a dragged slider updates the screen ~15 times a second.
@@ -93,6 +94,7 @@ function mountTuning(section, patientId) {
     iterations: 0,
     sessionStart: Date.now(),
     separation: null,   // max |sit_to_stand − stand_to_sit| when the API publishes it
+    preset: null,       // {name, values}: the last preset applied to the controls
     disposed: false,
   };
   const ui = {};
@@ -253,9 +255,9 @@ function mountTuning(section, patientId) {
       ...sit.map((p, i) => parameterRow(p, i === 0 ? 'linked' : 'split')),
       ui.splitNote,
       h('button', { type: 'button', class: 'link small advanced-btn', onclick: openAdvanced, 'aria-haspopup': 'dialog' }, 'Advanced…'));
-    ui.presetSelect = h('select', { id: 'preset', onchange: (e) => { applyPreset(e.target.value); e.target.value = ''; } },
-      h('option', { value: '' }, 'Choose a preset…'),
-      ...s.presets.map((p) => h('option', { value: p.name }, p.name)));
+    ui.presetBtn = h('button', { type: 'button', id: 'preset', class: 'preset-open', 'aria-haspopup': 'dialog',
+      onclick: () => openPresetPicker(section, { presets: s.presets, table: s.table, active: activePreset(), pick: applyPreset }) },
+      'Choose a preset…');
     ui.generate = h('button', { type: 'button', class: 'primary generate', id: 'generate', onclick: generate }, 'Generate');
     ui.generateHint = h('div', { class: 'small muted', id: 'generate-hint', 'aria-live': 'polite' });
     ui.exportBtn = h('button', { type: 'button', id: 'export', class: 'grow', onclick: exportToLeg }, 'Export to leg');
@@ -267,7 +269,7 @@ function mountTuning(section, patientId) {
     return h('aside', { class: 'controls', 'aria-label': 'Tuning parameters' },
       h('div', { class: 'controls-params' }, ui.walkFieldset, ui.sitFieldset),
       h('div', { class: 'controls-foot' },
-      h('div', { class: 'row' }, h('label', { for: 'preset', class: 'small' }, 'Preset'), h('div', { class: 'grow' }, ui.presetSelect)),
+      h('div', { class: 'row' }, h('label', { for: 'preset', class: 'small' }, 'Preset'), h('div', { class: 'grow' }, ui.presetBtn)),
       h('div', { class: 'row', role: 'group', 'aria-labelledby': 'profile-label' },
         h('span', { class: 'small', id: 'profile-label' }, 'Profile'),
         h('button', { type: 'button', id: 'save-profile', class: 'grow', onclick: openSave, 'aria-label': 'Save profile' }, 'Save…'),
@@ -388,7 +390,11 @@ function mountTuning(section, patientId) {
         h('button', { type: 'button', class: 'link small', onclick: openAdvanced }, 'Why?'));
     }
     updateDirty();
+    ui.presetBtn.textContent = presetLabel(s.presets, s.preset, activePreset() !== null) ?? 'Choose a preset…';
   }
+
+  /// The name of the preset the controls show: the last one applied, while its values stand.
+  const activePreset = () => (s.preset && sameValues(s.values, s.preset.values) ? s.preset.name : null);
 
   const formatValue = (v, p) => (p.unit === 'deg' ? Number(v).toFixed(1).replace(/\.0$/, '') : String(Math.round(v * 10) / 10));
   const snapshot = () => ({ ...s.values });
@@ -439,10 +445,12 @@ function mountTuning(section, patientId) {
     ui.generate.disabled = true;
     ui.generate.textContent = 'Generating…';
     try {
+      const preset = activePreset();
       const result = await api.post(`${base}/generate`, {
         parameters: snapshot(),
         split_sit_stand: s.split,
         revision: s.generated?.revision ?? 0,
+        ...(preset ? { preset } : {}),
       });
       recorded(result);
       toast(`Iteration ${s.iterations} recorded`, 'info', 2500);
@@ -614,9 +622,13 @@ function mountTuning(section, patientId) {
     const missing = s.table.filter((p) => !available(p) && preset.values[p.key] !== p.normative);
     const values = { ...preset.values };
     for (const p of missing) values[p.key] = p.normative;
+    const wasSplit = s.split;
     loadValues(values, missing.length ? false : preset.split_sit_stand);
+    s.preset = { name, values: snapshot() };
+    syncControls();
     const kept = missing.length ? `; ${missing.map((p) => p.label).join(', ')} left at normative (not available)` : '';
-    toast(`Preset “${name}” on the controls (preview)${kept}; Generate to record it`, 'info');
+    const split = s.split && !wasSplit ? '; sit-to-stand and stand-to-sit are now tuned separately (Advanced…)' : '';
+    toast(`Preset “${preset.label ?? name}” on the controls${kept}${split}. Try it on the leg, or Generate to record it.`, 'info');
   }
 
   function openSave() {

@@ -12,11 +12,18 @@ namespace legtune::tuning {
 /// LOW is −40).
 inline constexpr double kPresetFractionOfRange = 0.8;
 
+/// Which end of its parameter's range a calibration preset shows (the paper's HIGH and LOW).
+enum class PresetLevel { kNone, kHigh, kLow };
+std::string_view to_string(PresetLevel level);  ///< "high", "low" or ""
+
 struct Preset {
   std::string_view name;  ///< e.g. "push-off-high"
   std::string_view description;
   ClinicalParameters parameters;
   AdvancedSettings advanced;
+  std::string_view label;          ///< the clinical name, e.g. "Push-off HIGH"
+  std::string_view parameter_key;  ///< the parameter a HIGH/LOW preset calibrates ("" for others)
+  PresetLevel level = PresetLevel::kNone;
 };
 
 /// All built-in presets, baseline first. Built once from the parameters table.

@@ -200,6 +200,39 @@ TEST(ServerClinicSession, AnAbandonedAssessmentIsKeptMarkedAndClosed) {
   EXPECT_EQ(list[0].dump().find("\"condition\""), std::string::npos);  // still blinded
 }
 
+TEST(ServerClinicSession, AGenerateOfAPresetsValuesIsRecordedAsThatPreset) {
+  Client c = shared().client();
+  const Id id = new_patient(c, {{"name", "P.R."}, {"mass_kg", 70}});
+  const json table = c.get("/api/parameters").body;
+  json high;
+  for (const json& p : table["presets"])
+    if (p["name"] == "stance-flexion-resistance-high") high = p;
+  ASSERT_EQ(high["level"], "high");
+  ASSERT_EQ(high["parameter"], "stance_flexion_resistance_pct");
+  EXPECT_EQ(high["label"], "Stance flexion resistance HIGH");
+
+  const Reply unknown = c.post(patient_path(id, "/generate"),
+                               {{"parameters", high["values"]}, {"preset", "nope"}});
+  EXPECT_EQ(unknown.status, 404);
+  EXPECT_EQ(unknown.body["field"], "preset");
+  json other = high["values"];
+  other["push_off_pct"] = 10;
+  const Reply differs =
+      c.post(patient_path(id, "/generate"), {{"parameters", other}, {"preset", high["name"]}});
+  EXPECT_EQ(differs.status, 422);
+  EXPECT_EQ(differs.body["field"], "preset");
+  EXPECT_EQ(c.get(patient_path(id, "/iterations")).body["iterations"].size(), 0u);
+
+  const Reply ok =
+      c.post(patient_path(id, "/generate"), {{"parameters", high["values"]}, {"preset", high["name"]}});
+  ASSERT_EQ(ok.status, 200) << ok.body.dump();
+  EXPECT_EQ(ok.body["iteration"]["kind"], "preset");
+  EXPECT_EQ(ok.body["iteration"]["profile"], high["name"]);
+  EXPECT_EQ(ok.body["iteration"]["preset_label"], high["label"]);
+  const std::string dir = c.post(patient_path(id, "/export"), json::object()).body["path"];
+  EXPECT_EQ(io::read_controller_package(dir).summary.manifest["profile"], high["name"]);
+}
+
 }  // namespace
 
 }  // namespace legtune::server

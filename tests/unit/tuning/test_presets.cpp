@@ -57,6 +57,34 @@ TEST(Presets, CaseStudyTF01IsThePapersFinalTuning) {
   EXPECT_TRUE(tf01->advanced.split_sit_stand);
 }
 
+TEST(Presets, CalibrationPresetsNameTheParameterAndTheEndTheyShow) {
+  const std::pair<std::string_view, std::string_view> expected[] = {
+      {"stance-flexion-resistance", "stance_flexion_resistance_pct"},
+      {"swing-knee-flexion", "swing_knee_flexion_deg"},
+      {"push-off", "push_off_pct"},
+      {"sit-to-stand", "sit_to_stand_pct"},
+      {"stand-to-sit", "stand_to_sit_pct"}};
+  for (const auto& [stem, key] : expected) {
+    for (const bool high : {true, false}) {
+      const std::string name = std::string(stem) + (high ? "-high" : "-low");
+      const Preset* preset = find_preset(name);
+      ASSERT_NE(preset, nullptr) << name;
+      EXPECT_EQ(preset->parameter_key, key) << name;
+      EXPECT_EQ(preset->level, high ? PresetLevel::kHigh : PresetLevel::kLow) << name;
+      const std::string_view suffix = high ? " HIGH" : " LOW";
+      ASSERT_GT(preset->label.size(), suffix.size()) << name;
+      EXPECT_EQ(preset->label.substr(preset->label.size() - suffix.size()), suffix) << name;
+    }
+  }
+  for (const std::string_view whole : {"baseline", "case-study-TF01"}) {
+    const Preset* preset = find_preset(whole);
+    ASSERT_NE(preset, nullptr);
+    EXPECT_TRUE(preset->parameter_key.empty()) << whole;
+    EXPECT_EQ(preset->level, PresetLevel::kNone) << whole;
+    EXPECT_FALSE(preset->label.empty()) << whole;
+  }
+}
+
 TEST(Presets, AllValidUniqueAndConvertible) {
   std::set<std::string_view> names;
   for (const auto& preset : builtin_presets()) {

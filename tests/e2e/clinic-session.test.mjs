@@ -89,3 +89,33 @@ test('after a blinded trial the screen says a trial condition is on the leg and 
   assert.equal(state.on_leg.crc32, crcOnDisk());
   assert.deepEqual(page.errors, []);
 });
+
+test('presets are named buttons: the keyboard moves without applying, a click applies and marks one, Generate records it as that preset', async () => {
+  const { body: table } = await server.api('GET', '/api/parameters');
+  const high = table.presets.find((p) => p.name === 'push-off-high');
+  await page.click('#preset');
+  await page.waitForSelector('dialog.preset-dialog');
+  const before = await page.locator('#p-push_off_pct-num').inputValue();
+  for (const key of ['ArrowDown', 'ArrowRight', 'Tab', 'p']) await page.keyboard.press(key);
+  assert.equal(await page.locator('#p-push_off_pct-num').inputValue(), before, 'moving through the presets applies none');
+  assert.equal(await page.locator('[data-preset="push-off-high"]').textContent(), 'HIGH');
+  await page.click('[data-preset="push-off-high"]');
+  await page.waitForSelector('dialog.preset-dialog', { state: 'detached' });
+  assert.equal(Number(await page.locator('#p-push_off_pct-num').inputValue()), high.values.push_off_pct);
+  assert.equal(await page.locator('#preset').textContent(), high.label);
+  await page.click('#preset');
+  assert.equal(await page.locator('[data-preset="push-off-high"]').getAttribute('aria-pressed'), 'true');
+  await page.keyboard.press('Escape');
+  await page.click('#try-on-leg');
+  await page.waitForSelector('#export-info[data-current-exported="true"]');
+  const { iterations } = (await server.api('GET', `/api/patients/${patient.id}/iterations`)).body;
+  const last = iterations.at(-1);
+  assert.equal(last.kind, 'preset');
+  assert.equal(last.profile, 'push-off-high');
+  assert.equal(last.preset_label, high.label);
+  // A value moved after the preset: no longer that preset, recorded as a plain generate.
+  await page.locator('#p-push_off_pct').focus();
+  await page.keyboard.press('ArrowLeft');
+  assert.equal(await page.locator('#preset').textContent(), 'Choose a preset…');
+  assert.deepEqual(page.errors, []);
+});
