@@ -39,7 +39,8 @@ void check_revision(ApiContext& ctx, const json& body, const PatientTuning& tuni
     if (from != to) changed[std::string(info.key)] = {{"from", from}, {"to", to}};
   }
   throw_conflict(
-      {{"error", "stale revision: the patient is at revision " + std::to_string(tuning.revision)},
+      {{"error", "Another screen recorded revision " + std::to_string(tuning.revision) +
+                    " meanwhile: nothing was recorded from this request."},
        {"field", "revision"},
        {"value", *revision},
        {"current_revision", tuning.revision},

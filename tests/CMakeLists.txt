@@ -31,6 +31,12 @@ foreach(kind unit integration)
 endforeach()
 add_subdirectory(e2e)
 
+# The page's logic that needs no browser (tests/js), under node's own test runner.
+find_program(LEGTUNE_NODE node)
+if(LEGTUNE_NODE)
+  add_test(NAME js_unit COMMAND ${LEGTUNE_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/js/)
+endif()
+
 # The include rule of docs/ARCHITECTURE.md: no area includes a higher one.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME lint_include_graph

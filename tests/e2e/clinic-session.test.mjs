@@ -119,3 +119,23 @@ test('presets are named buttons: the keyboard moves without applying, a click ap
   assert.equal(await page.locator('#preset').textContent(), 'Choose a preset…');
   assert.deepEqual(page.errors, []);
 });
+
+test('notices never stack over the plots, and "the service does not answer" goes when it answers', async () => {
+  const shown = await page.evaluate(async () => {
+    const ui = await import('/ui.js');
+    document.querySelectorAll('#toasts .toast').forEach((t) => t.remove());
+    for (let i = 0; i < 9; i++) ui.toast(`notice ${i}`, 'info', 60000);
+    ui.toast('notice 8', 'info', 60000); // the same message again is still one notice
+    return [...document.querySelectorAll('#toasts .toast')].map((t) => t.dataset.text);
+  });
+  assert.deepEqual(shown, ['notice 6', 'notice 7', 'notice 8']);
+  const left = await page.evaluate(async () => {
+    const ui = await import('/ui.js');
+    const { api } = await import('/api.js');
+    ui.toast(ui.errorText(new TypeError('Failed to fetch')), 'error');
+    const before = document.querySelectorAll('#toasts .toast[data-connection]').length;
+    await api.get('/api/health');
+    return { before, after: document.querySelectorAll('#toasts .toast[data-connection]').length };
+  });
+  assert.deepEqual(left, { before: 1, after: 0 });
+});

@@ -64,6 +64,8 @@ export async function request(method, path, body, { signal } = {}) {
       json = { error: text.slice(0, 200) };
     }
   }
+  // Any answer means the service is up again: its "does not answer" notices are stale.
+  window.dispatchEvent(new Event('legtune:service-answered'));
   if (!response.ok) throw new ApiError(response.status, json, path);
   return json;
 }

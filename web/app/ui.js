@@ -25,29 +25,68 @@ export function h(tag, attributes = {}, ...children) {
   return node;
 }
 
-/// A short notice at the bottom of the page; errors stay until dismissed, others fade.
+/// At most this many notices at once, so they never stack over the plots: the oldest goes first
+/// (an information before an error).
+export const MAX_TOASTS = 3;
+
+/// A short notice at the bottom of the page; errors stay until dismissed (or, for "the service
+/// does not answer", until it answers again), others fade. The same message twice is one notice.
 export function toast(message, kind = 'info', ms = 4000) {
   const box = document.getElementById('toasts');
-  const item = h('div', { class: `toast ${kind}`, role: kind === 'error' ? 'alert' : 'status' }, message);
+  const text = String(message);
+  for (const old of box.querySelectorAll('.toast'))
+    if (old.dataset.text === text) old.remove();
+  const item = h('div', { class: `toast ${kind}`, role: kind === 'error' ? 'alert' : 'status', dataset: { text } }, text);
+  if (kind === 'error' && text === SERVICE_DOWN) item.dataset.connection = 'true';
   const close = h('button', { class: 'link', 'aria-label': 'Dismiss', onclick: () => item.remove() }, '×');
   item.append(close);
   box.append(item);
+  const all = [...box.querySelectorAll('.toast')];
+  while (all.length > MAX_TOASTS) {
+    const oldest = all.find((t) => !t.classList.contains('error')) ?? all[0];
+    all.splice(all.indexOf(oldest), 1);
+    oldest.remove();
+  }
   if (kind !== 'error') setTimeout(() => item.remove(), ms);
   return item;
 }
 
-/// The message an ApiError (or any error) should show a clinician.
+/// The service answered again: the notices that said it does not answer are no longer true.
+export function clearConnectionToasts() {
+  document.querySelectorAll('#toasts .toast[data-connection]').forEach((t) => t.remove());
+}
+
+const SERVICE_DOWN = 'The legtune service does not answer. Is it still running?';
+
+/// A field of the API in words, from its key (units are in the keys: "mass_kg", "push_off_pct",
+/// "first.walk_s"): {name: "Mass", unit: "kg"}.
+export function fieldWords(field) {
+  const key = String(field || '').split('.').pop();
+  const suffixes = { pct: '%', deg: '°', kg: 'kg', s: 's', mps: 'm/s' };
+  const parts = key.split('_');
+  const unit = parts.length > 1 && suffixes[parts.at(-1)] !== undefined ? suffixes[parts.pop()] : '';
+  const words = parts.join(' ');
+  return { name: words ? `${words[0].toUpperCase()}${words.slice(1)}` : '', unit };
+}
+
+const withUnit = (v, unit) => (unit === '°' ? `${v}°` : unit ? `${v} ${unit}` : String(v));
+
+/// The message an ApiError (or any error) should show a clinician: a value out of its bounds as a
+/// sentence in the field's words and unit, never "mass_kg = 300 is outside [20, 250]".
 export function errorText(error) {
   if (!error) return '';
   if (error.name === 'ApiError') {
     const b = error.body || {};
+    if (b.field && Number.isFinite(b.lower) && Number.isFinite(b.upper)) {
+      const { name, unit } = fieldWords(b.field);
+      const entered = Number.isFinite(b.value) ? ` (${withUnit(b.value, unit)} was entered)` : '';
+      return `${name} must be between ${withUnit(b.lower, unit)} and ${withUnit(b.upper, unit)}${entered}.`;
+    }
     let text = b.error || error.message;
-    if (b.field && !text.includes(b.field)) text += ` (${b.field})`;
-    if (b.lower !== undefined && b.upper !== undefined && !/between|bound/i.test(text))
-      text += `: allowed ${b.lower} to ${b.upper}`;
+    if (b.field && !text.includes(b.field)) text += ` (${fieldWords(b.field).name.toLowerCase()})`;
     return text;
   }
-  if (error.name === 'TypeError') return 'The legtune service does not answer. Is it still running?';
+  if (error.name === 'TypeError') return SERVICE_DOWN;
   return error.message || String(error);
 }
 
@@ -77,12 +116,12 @@ export function duration(seconds) {
   return m ? `${m} min ${rest} s` : `${s} s`;
 }
 
+/// Elapsed time that cannot be read as a time of day: "45 s", "3 min 05 s", "1 h 02 min".
 export function clock(seconds) {
   const s = Math.max(0, Math.floor(seconds));
-  const hh = Math.floor(s / 3600);
+  if (s < 3600) return duration(s);
   const mm = String(Math.floor((s % 3600) / 60)).padStart(2, '0');
-  const ss = String(s % 60).padStart(2, '0');
-  return hh ? `${hh}:${mm}:${ss}` : `${mm}:${ss}`;
+  return `${Math.floor(s / 3600)} h ${mm} min`;
 }
 
 /// "14 Dec 2026, 23:59" in the viewer's locale and time zone.
