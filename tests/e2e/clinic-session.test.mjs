@@ -139,3 +139,21 @@ test('notices never stack over the plots, and "the service does not answer" goes
   });
   assert.deepEqual(left, { before: 1, after: 0 });
 });
+
+test('the patient record shows its notes and can be corrected; a new mass is confirmed and warned', async () => {
+  await server.api('PATCH', `/api/patients/${patient.id}`, { notes: 'new socket, liner 3 mm' });
+  await page.goto(`${server.url}/#/patients/${patient.id}`);
+  await page.waitForSelector('#edit-patient');
+  assert.match(await page.locator('.st-facts').textContent(), /new socket, liner 3 mm/);
+  await page.fill('#edit-mass', '85.5');
+  const confirmed = new Promise((resolve) => page.once('dialog', (d) => { resolve(d.message()); d.accept(); }));
+  await page.click('#edit-patient button[type="submit"]');
+  assert.match(await confirmed, /from 80 kg to 85.5 kg/);
+  await page.waitForFunction(() => /Saved\./.test(document.getElementById('patient-status')?.textContent || ''));
+  assert.match(await page.locator('#patient-status').textContent(), /next export scales every torque to 85.5 kg/);
+  const record = (await server.api('GET', `/api/patients/${patient.id}`)).body;
+  assert.equal(record.mass_kg, 85.5);
+  assert.equal(record.notes, 'new socket, liner 3 mm', 'fields not changed are kept');
+  assert.match(await page.locator('.st-facts').textContent(), /85\.5 kg/);
+  assert.deepEqual(page.errors, []);
+});

@@ -94,6 +94,41 @@ function newPatientForm(status) {
   return form;
 }
 
+/// Corrects the record (a typo in the mass scales every exported torque): only the fields changed
+/// are sent, and a new mass is confirmed first, since the next export changes the leg's torques.
+function editPatientForm(patient, status, reload) {
+  const name = h('input', { type: 'text', name: 'name', required: true, maxlength: 80, value: patient.name, autocomplete: 'off' });
+  const mass = h('input', { type: 'number', name: 'mass_kg', required: true, step: '0.1', inputmode: 'decimal', value: String(patient.mass_kg) });
+  const side = h('select', { name: 'side' }, SIDES.map(([v, t]) => h('option', { value: v, selected: v === patient.side }, t)));
+  const notes = h('textarea', { name: 'notes', rows: 3, maxlength: 2000 }, patient.notes || '');
+  const form = h('form', { class: 'st-card st-form', id: 'edit-patient', 'aria-labelledby': 'edit-patient-title' },
+    h('h2', { id: 'edit-patient-title' }, 'Correct the record'),
+    field('edit-name', 'Name or initials', name),
+    field('edit-mass', 'Body mass (kg)', mass, 'A new mass scales every torque of the next export.'),
+    field('edit-side', 'Prosthesis side', side),
+    field('edit-notes', 'Notes', notes),
+    h('button', { type: 'submit' }, 'Save changes'));
+  form.addEventListener('submit', async (event) => {
+    event.preventDefault();
+    const body = {};
+    if (name.value.trim() !== patient.name) body.name = name.value.trim();
+    if (Number(mass.value) !== patient.mass_kg) body.mass_kg = Number(mass.value);
+    if (side.value !== patient.side) body.side = side.value;
+    if (notes.value !== (patient.notes || '')) body.notes = notes.value;
+    if (!Object.keys(body).length) return showOk(status, 'Nothing changed.');
+    if (body.mass_kg !== undefined &&
+        !confirm(`Change the body mass from ${patient.mass_kg} kg to ${body.mass_kg} kg? The next export scales every torque of the leg to the new mass.`)) return;
+    try {
+      const updated = await api.updatePatient(patient.id, body);
+      await reload();
+      showOk(document.getElementById('patient-status'), ['Saved.', ...(updated.warnings || [])].join(' '));
+    } catch (err) {
+      showError(status, err);
+    }
+  });
+  return form;
+}
+
 export async function renderPatient(root, { id }) {
   const status = statusLine('patient-status');
   fill(root, h('p', {}, 'Loading patient…'));
@@ -123,7 +158,8 @@ export async function renderPatient(root, { id }) {
       link(`/patients/${id}/report`, 'Session report', { class: 'button' })),
     h('div', { class: 'st-columns' },
       h('div', { class: 'st-col-main' }, h('h2', {}, 'Sessions'), sessionsSlot),
-      h('div', { class: 'st-col-side' }, newSessionForm(id, sessionsSlot, status), status))));
+      h('div', { class: 'st-col-side' }, newSessionForm(id, sessionsSlot, status),
+        editPatientForm(patient, status, () => renderPatient(root, { id })), status))));
   await refreshSessions(id, sessionsSlot, status);
 }
 

@@ -21,6 +21,10 @@ export async function getPatient(id, { attempts = 120, waitMs = 500 } = {}) {
   }
 }
 export const createPatient = (body) => request('POST', '/api/patients', body);
+/** Changes the fields given (name, mass_kg, side, notes); the answer carries `warnings`. */
+export const updatePatient = (id, body) => request('PATCH', p(id), body);
+/** What the leg holds and whether it is the current revision. */
+export const legState = (id) => request('GET', `${p(id)}/leg`);
 
 export const listSessions = (id) => request('GET', `${p(id)}/sessions`);
 export const createSession = (id, body) => request('POST', `${p(id)}/sessions`, body);
@@ -45,3 +49,5 @@ export const exportTrial = (id, aid, n, presentation) =>
   request('POST', `${a(id, aid)}/trials/${n}/export`, { presentation });
 export const recordTrial = (id, aid, n, body) => request('POST', `${a(id, aid)}/trials/${n}`, body);
 export const reveal = (id, aid) => request('POST', `${a(id, aid)}/reveal`, {});
+/** Ends an assessment without revealing it; it is kept, marked abandoned. */
+export const abandonAssessment = (id, aid) => request('POST', `${a(id, aid)}/abandon`, {});
