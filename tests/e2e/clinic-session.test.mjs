@@ -157,3 +157,49 @@ test('the patient record shows its notes and can be corrected; a new mass is con
   assert.match(await page.locator('.st-facts').textContent(), /85\.5 kg/);
   assert.deepEqual(page.errors, []);
 });
+
+test('A/B: an open comparison can be abandoned; a trial records only after both conditions were on the leg; a recorded trial is corrected with the earlier record kept', async () => {
+  page.on('dialog', (d) => d.accept());
+  await page.goto(`${server.url}/#/patients/${patient.id}/assessment`);
+  // The comparison started through the API above is still open: abandon it, keeping it.
+  await page.waitForSelector('#abandon');
+  await page.click('#abandon');
+  await page.waitForSelector('#assessment-setup');
+  let { assessments } = (await server.api('GET', `/api/patients/${patient.id}/assessments`)).body;
+  assert.equal(assessments.length, 1);
+  assert.equal(assessments[0].abandoned, true);
+
+  await page.selectOption('#assess-a', 'baseline');
+  await page.selectOption('#assess-b', 'push-off-high');
+  await page.fill('#assess-trials', '1');
+  await page.click('#assessment-setup button[type="submit"]');
+  await page.waitForSelector('#trial-1');
+  await page.check('input[name="preference-1"][value="first"]');
+  assert.equal(await page.getAttribute('#record-1', 'aria-disabled'), 'true');
+  await page.focus('#record-1'); // still reachable: pressing it says why nothing is recorded
+  await page.keyboard.press('Enter');
+  await page.waitForFunction(() => /Put both conditions on the leg/.test(document.getElementById('assessment-status').textContent));
+  for (const word of ['first', 'second']) {
+    await page.click(`#t1-${word}-export`);
+    await page.waitForFunction((w) => /On the leg now/.test(document.getElementById(`t1-${w}-export-info`).textContent), word);
+  }
+  assert.match(await page.textContent('#t1-first-export-info'), /^Tried \(was on the leg/);
+  assert.match(await page.textContent('#t1-second-export-info'), /^On the leg now as trial-1-second/);
+  await page.fill('#t1-first-sts-seconds', '15.5');
+  await page.click('#record-1');
+  await page.waitForSelector('#correct-1');
+
+  await page.click('#correct-1');
+  await page.waitForSelector('#trial-1');
+  assert.equal(await page.isChecked('input[name="preference-1"][value="first"]'), true, 'the form starts from the record');
+  assert.equal(await page.inputValue('#t1-first-sts-seconds'), '15.5');
+  await page.check('input[name="preference-1"][value="second"]');
+  await page.click('#record-1');
+  await page.waitForFunction(() => /corrected/.test(document.getElementById('assessment-status').textContent));
+  ({ assessments } = (await server.api('GET', `/api/patients/${patient.id}/assessments`)).body);
+  const trial = assessments.find((a) => !a.abandoned).trials[0];
+  assert.equal(trial.preference, 'second');
+  assert.equal(trial.corrections.length, 1);
+  assert.equal(trial.corrections[0].preference, 'first');
+  assert.deepEqual(page.errors, []);
+});

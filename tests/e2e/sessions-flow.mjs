@@ -57,10 +57,11 @@ export async function run(page, base, { shot = async () => {}, pdfPath = null, l
   await page.fill('#patient-notes', 'Case-study style session; experienced with the baseline controller.');
   log('form typed');
   await page.click('#new-patient button[type=submit]');
-  await waitForText(page, '#patients-status', 'mass_kg');
+  await waitForText(page, '#patients-status', 'Mass must be between');
   log('422 shown');
   const bad = await page.textContent('#patients-status');
-  assert.match(bad, /250/, `the 422 message names the bound: ${bad}`);
+  assert.match(bad, /20 kg and 250 kg \(300 kg was entered\)/, `the 422 message names the bounds in kg: ${bad}`);
+  assert.doesNotMatch(bad, /mass_kg|\[/, `a clinician's sentence, not the API's field: ${bad}`);
   await page.fill('#patient-mass', '86');
   await page.click('#new-patient button[type=submit]');
   await page.waitForFunction(() => /#\/patients\/\d+$/.test(location.hash));

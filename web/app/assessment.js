@@ -32,7 +32,7 @@ export async function renderAssessment(root, { id }) {
   const state = { id, status, body, root };
   try {
     const { assessments } = await api.listAssessments(id);
-    const open = assessments.find((x) => !x.revealed);
+    const open = assessments.find((x) => !x.revealed && !x.abandoned);
     if (open) return showAssessment(state, open.id);
     return showSetup(state, assessments);
   } catch (err) {
@@ -60,7 +60,15 @@ async function showSetup(state, earlier) {
   saveForm.addEventListener('submit', async (event) => {
     event.preventDefault();
     try {
-      const saved = await api.saveProfile(state.id, { name: saveName.value.trim(), replace: true });
+      const name = saveName.value.trim();
+      let saved;
+      try {
+        saved = await api.saveProfile(state.id, { name });
+      } catch (err) {
+        if (err.status !== 409) throw err;
+        if (!confirm(`A profile named “${name}” exists. Replace it with the current tuning?`)) return;
+        saved = await api.saveProfile(state.id, { name, replace: true });
+      }
       showOk(state.status, `Saved the current tuning as “${saved.name}”.`);
       await showSetup(state, earlier);
     } catch (err) {
@@ -122,28 +130,63 @@ async function showAssessment(state, aid) {
     h('p', {}, 'Revealing ends the comparison: no trial can be recorded after it.'),
     h('button', { type: 'button', class: next ? '' : 'primary', id: 'reveal', onclick: () => doReveal(state, aid) },
       next ? `Stop after ${done} trial${done === 1 ? '' : 's'} and reveal` : 'Reveal and summarize'));
+  const abandonBox = h('p', {}, h('button', { type: 'button', class: 'link', id: 'abandon', onclick: () => doAbandon(state, aid) },
+    'Abandon this comparison'), ' (it is kept in the records, marked abandoned, and stays blinded).');
+  const recorded = done > 0 ? recordedTrials(state, assessment) : null;
   if (!next) {
-    fill(state.body, progress, revealBox('All trials recorded'));
+    fill(state.body, progress, revealBox('All trials recorded'), recorded, abandonBox);
     return;
   }
-  fill(state.body, progress, trialForm(state, assessment, next), done > 0 ? revealBox('Stop early') : null);
+  fill(state.body, progress, trialForm(state, assessment, next), recorded, done > 0 ? revealBox('Stop early') : null, abandonBox);
 }
 
-function trialForm(state, assessment, trial) {
+/// The trials recorded so far, each with its record and a way to correct it (kept as a correction).
+function recordedTrials(state, assessment) {
+  const text = { first: 'First', second: 'Second', none: 'No preference' };
+  const rows = assessment.trials.filter((t) => t.recorded_utc).map((t) => h('tr', { id: `recorded-${t.index}` },
+    h('th', { scope: 'row' }, `Trial ${t.index}`),
+    h('td', {}, text[t.preference] || '—'),
+    h('td', {}, when(t.recorded_utc), t.corrections?.length ? ` (corrected ${t.corrections.length}×)` : ''),
+    h('td', {}, h('button', { type: 'button', class: 'link', id: `correct-${t.index}`,
+      onclick: () => fill(state.body, trialForm(state, assessment, t, { correcting: true })) }, 'View or correct'))));
+  return h('section', { class: 'st-card', 'aria-labelledby': 'recorded-title' },
+    h('h2', { id: 'recorded-title' }, 'Recorded trials'),
+    h('table', { class: 'st-table' }, h('thead', {}, h('tr', {}, h('th', {}, 'Trial'), h('th', {}, 'Preferred'), h('th', {}, 'Recorded'), h('th', {}, ''))),
+      h('tbody', {}, rows)));
+}
+
+/// Whether each presentation of the trial has been on the leg (the service's record).
+const presented = (trial) => PRESENTATIONS.every((word) => trial[word]?.exported_utc);
+
+function trialForm(state, assessment, trial, { correcting = false } = {}) {
   const n = trial.index;
-  const blocks = PRESENTATIONS.map((word) => presentationBlock(state, assessment.id, trial, word));
+  const onLeg = { latest: null };
+  const blocks = PRESENTATIONS.map((word) => presentationBlock(state, assessment.id, trial, word, onLeg, () => refresh()));
+  const refresh = () => {
+    for (const b of blocks) b.show(onLeg.latest);
+    // aria-disabled, not disabled: the button stays reachable and says why when pressed.
+    record.setAttribute('aria-disabled', String(!presented(trial)));
+    recordHint.hidden = presented(trial);
+  };
   const preference = h('fieldset', { class: 'st-preference' },
     h('legend', {}, 'Which did the user prefer?'),
     [['first', 'First'], ['second', 'Second'], ['none', 'No preference']].map(([value, text]) => h('label', { class: 'st-radio' },
-      h('input', { type: 'radio', name: `preference-${n}`, value, required: true }), ` ${text}`)));
+      h('input', { type: 'radio', name: `preference-${n}`, value, required: true, checked: correcting && trial.preference === value }), ` ${text}`)));
+  const record = h('button', { type: 'submit', class: 'primary', id: `record-${n}` }, correcting ? `Save the correction of trial ${n}` : `Record trial ${n}`);
+  const recordHint = h('p', { class: 'small muted', id: `record-${n}-hint` }, 'Put both conditions on the leg before recording: a preference needs both tried.');
   const form = h('form', { class: 'st-card st-form st-trial', id: `trial-${n}`, 'aria-labelledby': `trial-${n}-title` },
-    h('h2', { id: `trial-${n}-title` }, `Trial ${n} of ${assessment.trials.length}`),
-    h('p', {}, 'Put the first condition on the leg and run the tests; then the second. The times and observations are optional.'),
+    h('h2', { id: `trial-${n}-title` }, correcting ? `Correcting trial ${n}` : `Trial ${n} of ${assessment.trials.length}`),
+    h('p', {}, correcting ? 'The earlier record is kept as a correction.' : 'Put the first condition on the leg and run the tests; then the second. The times and observations are optional.'),
     h('div', { class: 'st-conditions' }, blocks.map((b) => b.element)),
-    preference,
-    h('button', { type: 'submit', class: 'primary', id: `record-${n}` }, `Record trial ${n}`));
+    preference, recordHint, record,
+    correcting ? h('button', { type: 'button', onclick: () => showAssessment(state, assessment.id) }, 'Cancel') : null);
+  refresh();
   form.addEventListener('submit', async (event) => {
     event.preventDefault();
+    if (!presented(trial)) {
+      showError(state.status, new Error(recordHint.textContent));
+      return;
+    }
     const chosen = form.querySelector(`input[name="preference-${n}"]:checked`);
     if (!chosen) {
       showError(state.status, new Error('Record which one the user preferred (or no preference).'));
@@ -158,8 +201,9 @@ function trialForm(state, assessment, trial) {
         preference: chosen.value,
         first: blocks[0].measures(),
         second: blocks[1].measures(),
+        ...(correcting ? { replace: true } : {}),
       });
-      showOk(state.status, `Trial ${n} recorded.`);
+      showOk(state.status, correcting ? `Trial ${n} corrected; the earlier record is kept.` : `Trial ${n} recorded.`);
       await showAssessment(state, assessment.id);
     } catch (err) {
       showError(state.status, err);
@@ -168,15 +212,26 @@ function trialForm(state, assessment, trial) {
   return form;
 }
 
-function presentationBlock(state, aid, trial, word) {
+/// One presentation of a trial: its export button and where it stands. Only the presentation
+/// exported last is "on the leg"; the other, if tried, "was on the leg".
+function presentationBlock(state, aid, trial, word, onLeg, changed) {
   const n = trial.index;
   const prefix = `t${n}-${word}`;
   const info = h('p', { class: 'st-export-info', id: `${prefix}-export-info` }, 'Not on the leg yet.');
   const exportButton = h('button', { type: 'button', id: `${prefix}-export` }, `Put the ${word} on the leg`);
+  const name = `trial-${n}-${word}`;
+  const show = (latest) => {
+    const at = trial[word]?.exported_utc;
+    if (!at) fill(info, 'Not on the leg yet.');
+    else if (latest === word || (!latest && at >= (trial[word === 'first' ? 'second' : 'first']?.exported_utc || ''))) fill(info, 'On the leg now as ', h('code', {}, name), ` since ${when(at)}.`);
+    else fill(info, 'Tried (was on the leg as ', h('code', {}, name), ` at ${when(at)}).`);
+  };
   exportButton.addEventListener('click', async () => {
     try {
       const result = await api.exportTrial(state.id, aid, n, word);
-      fill(info, 'On the leg as ', h('code', {}, result.name), ` since ${when(result.created_utc)}.`);
+      trial[word] = { ...trial[word], exported_utc: result.created_utc };
+      onLeg.latest = word;
+      changed();
       showOk(state.status, `Trial ${n}: the ${word} condition is on the leg as ${result.name}.`);
     } catch (err) {
       showError(state.status, err);
@@ -192,15 +247,34 @@ function presentationBlock(state, aid, trial, word) {
     sts.element, walk.element,
     field(`${prefix}-notes`, `Observations`, notes, null));
   notes.setAttribute('aria-label', `Observations, ${context}`);
+  // A recorded trial opened for correction starts from what it holds.
+  const held = trial.recorded_utc ? trial.measures?.[word] : null;
+  if (held) {
+    sts.set(held.sit_to_stand_s ?? NaN);
+    walk.set(held.walk_s ?? NaN);
+    notes.value = held.observations || '';
+  }
   const orNull = (v) => (Number.isFinite(v) ? v : null);
   return {
     element,
+    show,
     running: () => sts.running() || walk.running(),
     measures: () => ({ sit_to_stand_s: orNull(sts.value()), walk_s: orNull(walk.value()), observations: notes.value.trim() }),
   };
 }
 
 // ---- reveal --------------------------------------------------------------------------------
+
+async function doAbandon(state, aid) {
+  if (!confirm('Abandon this comparison? It stays in the records, marked abandoned and blinded; no more trials can be recorded in it.')) return;
+  try {
+    await api.abandonAssessment(state.id, aid);
+    showOk(state.status, 'Comparison abandoned. It is kept in the records.');
+    await renderAssessment(state.root, { id: state.id });
+  } catch (err) {
+    showError(state.status, err);
+  }
+}
 
 async function doReveal(state, aid) {
   try {
