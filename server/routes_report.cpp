@@ -41,6 +41,7 @@ json report_data(ApiContext& ctx, const PatientRecord& patient) {
           {"final", final_state},
           {"iterations", history["iterations"]},
           {"minutes_per_iteration", history["minutes_per_iteration"]},
+          {"minutes_per_iteration_by_activity", history["minutes_per_iteration_by_activity"]},
           {"exports", exports},
           {"assessments", assessments_json(ctx, patient.id)},
           {"generated_utc", io::utc_now_iso8601()},

@@ -11,12 +11,6 @@ using nlohmann::json;
 
 namespace {
 
-std::string_view parameter_group(const tuning::ParameterInfo& info) {
-  const bool sit_stand =
-      info.id == tuning::ParameterId::kSitToStand || info.id == tuning::ParameterId::kStandToSit;
-  return sit_stand ? "sit_stand" : "walking";
-}
-
 json parameters_table() {
   json parameters = json::array();
   for (const auto& info : tuning::kParameters) {
@@ -27,7 +21,7 @@ json parameters_table() {
                           {"upper", info.upper},
                           {"normative", info.default_value},
                           {"help", info.help},
-                          {"group", parameter_group(info)}});
+                          {"group", tuning::parameter_group(info)}});
   }
   json presets = json::array();
   for (const auto& preset : tuning::builtin_presets()) {

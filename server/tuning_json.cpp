@@ -56,19 +56,50 @@ json iteration_json(const IterationRecord& r) {
           {"preset_label", preset_label(r)}};
 }
 
-json iteration_history_json(const std::vector<IterationRecord>& iterations) {
-  json list = json::array();
+namespace {
+
+/// Mean minutes of the timed iterations, null without any.
+struct MinutesMean {
   double seconds = 0.0;
   int timed = 0;
+  void add(double s) {
+    seconds += s;
+    ++timed;
+  }
+  json minutes() const { return timed > 0 ? json(seconds / 60.0 / timed) : json(nullptr); }
+};
+
+/// Whether an iteration changed a parameter of `group` from the one before it.
+bool changes_group(const tuning::ClinicalParameters& before, const tuning::ClinicalParameters& after,
+                   std::string_view group) {
+  for (const auto& info : tuning::kParameters)
+    if (tuning::parameter_group(info) == group &&
+        tuning::value_of(before, info) != tuning::value_of(after, info))
+      return true;
+  return false;
+}
+
+}  // namespace
+
+json iteration_history_json(const std::vector<IterationRecord>& iterations) {
+  json list = json::array();
+  MinutesMean all, walking, sit_stand;  // the paper reports walking and sit-stand separately
+  tuning::ClinicalParameters before;    // the baseline: every parameter normative
   for (const IterationRecord& r : iterations) {
     list.push_back(iteration_json(r));
     if (r.seconds_since_previous) {
-      seconds += *r.seconds_since_previous;
-      ++timed;
+      all.add(*r.seconds_since_previous);
+      if (changes_group(before, r.profile.parameters, "walking"))
+        walking.add(*r.seconds_since_previous);
+      if (changes_group(before, r.profile.parameters, "sit_stand"))
+        sit_stand.add(*r.seconds_since_previous);
     }
+    before = r.profile.parameters;
   }
   return {{"iterations", list},
-          {"minutes_per_iteration", timed > 0 ? json(seconds / 60.0 / timed) : json(nullptr)}};
+          {"minutes_per_iteration", all.minutes()},
+          {"minutes_per_iteration_by_activity",
+           {{"walking", walking.minutes()}, {"sit_stand", sit_stand.minutes()}}}};
 }
 
 json patient_json(const PatientRecord& p, int revision, int iterations, const json& last_export) {

@@ -8,6 +8,12 @@
 
 namespace legtune::tuning {
 
+std::string_view parameter_group(const ParameterInfo& info) {
+  for (const fit::ModelPiece piece : fit::kModelPieces)
+    if (info.dirties.contains(piece) && fit::is_sit_stand_piece(piece)) return "sit_stand";
+  return "walking";
+}
+
 const ParameterInfo& parameter_info(ParameterId id) {
   for (const auto& info : kParameters)
     if (info.id == id) return info;

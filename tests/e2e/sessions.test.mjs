@@ -46,6 +46,12 @@ for (const [width, height] of [[1366, 768], [1024, 768]]) {
     const pages = readdirSync(dir).filter((f) => f.startsWith(`page-${width}`) && f.endsWith('.png'));
     assert.ok(pages.length >= 2 && pages.length <= 5, `report pages: ${pages.length}`);
     for (const p of pages) assert.ok(statSync(join(dir, p)).size > 3000, `${p} is not blank`);
+    // Every page says whose report it is and which page of how many (pdftotext, poppler-utils).
+    for (let n = 1; n <= pages.length; n++) {
+      const text = execFileSync('/usr/bin/pdftotext', ['-f', String(n), '-l', String(n), pdfPath, '-']).toString();
+      assert.match(text, /legtune session report · T\.F\./, `page ${n} names the patient`);
+      assert.match(text, new RegExp(`Page ${n} of ${pages.length}`), `page ${n} is numbered`);
+    }
     await page.close();
   });
 }

@@ -19,7 +19,10 @@ registerView({
   mount: (section, params) => {
     const life = { destroy: null };
     renderReport(section, params, life);
-    return () => life.destroy && life.destroy();
+    return () => {
+      document.getElementById('report-page-margins')?.remove();
+      if (life.destroy) life.destroy();
+    };
   },
 });
 
@@ -56,7 +59,24 @@ export async function renderReport(root, { id }, life = {}) {
       assessmentSection(data)),
     status));
   await drawFigures(id, data, figures, multiples, life, status);
+  printedMargins(root, data);
   root.dataset.reportReady = 'true';
+}
+
+/// A CSS string literal of any text (quotes, backslashes and line breaks escaped).
+const cssString = (text) => `"${String(text).replace(/[\\"]/g, '\\$&').replace(/[\n\r\f]/g, ' ')}"`;
+
+/// Every printed page names the patient and the report's date at its top and says "Page n of N"
+/// at its bottom (CSS page-margin boxes; the rule lives only while the report is open).
+function printedMargins(root, data) {
+  const made = String(data.generated_utc || '').slice(0, 10);
+  const style = h('style', { id: 'report-page-margins' }, `@media print { @page {
+    @top-left { content: ${cssString(`legtune session report · ${data.patient.name}`)}; font: 9pt sans-serif; color: #555; }
+    @top-right { content: ${cssString(made)}; font: 9pt sans-serif; color: #555; }
+    @bottom-right { content: "Page " counter(page) " of " counter(pages); font: 9pt sans-serif; color: #555; }
+  } }`);
+  document.getElementById('report-page-margins')?.remove();
+  document.head.append(style);
 }
 
 function header(data) {
@@ -111,6 +131,8 @@ function gauge(label, fraction) {
 function iterationSection(data, table) {
   const its = byRevision(data.iterations);
   const mpi = data.minutes_per_iteration;
+  const byActivity = data.minutes_per_iteration_by_activity || {};
+  const minutes = (v) => (Number.isFinite(v) ? `${v.toFixed(1)} min` : 'none');
   const first = its[0];
   const last = its[its.length - 1];
   const span = first && last ? (Date.parse(last.created_utc) - Date.parse(first.created_utc)) / 1000 : NaN;
@@ -121,6 +143,9 @@ function iterationSection(data, table) {
         Number.isFinite(mpi) ? `, ${mpi.toFixed(1)} minutes per iteration on average` : '',
         Number.isFinite(span) && its.length > 1 ? `, ${duration(span)} from the first to the last` : '', '.'].join('')
       : 'No iteration recorded.'),
+    its.length ? h('p', { id: 'minutes-by-activity' },
+      `Minutes per iteration: walking ${minutes(byActivity.walking)}, sit-stand ${minutes(byActivity.sit_stand)} `,
+      h('span', { class: 'muted' }, '(the paper: about 2 min walking, 1 min sit-stand).')) : null,
     its.length ? h('table', { class: 'st-table', id: 'report-iterations' },
       h('thead', {}, h('tr', {},
         h('th', { scope: 'col' }, 'Rev.'), h('th', { scope: 'col' }, 'Time'),

@@ -92,6 +92,10 @@ inline constexpr std::array<ParameterInfo, 5> kParameters{{
 /// |sit_to_stand_pct − stand_to_sit_pct| may not exceed this (percentage points).
 inline constexpr double kMaxSitStandSeparationPct = 60.0;
 
+/// The activity a parameter tunes, from the pieces it dirties: sit-stand when it changes the
+/// sit-stand model, walking otherwise. "walking" or "sit_stand" (the API's `group`).
+std::string_view parameter_group(const ParameterInfo& info);
+
 const ParameterInfo& parameter_info(ParameterId id);
 /// nullptr when `key` is not a parameter key.
 const ParameterInfo* find_parameter(std::string_view key);

@@ -233,6 +233,27 @@ TEST(ServerClinicSession, AGenerateOfAPresetsValuesIsRecordedAsThatPreset) {
   EXPECT_EQ(io::read_controller_package(dir).summary.manifest["profile"], high["name"]);
 }
 
+TEST(ServerClinicSession, MinutesPerIterationAreReportedPerActivityAsThePaperDoes) {
+  Client c = shared().client();
+  const Id id = new_patient(c, {{"name", "M.I."}, {"mass_kg", 70}});
+  c.post(patient_path(id, "/sessions"), {{"clinician", "A. Clinician"}});
+  const json steps[] = {{{"push_off_pct", 20}},
+                        {{"sit_to_stand_pct", 20}},
+                        {{"swing_knee_flexion_deg", 5}, {"sit_to_stand_pct", 10}},
+                        {{"push_off_pct", 20}}};  // unchanged: neither activity
+  for (const json& p : steps) ASSERT_EQ(c.post(patient_path(id, "/generate"), {{"parameters", p}}).status, 200);
+  const json history = c.get(patient_path(id, "/iterations")).body;
+  const json& it = history["iterations"];
+  ASSERT_EQ(it.size(), 4u);
+  auto s = [&](int i) { return it[i]["seconds_since_previous"].get<double>(); };
+  const json& by = history["minutes_per_iteration_by_activity"];
+  EXPECT_NEAR(by["walking"].get<double>(), (s(0) + s(2)) / 2 / 60, 1e-12);
+  EXPECT_NEAR(by["sit_stand"].get<double>(), (s(1) + s(2)) / 2 / 60, 1e-12);
+  EXPECT_NEAR(history["minutes_per_iteration"].get<double>(), (s(0) + s(1) + s(2) + s(3)) / 4 / 60,
+              1e-12);
+  EXPECT_EQ(c.get(patient_path(id, "/report")).body["minutes_per_iteration_by_activity"], by);
+}
+
 }  // namespace
 
 }  // namespace legtune::server

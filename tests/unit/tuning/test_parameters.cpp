@@ -126,5 +126,20 @@ TEST(Parameters, KeysText) {
   for (const auto& info : kParameters) EXPECT_NE(text.find(info.key), std::string_view::npos);
 }
 
+
+TEST(Parameters, GroupIsTheActivityTheParameterTunes) {
+  const std::pair<std::string_view, std::string_view> expected[] = {
+      {"stance_flexion_resistance_pct", "walking"},
+      {"swing_knee_flexion_deg", "walking"},
+      {"push_off_pct", "walking"},
+      {"sit_to_stand_pct", "sit_stand"},
+      {"stand_to_sit_pct", "sit_stand"}};
+  for (const auto& [key, group] : expected) {
+    const ParameterInfo* info = find_parameter(key);
+    ASSERT_NE(info, nullptr) << key;
+    EXPECT_EQ(parameter_group(*info), group) << key;
+  }
+}
+
 }  // namespace
 }  // namespace legtune::tuning
