@@ -40,6 +40,7 @@ struct Fixture {
     server = std::make_unique<Server>(o);
     port = server->start_in_background();
     httplib::Client c("127.0.0.1", port);
+    c.set_default_headers({{"Origin", "http://127.0.0.1:" + std::to_string(port)}});
     for (int i = 0; i < 1200; ++i) {
       auto r = c.Get("/api/status");
       if (r && json::parse(r->body)["state"] == "ready") break;
@@ -68,6 +69,7 @@ double percentile(std::vector<double> v, double q) {
 void round_trip(benchmark::State& state, const char* endpoint) {
   Fixture& f = fixture();
   httplib::Client c("127.0.0.1", f.port);
+  c.set_default_headers({{"Origin", "http://127.0.0.1:" + std::to_string(f.port)}});
   c.set_keep_alive(true);
   c.set_tcp_nodelay(true);
   const std::string path = "/api/patients/" + std::to_string(f.patient) + endpoint;

@@ -40,6 +40,16 @@ std::shared_ptr<EventHub::Subscriber> EventHub::subscribe(const std::string& top
   return subscriber;
 }
 
+std::shared_ptr<EventHub::Subscriber> EventHub::try_subscribe(const std::string& topic,
+                                                              std::size_t limit) {
+  std::lock_guard lock(mutex_);
+  if (subscribers_.size() >= limit) return nullptr;
+  auto subscriber = std::make_shared<Subscriber>(topic);
+  if (closed_) subscriber->close();
+  subscribers_.push_back(subscriber);
+  return subscriber;
+}
+
 void EventHub::unsubscribe(const std::shared_ptr<Subscriber>& subscriber) {
   std::lock_guard lock(mutex_);
   std::erase(subscribers_, subscriber);

@@ -38,6 +38,9 @@ class EventHub {
   };
 
   std::shared_ptr<Subscriber> subscribe(const std::string& topic);
+  /// As subscribe, or nullptr when `limit` subscribers are open already (checked and added under
+  /// one lock, so concurrent streams cannot overshoot it).
+  std::shared_ptr<Subscriber> try_subscribe(const std::string& topic, std::size_t limit);
   void unsubscribe(const std::shared_ptr<Subscriber>& subscriber);
   /// Queues "event: <event>\ndata: <json>\n\n" for every subscriber of `topic`.
   void publish(const std::string& topic, const std::string& event, const nlohmann::json& data);

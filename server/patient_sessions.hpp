@@ -1,4 +1,5 @@
 #pragma once
+#include <list>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -8,10 +9,14 @@
 #include "legtune/tuning/profile.hpp"
 #include "legtune/tuning/session.hpp"
 
-// One TuningSession per patient, in memory. A patient's session starts as a copy of the baseline
-// session and is brought to the patient's latest recorded parameters, so after a restart it is
-// rebuilt from the clinic records on first use. Every use locks the patient's mutex: requests on
-// one patient are serialized, different patients run in parallel.
+// One TuningSession per patient, in memory, for at most `capacity` patients (each is a copy of
+// the baseline session, about 9 MB with the synthetic data set). A patient's session starts as a
+// copy of the baseline session and is brought to the patient's latest recorded parameters, so it
+// is rebuilt from the clinic records on first use, after a restart or after eviction: the least
+// recently used session nobody is using is dropped when a new one would exceed the capacity.
+// Every use locks the patient's mutex: requests on one patient are serialized, different patients
+// run in parallel. A session in use is never evicted (a second copy would have a mutex of its
+// own), so the capacity is exceeded only while more patients than it are in use at once.
 
 namespace legtune::server {
 
@@ -28,16 +33,31 @@ struct PatientTuning {
 
 class PatientSessions {
  public:
-  PatientSessions(ClinicDb& db, const Baseline& baseline) : db_(db), baseline_(baseline) {}
+  static constexpr std::size_t kDefaultCapacity = 32;
 
-  /// The patient's session (built on first use). The baseline must be ready.
+  PatientSessions(ClinicDb& db, const Baseline& baseline, std::size_t capacity = kDefaultCapacity)
+      : db_(db), baseline_(baseline), capacity_(capacity) {}
+
+  /// The patient's session (built on first use, or rebuilt after eviction). The baseline must be
+  /// ready.
   std::shared_ptr<PatientTuning> get(Id patient_id);
+  /// Sessions held in memory now.
+  std::size_t size() const;
 
  private:
+  struct Entry {
+    std::shared_ptr<PatientTuning> tuning;
+    std::list<Id>::iterator recency;
+  };
+  std::shared_ptr<PatientTuning> build(Id patient_id) const;
+  void evict_unused();
+
   ClinicDb& db_;
   const Baseline& baseline_;
-  std::mutex mutex_;
-  std::map<Id, std::shared_ptr<PatientTuning>> sessions_;
+  std::size_t capacity_;
+  mutable std::mutex mutex_;
+  std::map<Id, Entry> sessions_;
+  std::list<Id> recency_;  ///< most recently used first
 };
 
 }  // namespace legtune::server

@@ -1,5 +1,6 @@
 #include <charconv>
 
+#include "guarded_server.hpp"
 #include "http_error.hpp"
 #include "routes.hpp"
 
@@ -9,18 +10,51 @@ using nlohmann::json;
 
 namespace {
 
+void run(const JsonHandler& handler, const httplib::Request& req, httplib::Response& res) {
+  try {
+    res.status = 200;
+    const json body = handler(req, res);
+    send_json(res, res.status, body);
+  } catch (const HttpError& e) {
+    send_json(res, e.status, e.body);
+  } catch (const std::exception& e) {
+    send_json(res, 500, {{"error", e.what()}});
+  }
+}
+
 httplib::Server::Handler wrap(JsonHandler handler) {
   return [handler = std::move(handler)](const httplib::Request& req, httplib::Response& res) {
-    try {
-      res.status = 200;
-      const json body = handler(req, res);
-      send_json(res, res.status, body);
-    } catch (const HttpError& e) {
-      send_json(res, e.status, e.body);
-    } catch (const std::exception& e) {
-      send_json(res, 500, {{"error", e.what()}});
-    }
+    run(handler, req, res);
   };
+}
+
+/// Reads the body itself (cpp-httplib's own reading limits only a declared Content-Length: a
+/// chunked body was read whole, and a compressed one limited before it was inflated), then runs
+/// the handler on a request holding it.
+httplib::Server::HandlerWithContentReader wrap_with_body(JsonHandler handler,
+                                                         std::size_t max_bytes) {
+  return
+      [handler = std::move(handler), max_bytes](const httplib::Request& req, httplib::Response& res,
+                                                const httplib::ContentReader& reader) {
+        std::string body;
+        const BodyRead read = read_body_bounded(reader, max_bytes, body);
+        if (read != BodyRead::kComplete) {
+          // The rest of the body is unread: the connection cannot carry another request.
+          res.set_header("Connection", "close");
+          if (read == BodyRead::kTooLarge || res.status == 413) {
+            send_json(res, 413, {{"error", "request body too large"}, {"limit_bytes", max_bytes}});
+          } else {
+            send_json(res, 400,
+                      {{"error",
+                        "the request body could not be read (malformed chunks, "
+                        "compression or a connection that stalled)"}});
+          }
+          return;
+        }
+        httplib::Request with_body = req;  // its matches point into req.path, which outlives it
+        with_body.body = std::move(body);
+        run(handler, with_body, res);
+      };
 }
 
 }  // namespace
@@ -35,7 +69,10 @@ void get_json(httplib::Server& http, const std::string& pattern, JsonHandler han
 }
 
 void post_json(httplib::Server& http, const std::string& pattern, JsonHandler handler) {
-  http.Post(pattern, wrap(std::move(handler)));
+  const auto* guarded = dynamic_cast<const GuardedServer*>(&http);
+  const std::size_t limit =
+      guarded != nullptr ? guarded->max_body_bytes() : ServerOptions{}.max_body_bytes;
+  http.Post(pattern, wrap_with_body(std::move(handler), limit));
 }
 
 long long path_integer(const httplib::Request& req, int group, std::string_view field) {
@@ -56,7 +93,16 @@ PatientRecord require_patient(ApiContext& ctx, const httplib::Request& req) {
 
 void stream_events(ApiContext& ctx, httplib::Response& res, const std::string& topic,
                    std::string first) {
-  auto subscriber = ctx.hub.subscribe(topic);
+  auto subscriber = ctx.hub.try_subscribe(topic, ctx.options.max_event_streams);
+  if (!subscriber) {
+    res.set_header("Retry-After", "5");
+    send_json(res, 503,
+              {{"error", "too many event streams open (limit " +
+                             std::to_string(ctx.options.max_event_streams) +
+                             "): close other tabs of the page"},
+               {"limit", ctx.options.max_event_streams}});
+    return;
+  }
   auto pending = std::make_shared<std::string>(std::move(first));
   res.set_header("Cache-Control", "no-cache");
   res.set_chunked_content_provider(

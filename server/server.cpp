@@ -1,10 +1,11 @@
 #include "server.hpp"
 
-#include "http.hpp"
-
 #include <random>
 
+#include "guarded_server.hpp"
+#include "http.hpp"
 #include "legtune/core/error.hpp"
+#include "request_policy.hpp"
 #include "routes.hpp"
 
 namespace legtune::server {
@@ -27,24 +28,9 @@ ServerOptions with_token(ServerOptions o) {
   return o;
 }
 
-/// Compares without an early exit, so the time taken does not tell how much of a guess was right.
-bool same_secret(std::string_view a, std::string_view b) {
-  unsigned char diff = a.size() == b.size() ? 0 : 1;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    diff |= static_cast<unsigned char>(a[i] ^ (i < b.size() ? b[i] : 0));
-  return diff == 0;
-}
-
-bool is_event_stream(const std::string& path) {
-  return path.size() >= 7 && path.compare(path.size() - 7, 7, "/events") == 0;
-}
-
-bool authorized(const httplib::Request& req, const std::string& token) {
-  const std::string header = req.get_header_value("Authorization");
-  if (header.rfind("Bearer ", 0) == 0 && same_secret(header.substr(7), token)) return true;
-  // EventSource cannot send headers: event streams take the token as a query parameter.
-  return is_event_stream(req.path) && req.has_param("token") &&
-         same_secret(req.get_param_value("token"), token);
+ConnectionLimits limits_of(const ServerOptions& o) {
+  return {o.max_connections, std::chrono::milliseconds(o.header_deadline_ms),
+          std::chrono::milliseconds(o.body_deadline_ms), std::chrono::milliseconds(o.idle_ms)};
 }
 
 std::string default_error_text(int status) {
@@ -65,7 +51,8 @@ std::string default_error_text(int status) {
 }  // namespace
 
 bool is_loopback_host(const std::string& host) {
-  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+  const bool bracketed = host.size() > 2 && host.front() == '[' && host.back() == ']';
+  return is_loopback_address(bracketed ? host.substr(1, host.size() - 2) : host);
 }
 
 std::string generate_token() {
@@ -82,31 +69,36 @@ struct Server::Impl {
   Baseline baseline;
   PatientSessions sessions;
   EventHub hub;
+  RequestPolicy policy;
   ApiContext ctx;
-  httplib::Server http;
+  GuardedServer http;
 
   explicit Impl(ServerOptions o)
       : options(with_token(std::move(o))),
         db(resolved_db(options)),
-        sessions(db, baseline),
-        ctx{options, db, baseline, sessions, hub, resolved_export_dir(options, db.path())} {
+        sessions(db, baseline, options.max_patient_sessions),
+        policy(options.host, options.token),
+        ctx{options, db, baseline, sessions, hub, resolved_export_dir(options, db.path())},
+        http(limits_of(options), options.max_body_bytes) {
     configure();
   }
 
   void configure() {
-    const int threads = options.threads;
-    http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
-    http.set_payload_max_length(options.max_body_bytes);
     http.set_keep_alive_max_count(1000);
     // Without it, Nagle and delayed ACKs stall every multi-segment reply by ~40 ms.
     http.set_tcp_nodelay(true);
+    http.set_default_headers(RequestPolicy::security_headers());
     http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
-      if (options.token.empty() || req.path.rfind("/api/", 0) != 0 ||
-          authorized(req, options.token)) {
-        return httplib::Server::HandlerResponse::Unhandled;
-      }
-      send_json(res, 401, {{"error", "missing or wrong token: send Authorization: Bearer TOKEN"}});
+      const auto refusal = policy.check(req);
+      if (!refusal) return httplib::Server::HandlerResponse::Unhandled;
+      send_json(res, refusal->status, {{"error", refusal->error}});
       return httplib::Server::HandlerResponse::Handled;
+    });
+    // No Access-Control-Allow-* for anyone: a preflight from another origin is refused by the
+    // policy above; the service's own page never needs one.
+    http.Options(".*", [](const httplib::Request&, httplib::Response& res) {
+      res.status = 204;
+      res.set_header("Allow", "GET, POST, PUT, DELETE, OPTIONS");
     });
     http.set_error_handler(httplib::Server::HandlerWithResponse(
         [this](const httplib::Request&, httplib::Response& res) {
@@ -138,6 +130,7 @@ int Server::bind() {
   } else {
     port_ = impl_->http.bind_to_port(o.host, o.port) ? o.port : -1;
   }
+  impl_->policy.set_port(port_);
   if (port_ <= 0) {
     throw Error("serve: cannot listen on " + o.host + ":" + std::to_string(o.port) +
                 " (address in use or not available)");
@@ -182,6 +175,10 @@ const std::filesystem::path& Server::db_path() const {
 }
 const std::filesystem::path& Server::export_dir() const {
   return impl_->ctx.export_dir;
+}
+
+std::size_t Server::patient_sessions_in_memory() const {
+  return impl_->sessions.size();
 }
 
 std::string Server::url() const {

@@ -19,10 +19,23 @@ struct ServerOptions {
   std::filesystem::path export_dir;  ///< empty: exports/ beside the database
   std::string token;                 ///< empty: none on loopback, generated otherwise
   std::size_t max_body_bytes = 64 * 1024;
-  int threads = 48;  ///< request threads (each open event stream holds one)
+  /// Connections open at once (each has a thread of its own while it is open); the next one is
+  /// answered 503 and closed.
+  std::size_t max_connections = 256;
+  /// Event streams open at once (the page opens two per tab); the next one is answered 503.
+  std::size_t max_event_streams = 64;
+  /// Patients' tuning sessions kept in memory (about 9 MB each; evicted least recently used first
+  /// and rebuilt from the clinic records on demand).
+  std::size_t max_patient_sessions = 32;
+  /// A request's line and headers must arrive within this (slow clients are closed), its body
+  /// within body_deadline_ms after them; an idle keep-alive connection is closed after idle_ms.
+  int header_deadline_ms = 10000;
+  int body_deadline_ms = 30000;
+  int idle_ms = 5000;
 };
 
-/// true for 127.0.0.0/8, ::1 and localhost.
+/// true for an address in 127.0.0.0/8, ::1 (bracketed or not) and the name localhost, decided by
+/// parsing the address (127.foo.example is a name, not a loopback address).
 bool is_loopback_host(const std::string& host);
 /// 32 hex characters from the system's random device.
 std::string generate_token();
@@ -52,6 +65,9 @@ class Server {
   std::string url() const;
   const std::filesystem::path& db_path() const;
   const std::filesystem::path& export_dir() const;
+  /// Patients' tuning sessions held in memory now (at most max_patient_sessions unless more are
+  /// in use at once).
+  std::size_t patient_sessions_in_memory() const;
 
  private:
   struct Impl;

@@ -86,9 +86,10 @@ export async function startServer({ extraArgs = [], readyTimeoutMs = 120000 } = 
     });
   });
   const api = async (method, path, body) => {
+    // As the service's own page would: its Origin (required on a change of state), JSON bodies.
     const r = await fetch(url + path, {
       method,
-      headers: body === undefined ? {} : { 'Content-Type': 'application/json' },
+      headers: body === undefined ? { Origin: url } : { Origin: url, 'Content-Type': 'application/json' },
       body: body === undefined ? undefined : JSON.stringify(body),
     });
     const text = await r.text();
@@ -137,7 +138,7 @@ export async function openPage(browser, server, { width = 1366, height = 768 } =
 /// A server someone else started (LEGTUNE_E2E_URL=http://127.0.0.1:PORT), for working on the page.
 function attach(url) {
   const api = async (method, path, body) => {
-    const r = await fetch(url + path, { method, headers: body === undefined ? {} : { 'Content-Type': 'application/json' }, body: body === undefined ? undefined : JSON.stringify(body) });
+    const r = await fetch(url + path, { method, headers: body === undefined ? { Origin: url } : { Origin: url, 'Content-Type': 'application/json' }, body: body === undefined ? undefined : JSON.stringify(body) });
     const text = await r.text();
     return { status: r.status, body: text ? JSON.parse(text) : null };
   };

@@ -33,9 +33,13 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
   return dir;
 }
 
+/// Sends what the service's own page sends: its Origin, and the token when one is in force.
 class Client {
  public:
-  Client(int port, std::string token = "") : http_("127.0.0.1", port), token_(std::move(token)) {
+  Client(int port, std::string token = "")
+      : http_("127.0.0.1", port),
+        token_(std::move(token)),
+        origin_("http://127.0.0.1:" + std::to_string(port)) {
     http_.set_read_timeout(30, 0);
     http_.set_connection_timeout(5, 0);
   }
@@ -48,8 +52,9 @@ class Client {
 
  private:
   httplib::Headers headers() const {
-    if (token_.empty()) return {};
-    return {{"Authorization", "Bearer " + token_}};
+    httplib::Headers h{{"Origin", origin_}};
+    if (!token_.empty()) h.emplace("Authorization", "Bearer " + token_);
+    return h;
   }
   static Reply reply(const httplib::Result& r) {
     if (!r) return {-1, json{{"error", httplib::to_string(r.error())}}};
@@ -59,6 +64,7 @@ class Client {
   }
   httplib::Client http_;
   std::string token_;
+  std::string origin_;
 };
 
 /// A running server; waits (bounded) until the baseline is ready unless told not to.
