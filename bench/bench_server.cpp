@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
@@ -17,6 +18,8 @@
 //   Preview: the same refit, not recorded (what a moving slider sends).
 // Target: generate p95 < 30 ms, so that a slider answers at once. p50/p95 are reported as counters
 // (milliseconds).
+//   ThousandPatientsTouched: resident memory after 1,000 patients' states were read (each builds
+// a tuning session): bounded by the session cap (ServerOptions::max_patient_sessions).
 
 namespace {
 
@@ -102,8 +105,58 @@ void BM_PreviewRoundTrip(benchmark::State& state) {
   round_trip(state, "/preview");
 }
 
+long long rss_kB() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::stoll(line.substr(6));
+  return -1;
+}
+
+/// 1,000 patients created and each one's state read (which builds its tuning session) on a
+/// server of its own: the resident memory must stay near the session cap's worth, not grow by a
+/// session per patient. Counters: RSS before the first patient and after the last (MB), and the
+/// sessions held in memory at the end.
+void BM_ThousandPatientsTouched(benchmark::State& state) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("legtune-bench-patients-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  ServerOptions o;
+  o.port = 0;
+  o.db = dir / "clinic.db";
+  o.export_dir = dir / "exports";
+  Server server(o);
+  const int port = server.start_in_background();
+  httplib::Client c("127.0.0.1", port);
+  c.set_default_headers({{"Origin", "http://127.0.0.1:" + std::to_string(port)}});
+  c.set_keep_alive(true);
+  for (int i = 0; i < 1200; ++i) {
+    auto r = c.Get("/api/status");
+    if (r && json::parse(r->body)["state"] == "ready") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  const long long before = rss_kB();
+  long long peak = before;
+  for (auto _ : state) {
+    for (int i = 0; i < 1000; ++i) {
+      auto created = c.Post("/api/patients", R"({"name":"memory","mass_kg":75})", "application/json");
+      const auto id = json::parse(created->body)["id"].get<long long>();
+      auto r = c.Get(("/api/patients/" + std::to_string(id)).c_str());
+      if (!r || r->status != 200) state.SkipWithError("request failed");
+      peak = std::max(peak, rss_kB());
+    }
+  }
+  state.counters["rss_before_MB"] = static_cast<double>(before) / 1024.0;
+  state.counters["rss_after_MB"] = static_cast<double>(rss_kB()) / 1024.0;
+  state.counters["rss_peak_MB"] = static_cast<double>(peak) / 1024.0;
+  state.counters["sessions"] = static_cast<double>(server.patient_sessions_in_memory());
+  server.stop();
+  std::filesystem::remove_all(dir);
+}
+
 BENCHMARK(BM_GenerateRoundTrip)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(300);
 BENCHMARK(BM_PreviewRoundTrip)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(300);
+BENCHMARK(BM_ThousandPatientsTouched)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 
