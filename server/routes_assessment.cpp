@@ -1,3 +1,4 @@
+#include <mutex>
 #include <random>
 
 #include "http_error.hpp"
@@ -19,6 +20,13 @@ namespace {
 constexpr int kMaxTrials = 20;
 constexpr double kMaxOutcomeSeconds = 3600.0;
 constexpr const char* kPresentations[] = {"first", "second"};
+
+/// Recording a trial and revealing read the assessment, check it, then write: one at a time, so a
+/// trial is never stored after the reveal that summarised the assessment without it.
+std::mutex& assessment_writes() {
+  static std::mutex mutex;
+  return mutex;
+}
 
 std::string trial_name(int index, std::size_t presentation) {
   return "trial-" + std::to_string(index) + "-" + kPresentations[presentation];
@@ -144,6 +152,13 @@ json create(ApiContext& ctx, const httplib::Request& req, httplib::Response& res
   require_in_range("trials", static_cast<double>(trials), 1, kMaxTrials);
   a.a = resolve_profile(ctx, patient.id, a.profile_a, "profile_a");
   a.b = resolve_profile(ctx, patient.id, a.profile_b, "profile_b");
+  // A profile the data cannot realise (a sit-stand preset on walking-only data) would fail at its
+  // trial's export, in front of the patient, and so unblind the assessment: refused now.
+  ctx.baseline.require_ready();
+  for (const auto& [profile, field] : {std::pair{&a.a, "profile_a."}, std::pair{&a.b, "profile_b."}}) {
+    if (const auto unfitted = ctx.baseline.session().find_unfitted(profile->parameters))
+      throw_violation(*unfitted, field);
+  }
   const auto orders =
       assess::blinded_orders(static_cast<std::size_t>(trials), std::random_device{}());
   for (std::size_t i = 0; i < orders.size(); ++i)
@@ -192,6 +207,7 @@ json measures_from(const json& body, std::string_view key) {
 
 json record_trial(ApiContext& ctx, const httplib::Request& req) {
   const PatientRecord patient = require_patient(ctx, req);
+  std::lock_guard lock(assessment_writes());
   AssessmentRecord a = require_assessment(ctx, req, patient.id);
   TrialRecord& trial = require_trial(a, req);
   if (!a.revealed_utc.empty())
@@ -214,6 +230,9 @@ json record_trial(ApiContext& ctx, const httplib::Request& req) {
 
 json reveal(ApiContext& ctx, const httplib::Request& req) {
   const PatientRecord patient = require_patient(ctx, req);
+  // Read and checked before anything is revealed: a malformed request must not end the blinding.
+  require_known_keys(parse_body(req.body), {});
+  std::lock_guard lock(assessment_writes());
   AssessmentRecord a = require_assessment(ctx, req, patient.id);
   if (a.revealed_utc.empty()) {
     a.revealed_utc = io::utc_now_iso8601();

@@ -162,6 +162,8 @@ json save_profile(ApiContext& ctx, const httplib::Request& req, httplib::Respons
     profile = candidate_profile(profile, body);
   profile.name = *text_field(body, "name", true, kMaxProfileNameChars);
   profile.notes = text_field(body, "notes", false, 10000).value_or("");
+  // The library's rule (bytes, control characters), before anything is recorded.
+  if (const auto bad = tuning::find_text_violation(profile)) throw_bad_request(bad->field, bad->message);
   if (!ctx.db.save_profile(patient.id, profile, bool_field(body, "replace").value_or(false))) {
     throw_conflict({{"error", "a profile named '" + profile.name + "' exists (send replace: true)"},
                     {"field", "name"}});

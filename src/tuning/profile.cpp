@@ -18,17 +18,21 @@ const ParameterInfo& known_parameter(std::string_view key) {
   return *info;
 }
 
-void validate_text(std::string_view where, std::string_view field, const std::string& text,
-                   std::size_t min_bytes, std::size_t max_bytes, bool allow_newlines) {
+std::optional<TextViolation> text_violation(std::string_view field, const std::string& text,
+                                            std::size_t min_bytes, std::size_t max_bytes,
+                                            bool allow_newlines) {
   if (text.size() < min_bytes || text.size() > max_bytes) {
-    throw Error(std::string(where) + ": " + std::string(field) + " = " + quoted_text(text) +
-                " has " + std::to_string(text.size()) + " bytes, outside [" +
-                std::to_string(min_bytes) + ", " + std::to_string(max_bytes) + "]");
+    return TextViolation{std::string(field),
+                         std::string(field) + " = " + quoted_text(text) + " has " +
+                             std::to_string(text.size()) + " bytes, outside [" +
+                             std::to_string(min_bytes) + ", " + std::to_string(max_bytes) + "]"};
   }
   if (const std::string problem = text_problem(text, allow_newlines); !problem.empty()) {
-    throw Error(std::string(where) + ": " + std::string(field) + " = " + quoted_text(text) + ": " +
-                problem + " (expected UTF-8 text without control characters)");
+    return TextViolation{std::string(field), std::string(field) + " = " + quoted_text(text) +
+                                                 ": " + problem +
+                                                 " (expected UTF-8 text without control characters)"};
   }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -50,8 +54,13 @@ std::optional<ParameterViolation> find_violation(const Profile& profile) {
 void validate(const Profile& profile, std::string_view where) {
   if (const auto violation = find_violation(profile))
     throw Error(std::string(where) + ": " + violation->message);
-  validate_text(where, "name", profile.name, 1, kMaxProfileNameBytes, false);
-  validate_text(where, "notes", profile.notes, 0, kMaxProfileNotesBytes, true);
+  if (const auto bad = find_text_violation(profile))
+    throw Error(std::string(where) + ": " + bad->message);
+}
+
+std::optional<TextViolation> find_text_violation(const Profile& profile) {
+  if (auto bad = text_violation("name", profile.name, 1, kMaxProfileNameBytes, false)) return bad;
+  return text_violation("notes", profile.notes, 0, kMaxProfileNotesBytes, true);
 }
 
 SetEffect set_value(Profile& profile, std::string_view key, double value) {

@@ -36,6 +36,15 @@ inline constexpr std::size_t kMaxProfileNameBytes = 200;
 inline constexpr std::size_t kMaxProfileNotesBytes = std::size_t{64} << 10;
 
 
+/// The first break of the name or notes rule above, naming the field ("name" or "notes") and
+/// what is wrong (byte count and bound, or the offending byte); nullopt when both hold. The one
+/// check of those rules: validate() and the tuning interface (before anything is recorded) use it.
+struct TextViolation {
+  std::string field;
+  std::string message;
+};
+std::optional<TextViolation> find_text_violation(const Profile& profile);
+
 /// find_violation(parameters) plus the split rule: with split_sit_stand off, a stand_to_sit_pct
 /// that differs from sit_to_stand_pct is a violation whose interval is that one value.
 std::optional<ParameterViolation> find_violation(const Profile& profile);

@@ -1,0 +1,161 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "api_client.hpp"
+#include "legtune/tuning/presets.hpp"
+#include "support/cli.hpp"
+
+// Records that must not break or lie: a text the library refuses is refused before anything is
+// committed, a reveal reads its body before ending the blinding, a trial cannot be stored after
+// the reveal that summarised the assessment, and an assessment cannot hold a profile its data
+// cannot realise (its export would fail in front of the patient and unblind it).
+
+namespace legtune::server {
+
+using test::Client;
+using test::Id;
+using test::Reply;
+using test::RunningServer;
+using test::fresh_dir;
+using test::options_in;
+using nlohmann::json;
+
+namespace {
+
+std::string patient_path(Id id, const std::string& rest = "") {
+  return "/api/patients/" + std::to_string(id) + rest;
+}
+
+Id new_patient(Client& c) {
+  return c.post("/api/patients", {{"name", "R.C."}, {"mass_kg", 70}}).body["id"].get<Id>();
+}
+
+/// A built-in preset that changes a sit-stand parameter (found, not assumed).
+std::string sit_stand_preset() {
+  for (const auto& preset : tuning::builtin_presets())
+    if (preset.parameters.sit_to_stand_pct != 0.0 || preset.parameters.stand_to_sit_pct != 0.0)
+      return std::string(preset.name);
+  return "";
+}
+
+TEST(ServerRecords, AProfileNameTheLibraryRefusesIsRefusedBeforeItIsRecorded) {
+  const auto dir = fresh_dir("records-names");
+  RunningServer server(options_in(dir));
+  Client c = server.client();
+  const Id id = new_patient(c);
+  std::string cjk;
+  for (int i = 0; i < 67; ++i) cjk += "\xe5\x90\x8d";  // 名: 67 characters, 201 bytes
+  const std::string cases[] = {cjk, std::string("a\0b", 3), "a\x1b[31mred", "two\nlines", "tab\there"};
+  for (const std::string& name : cases) {
+    const Reply r = c.post(patient_path(id, "/profiles"), {{"name", name}});
+    EXPECT_EQ(r.status, 400) << r.body.dump();
+    EXPECT_EQ(r.body["field"], "name") << r.body.dump();
+    const Reply list = c.get(patient_path(id, "/profiles"));
+    ASSERT_EQ(list.status, 200) << list.body.dump();  // the list still reads
+    EXPECT_TRUE(list.body["profiles"].empty());
+  }
+  // At the limit: 66 such characters (198 bytes) are recorded and read back.
+  const std::string fits = cjk.substr(0, 198);
+  EXPECT_EQ(c.post(patient_path(id, "/profiles"), {{"name", fits}}).status, 201);
+  const Reply list = c.get(patient_path(id, "/profiles"));
+  ASSERT_EQ(list.status, 200);
+  EXPECT_EQ(list.body["profiles"][0]["name"], fits);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ServerRecords, ARevealReadsItsBodyBeforeEndingTheBlinding) {
+  const auto dir = fresh_dir("records-reveal");
+  RunningServer server(options_in(dir));
+  Client c = server.client();
+  const Id id = new_patient(c);
+  const Reply created = c.post(patient_path(id, "/assessments"),
+                               {{"profile_a", "baseline"}, {"profile_b", "baseline"}, {"trials", 1}});
+  ASSERT_EQ(created.status, 201) << created.body.dump();
+  const std::string reveal =
+      patient_path(id, "/assessments/" + std::to_string(created.body["id"].get<Id>()) + "/reveal");
+  for (const std::string& body : {std::string("{"), std::string("[]"), std::string(R"({"x":1})")}) {
+    const Reply r = c.post_text(reveal, body);
+    EXPECT_EQ(r.status, 400) << body << " " << r.body.dump();
+    const Reply a = c.get(reveal.substr(0, reveal.size() - 7));
+    EXPECT_EQ(a.body["revealed"], false) << body;
+  }
+  EXPECT_EQ(c.post(reveal, json::object()).body["revealed"], true);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ServerRecords, NoTrialIsStoredAfterTheRevealThatSummarisedWithoutIt) {
+  const auto dir = fresh_dir("records-race");
+  RunningServer server(options_in(dir));
+  Client c = server.client();
+  const Id id = new_patient(c);
+  int recorded_before_reveal = 0;
+  for (int round = 0; round < 60; ++round) {
+    const Reply created = c.post(patient_path(id, "/assessments"),
+                                 {{"profile_a", "baseline"}, {"profile_b", "baseline"}, {"trials", 1}});
+    ASSERT_EQ(created.status, 201);
+    const std::string base =
+        patient_path(id, "/assessments/" + std::to_string(created.body["id"].get<Id>()));
+    Reply recorded, revealed;
+    std::thread record([&] {
+      Client r = server.client();
+      recorded = r.post(base + "/trials/1", {{"preference", "first"}});
+    });
+    std::thread reveal([&] {
+      Client r = server.client();
+      revealed = r.post(base + "/reveal", json::object());
+    });
+    record.join();
+    reveal.join();
+    ASSERT_EQ(revealed.status, 200);
+    // Either the trial was stored first and the summary counts it, or it was refused (409).
+    if (recorded.status == 200) {
+      ++recorded_before_reveal;
+      EXPECT_EQ(revealed.body["summary"]["trials_recorded"], 1) << "round " << round;
+    } else {
+      EXPECT_EQ(recorded.status, 409) << recorded.body.dump();
+      EXPECT_EQ(c.get(base).body["trials"][0]["recorded_utc"], nullptr) << "round " << round;
+    }
+  }
+  std::cout << recorded_before_reveal << " of 60 trials recorded before the reveal\n";
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ServerRecords, AnAssessmentCannotHoldAPresetItsDataCannotRealise) {
+  const auto dir = fresh_dir("records-walking");
+  const std::string full = (dir / "full.csv").string();
+  ASSERT_EQ(test::run_cli("data export-csv --out " + full).exit_code, 0);
+  // Walking trials of two subjects only: no sit-stand model piece can be fitted.
+  std::ifstream in(full);
+  std::ofstream out(dir / "walking.csv");
+  std::string line;
+  std::getline(in, line);
+  out << line << '\n';
+  while (std::getline(in, line)) {
+    const bool subject = line.rfind("AB01,", 0) == 0 || line.rfind("AB02,", 0) == 0;
+    const auto first = line.find(',');
+    const auto second = line.find(',', first + 1);
+    if (subject && line.compare(second + 1, 5, "walk,") == 0) out << line << '\n';
+  }
+  out.close();
+  std::filesystem::remove(full);
+  ServerOptions o = options_in(dir);
+  o.data = (dir / "walking.csv").string();
+  RunningServer server(o);
+  Client c = server.client();
+  const Id id = new_patient(c);
+  const std::string preset = sit_stand_preset();
+  ASSERT_FALSE(preset.empty());
+  const Reply r = c.post(patient_path(id, "/assessments"),
+                         {{"profile_a", "baseline"}, {"profile_b", preset}, {"trials", 1}});
+  EXPECT_EQ(r.status, 422) << r.body.dump();
+  EXPECT_EQ(r.body["field"].get<std::string>().rfind("profile_b.", 0), 0u) << r.body.dump();
+  EXPECT_TRUE(c.get(patient_path(id, "/assessments")).body["assessments"].empty());
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace legtune::server
