@@ -74,10 +74,14 @@ int32_t load_locked(Library& lib, const char* path) {
   std::error_code ec;
   const bool package_dir = std::filesystem::is_directory(file, ec);
   if (package_dir) file /= io::kPackageModelFile;
+  // model.bin and the manifest beside it read as one (through one handle on the directory): a
+  // hot reload during an export never sees the two files of different exports.
   std::vector<std::uint8_t> bytes;
+  io::PackageFiles files;
   try {
-    const std::string s = read_file(file, kModelBinaryFileKind);
-    bytes.assign(s.begin(), s.end());
+    const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : ".";
+    files = io::read_package_files(dir, file.filename().string(), /*manifest_required=*/false);
+    bytes.assign(files.model.begin(), files.model.end());
   } catch (const std::exception& e) {
     lib.last_error = e.what();
     return LEGTUNE_ERROR_READ;
@@ -96,10 +100,15 @@ int32_t load_locked(Library& lib, const char* path) {
   // promises something else than model.bin holds is not loaded. A bare model.bin (firmware) has
   // only its own header and CRC; one inside a package directory is always checked.
   const std::filesystem::path manifest = file.parent_path() / io::kPackageManifestFile;
-  if (package_dir || std::filesystem::exists(manifest, ec)) {
+  if (package_dir && !files.manifest) {
+    lib.last_error = manifest.string() + ": cannot read " +
+                     std::string(io::kPackageManifestFileKind.name) + ": the package has none";
+    return LEGTUNE_ERROR_CORRUPT;
+  }
+  if (files.manifest) {
     try {
-      io::verify_package_manifest(io::load_json_file(manifest, io::kPackageManifestFileKind),
-                                  *model, r.payload_crc32, bytes.size(), manifest.string());
+      io::verify_package_manifest(io::parse_json(*files.manifest, manifest.string()), *model,
+                                  r.payload_crc32, bytes.size(), manifest.string());
     } catch (const std::exception& e) {
       lib.last_error = e.what();
       return LEGTUNE_ERROR_CORRUPT;

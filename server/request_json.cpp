@@ -5,6 +5,7 @@
 
 #include "http_error.hpp"
 #include "legtune/core/error.hpp"
+#include "legtune/io/json_input.hpp"
 
 namespace legtune::server {
 
@@ -40,19 +41,15 @@ json parse_body(const std::string& body) {
   } catch (const json::type_error& e) {
     throw_bad_request("body", std::string("the body is not valid UTF-8: ") + e.what());
   }
-  bool too_deep = false;
-  const json::parser_callback_t limit_depth = [&too_deep](int depth, json::parse_event_t, json&) {
-    if (depth > kMaxDepth) too_deep = true;
-    return !too_deep;
-  };
+  // The library's one JSON reader: depth limited while parsing, duplicate keys and numbers a
+  // double would round (1e-400 read as 0) refused, each naming the field.
   json j;
   try {
-    j = json::parse(body, limit_depth);
-  } catch (const json::exception& e) {
-    // The reader's message quotes the input near the error, possibly cut inside a character.
+    j = io::parse_json(body, "body", io::JsonLimits{kMaxDepth});
+  } catch (const Error& e) {
+    // The reader's message may quote the input near the error, possibly cut inside a character.
     throw_bad_request("body", "the body is not valid JSON: " + quoted_text(e.what(), 400));
   }
-  if (too_deep) throw_bad_request("body", "the body nests deeper than 16 levels");
   if (!j.is_object()) throw_bad_request("body", "the body must be a JSON object");
   return j;
 }

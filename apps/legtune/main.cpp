@@ -1,3 +1,4 @@
+#include <csignal>
 #include <exception>
 #include <iostream>
 
@@ -5,6 +6,10 @@
 #include "legtune/core/error.hpp"
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f, a quota) must make a write fail with EFBIG, which every writer
+  // reports naming the file and keeping the old one, not kill the program (or the service) with
+  // SIGXFSZ mid-write.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"legtune: clinical tuning for powered knee-ankle prostheses"};
   app.require_subcommand(1);
   legtune::cli::register_data_commands(app);

@@ -273,10 +273,10 @@ std::size_t require_regular_file(const std::filesystem::path& path, const FileKi
   return static_cast<std::size_t>(st.st_size);
 }
 
-std::string read_file(const std::filesystem::path& path, const FileKind& kind) {
-  // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused by fstat below.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) fail_read(path, kind, std::strerror(errno));
+namespace {
+
+/// Reads the open file `fd` (named `path` in messages) as read_file does; closes it.
+std::string read_open_file(int fd, const std::filesystem::path& path, const FileKind& kind) {
   struct FdCloser {
     int fd;
     ~FdCloser() { ::close(fd); }
@@ -308,6 +308,45 @@ std::string read_file(const std::filesystem::path& path, const FileKind& kind) {
   }
   text.resize(got);
   return text;
+}
+
+// O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused by fstat after.
+constexpr int kReadFlags = O_RDONLY | O_NONBLOCK | O_CLOEXEC;
+
+}  // namespace
+
+std::string read_file(const std::filesystem::path& path, const FileKind& kind) {
+  const int fd = ::open(path.c_str(), kReadFlags);
+  if (fd < 0) fail_read(path, kind, std::strerror(errno));
+  return read_open_file(fd, path, kind);
+}
+
+DirectoryHandle::DirectoryHandle(std::filesystem::path dir) : dir_(std::move(dir)) {
+  // O_PATH: a handle to name files by, which needs no read permission on the directory itself.
+  fd_ = ::open(dir_.c_str(), O_PATH | O_DIRECTORY | O_CLOEXEC);
+  if (fd_ < 0) throw Error(dir_.string() + ": cannot open the directory: " + std::strerror(errno));
+}
+
+DirectoryHandle::~DirectoryHandle() {
+  ::close(fd_);
+}
+
+bool DirectoryHandle::has(std::string_view name) const {
+  return ::faccessat(fd_, std::string(name).c_str(), F_OK, 0) == 0;
+}
+
+std::string DirectoryHandle::read(std::string_view name, const FileKind& kind) const {
+  const std::filesystem::path path = dir_ / name;
+  const int fd = ::openat(fd_, std::string(name).c_str(), kReadFlags);
+  if (fd < 0) fail_read(path, kind, std::strerror(errno));
+  return read_open_file(fd, path, kind);
+}
+
+bool DirectoryHandle::replaced() const {
+  struct stat now {}, held {};
+  if (::fstat(fd_, &held) != 0) return true;
+  if (::stat(dir_.c_str(), &now) != 0) return true;
+  return now.st_ino != held.st_ino || now.st_dev != held.st_dev;
 }
 
 }  // namespace legtune

@@ -52,6 +52,9 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
+/// The most bytes of a file's text quoted in a message.
+constexpr std::size_t kMaxQuotedBytes = 80;
+
 /// A position in the file, for messages: "data.csv:12".
 struct Where {
   std::string_view file;
@@ -61,7 +64,8 @@ struct Where {
 
 [[noreturn]] void fail(const Where& w, std::size_t col, std::string_view expected,
                        std::string_view got) {
-  throw_unexpected(w.str(), kCsvColumns[col], expected, "'" + std::string(got) + "'");
+  // Quoted with escapes and cut: a field may hold terminal escapes or megabytes.
+  throw_unexpected(w.str(), kCsvColumns[col], expected, quoted_text(got, kMaxQuotedBytes));
 }
 
 double parse_number(std::string_view text, const Where& w, std::size_t col) {
@@ -126,15 +130,15 @@ void check_header(std::string_view line, std::string_view file) {
       const auto got = trim(line.substr(start, i - start));
       if (got != kCsvColumns[col]) {
         throw Error(w.str() + ": header: column " + std::to_string(col + 1) + ": expected '" +
-                    std::string(kCsvColumns[col]) + "', got '" + std::string(got) +
-                    "' (the header must be exactly: " + csv_header() + ")");
+                    std::string(kCsvColumns[col]) + "', got " + quoted_text(got, kMaxQuotedBytes) +
+                    " (the header must be exactly: " + csv_header() + ")");
       }
       ++col;
       start = i + 1;
     }
   }
-  throw Error(w.str() + ": header: expected exactly '" + csv_header() + "', got '" +
-              std::string(trim(line)) + "'");
+  throw Error(w.str() + ": header: expected exactly '" + csv_header() + "', got " +
+              quoted_text(trim(line), kMaxQuotedBytes));
 }
 
 /// One row's identity: which stride of which subject at which task.

@@ -178,10 +178,32 @@ void verify_package_manifest(const nlohmann::json& manifest, const control::Cont
   require_same(expected, manifest, "", where);
 }
 
+PackageFiles read_package_files(const std::filesystem::path& dir, std::string_view model_name,
+                                bool manifest_required) {
+  constexpr int kAttempts = 5;
+  for (int attempt = 1;; ++attempt) {
+    const DirectoryHandle handle(dir);
+    try {
+      PackageFiles files;
+      files.model = handle.read(model_name, control::kModelBinaryFileKind);
+      if (manifest_required || handle.has(kPackageManifestFile))
+        files.manifest = handle.read(kPackageManifestFile, kPackageManifestFileKind);
+      // A manifest gone because the directory was replaced (and its files removed) meanwhile is
+      // not a package without one.
+      if (!files.manifest && attempt < kAttempts && handle.replaced()) continue;
+      return files;
+    } catch (const Error&) {
+      // The old directory's files are removed after an export's exchange: read the new one.
+      if (attempt == kAttempts || !handle.replaced()) throw;
+    }
+  }
+}
+
 LoadedPackage read_controller_package(const std::filesystem::path& dir) {
   const std::filesystem::path model_path = dir / kPackageModelFile;
   const std::filesystem::path manifest_path = dir / kPackageManifestFile;
-  const std::string text = read_file(model_path, control::kModelBinaryFileKind);
+  const PackageFiles files = read_package_files(dir);
+  const std::string& text = files.model;
   const std::span<const std::uint8_t> bytes(reinterpret_cast<const std::uint8_t*>(text.data()),
                                             text.size());
   LoadedPackage p;
@@ -194,7 +216,7 @@ LoadedPackage read_controller_package(const std::filesystem::path& dir) {
   p.summary.dir = dir;
   p.summary.model_crc32 = r.payload_crc32;
   p.summary.model_bytes = bytes.size();
-  p.summary.manifest = load_json_file(manifest_path, kPackageManifestFileKind);
+  p.summary.manifest = parse_json(*files.manifest, manifest_path.string());
   verify_package_manifest(p.summary.manifest, *p.model, r.payload_crc32, bytes.size(),
                           manifest_path.string());
   return p;

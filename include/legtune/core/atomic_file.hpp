@@ -51,6 +51,31 @@ struct FileKind {
 /// and what is wrong.
 std::string read_file(const std::filesystem::path& path, const FileKind& kind = {});
 
+/// A directory opened once; its files are read through that handle (openat), so files read one
+/// after the other come from the same directory even if write_directory_atomically replaces it
+/// meanwhile: never model.bin of one export and manifest.json of the next. After a replacement
+/// the old directory's files are removed, so a read may then fail: replaced() tells the caller
+/// to open the directory again.
+class DirectoryHandle {
+ public:
+  /// Throws Error naming the directory when it cannot be opened (or is not a directory).
+  explicit DirectoryHandle(std::filesystem::path dir);
+  ~DirectoryHandle();
+  DirectoryHandle(const DirectoryHandle&) = delete;
+  DirectoryHandle& operator=(const DirectoryHandle&) = delete;
+
+  /// read_file of the file `name` (a plain name) in the directory.
+  std::string read(std::string_view name, const FileKind& kind = {}) const;
+  bool has(std::string_view name) const;
+  /// true when the path now names another directory than the one held.
+  bool replaced() const;
+  const std::filesystem::path& path() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+  int fd_ = -1;
+};
+
 /// Throws Error unless `path` is a regular file of at most `kind.max_bytes` bytes (for readers
 /// that open the file themselves, such as matio). Returns its size.
 std::size_t require_regular_file(const std::filesystem::path& path, const FileKind& kind);

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -53,7 +54,19 @@ struct LoadedPackage {
 
 inline constexpr FileKind kPackageManifestFileKind{"package manifest", std::size_t{1} << 20};
 
-/// Reads and checks a package: the model decodes (header, CRC, structure, validation) and the
+/// The bytes of a package's model file and (when present, or when required) its manifest, read
+/// as one: through one handle on the directory (DirectoryHandle), opened again (at most 5 times)
+/// when an export replaced the directory between the two reads, so the two always come from the
+/// same export. Throws Error naming the file that cannot be read.
+struct PackageFiles {
+  std::string model;
+  std::optional<std::string> manifest;
+};
+PackageFiles read_package_files(const std::filesystem::path& dir,
+                                std::string_view model_name = kPackageModelFile,
+                                bool manifest_required = true);
+
+/// Reads and checks a package (read_package_files): the model decodes (header, CRC, structure, validation) and the
 /// manifest agrees with it (verify_package_manifest). Throws legtune::Error saying what is wrong.
 LoadedPackage read_controller_package(const std::filesystem::path& dir);
 

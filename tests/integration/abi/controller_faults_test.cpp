@@ -7,12 +7,15 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <memory>
 #include <random>
 #include <string>
+#include <thread>
 
 #include "legtune/control/controller.hpp"
 #include "legtune/control/controller_io.hpp"
@@ -191,6 +194,37 @@ TEST(AbiFaults, PhaseJumpsAndTickJitterStayBounded) {
   EXPECT_TRUE(has(o, StatusFlag::kInputStale));
   EXPECT_EQ(o.knee_mode, static_cast<int32_t>(JointMode::kSafe));
   EXPECT_EQ(o.ankle_mode, static_cast<int32_t>(JointMode::kSafe));
+}
+
+/// A hot reload during back-to-back exports: the library reads model.bin and manifest.json of
+/// one export, never one of each (which it refused as a manifest of another model).
+TEST(AbiFaults, HotReloadDuringBackToBackExportsNeverSeesTwoExportsMixed) {
+  Leg leg;
+  std::atomic<bool> done{false};
+  std::atomic<int> exports{0};
+  std::thread writer([&] {
+    control::ControllerModel m = *leg.model;
+    for (int i = 0; i < 2000 && !done; ++i) {
+      m.user_mass_kg = i % 2 == 0 ? 90.0 : 80.0;
+      io::write_controller_package(leg.pkg, m, {}, false);
+      ++exports;
+    }
+  });
+  int loads = 0, refused = 0, busy = 0;
+  std::string first_error;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (exports < 40 && loads < 100000 && std::chrono::steady_clock::now() < until) {
+    const int32_t status = legtune_load_model(leg.pkg.c_str());
+    for (int i = 0; i < 5; ++i) leg.walk();  // the running model keeps running between reloads
+    ++loads;
+    if (status == LEGTUNE_ERROR_BUSY) ++busy;
+    else if (status != LEGTUNE_OK && refused++ == 0) first_error = legtune_last_error();
+  }
+  done = true;
+  writer.join();
+  EXPECT_GE(exports.load(), 20);
+  EXPECT_EQ(refused, 0) << refused << " of " << loads << " reloads refused (" << busy
+                        << " busy), first: " << first_error;
 }
 
 TEST(AbiFaults, CorruptPackagesOfferedForHotReloadAreRefusedAndTheModelKeepsRunning) {

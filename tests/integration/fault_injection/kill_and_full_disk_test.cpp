@@ -36,8 +36,8 @@ struct ProgramRun {
 };
 
 /// Runs the program with `args`; kills it with SIGKILL after `kill_after` unless it ends first.
-/// `file_size_limit` > 0 sets RLIMIT_FSIZE in the child (SIGXFSZ ignored, so writes fail with
-/// EFBIG as on a full disk).
+/// `file_size_limit` > 0 sets RLIMIT_FSIZE in the child; the program itself ignores SIGXFSZ, so
+/// its writes fail with EFBIG as on a full disk (instead of it being killed).
 ProgramRun run_program(const std::vector<std::string>& args, const fs::path& err_file,
                 std::chrono::microseconds kill_after = std::chrono::microseconds::max(),
                 rlim_t file_size_limit = 0) {
@@ -46,7 +46,7 @@ ProgramRun run_program(const std::vector<std::string>& args, const fs::path& err
     if (file_size_limit > 0) {
       const rlimit limit{file_size_limit, file_size_limit};
       ::setrlimit(RLIMIT_FSIZE, &limit);
-      ::signal(SIGXFSZ, SIG_IGN);
+      ::signal(SIGXFSZ, SIG_DFL);  // as a shell with `ulimit -f` leaves it
     }
     const int out = ::open("/dev/null", O_WRONLY);
     const int err = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);

@@ -67,6 +67,25 @@ TEST(ServerRecords, AProfileNameTheLibraryRefusesIsRefusedBeforeItIsRecorded) {
   std::filesystem::remove_all(dir);
 }
 
+/// Bodies are read by the library's one JSON reader: 1e-400 (which a double holds only as 0) and
+/// a key given twice are refused naming the field, not read as 0 or as the last value.
+TEST(ServerRecords, NumbersADoubleWouldRoundAndDuplicateKeysAreRefused) {
+  const auto dir = fresh_dir("records-numbers");
+  RunningServer server(options_in(dir));
+  Client c = server.client();
+  const Id id = new_patient(c);
+  const Reply tiny =
+      c.post_text(patient_path(id, "/generate"), R"({"parameters":{"push_off_pct":1e-400}})");
+  EXPECT_EQ(tiny.status, 400) << tiny.body.dump();
+  EXPECT_NE(tiny.body["error"].get<std::string>().find("parameters.push_off_pct"), std::string::npos)
+      << tiny.body.dump();
+  const Reply twice = c.post_text(patient_path(id, "/generate"),
+                                  R"({"parameters":{"push_off_pct":10,"push_off_pct":40}})");
+  EXPECT_EQ(twice.status, 400) << twice.body.dump();
+  EXPECT_TRUE(c.get(patient_path(id, "/iterations")).body["iterations"].empty());
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ServerRecords, ARevealReadsItsBodyBeforeEndingTheBlinding) {
   const auto dir = fresh_dir("records-reveal");
   RunningServer server(options_in(dir));

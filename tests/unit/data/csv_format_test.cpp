@@ -6,6 +6,7 @@
 
 #include "loader_test_support.hpp"
 #include "legtune/core/atomic_file.hpp"
+#include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
 
 namespace legtune::data {
@@ -195,6 +196,27 @@ class CsvBadInput : public ::testing::Test {
 
 void expect_csv_error(const std::string& text, std::initializer_list<std::string_view> parts) {
   expect_error([&] { parse_csv(text, "bad.csv"); }, parts);
+}
+
+/// A hostile file's text reaches the terminal only escaped and cut: a terminal escape in a field
+/// or the header, and a megabyte header line, give a short message without control characters.
+TEST_F(CsvBadInput, MessagesEscapeControlCharactersAndAreCapped) {
+  const std::string escape = "\x1b]0;pwned\x07\x1b[2J";
+  for (const std::string& text :
+       {with_field(good_, 2, kKneeAngle, escape),
+        escape + good_.substr(good_.find('\n')),
+        std::string(1 << 20, 'h') + good_.substr(good_.find('\n'))}) {
+    std::string message;
+    try {
+      parse_csv(text, "bad.csv");
+    } catch (const Error& e) {
+      message = e.what();
+    }
+    ASSERT_FALSE(message.empty());
+    EXPECT_EQ(message.find('\x1b'), std::string::npos) << message;
+    EXPECT_EQ(message.find('\x07'), std::string::npos) << message;
+    EXPECT_LT(message.size(), 1000u) << message.substr(0, 200);
+  }
 }
 
 TEST_F(CsvBadInput, MissingFile) {

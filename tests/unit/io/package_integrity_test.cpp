@@ -3,11 +3,15 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <iterator>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "legtune/control/model_binary.hpp"
 #include "legtune/core/atomic_file.hpp"
@@ -121,6 +125,45 @@ TEST(PackageIntegrity, ExportReplacesTheWholeDirectoryOrNothing) {
   EXPECT_TRUE(fs::exists(dir / io::kPackageCSourceFile));
   write_package(dir, 80.0);
   EXPECT_FALSE(fs::exists(dir / io::kPackageCSourceFile));
+}
+
+/// The probe's reproduction: during back-to-back exports, readers opened model.bin and
+/// manifest.json by path one after the other and 35 of 482 read the two from different exports
+/// (refused as a manifest of another model). A writer loops exports of two models (70 and 90 kg)
+/// while this thread loops reads: every read must succeed and be one export (mass and manifest
+/// agree, which read_controller_package checks).
+TEST(PackageIntegrity, ReadersNeverSeeTwoExportsMixedDuringBackToBackExports) {
+  TempDir tmp;
+  const fs::path dir = tmp / "pkg";
+  write_package(dir, 70.0);
+  std::atomic<bool> done{false};
+  std::atomic<int> exports{0};
+  std::thread writer([&] {
+    for (int i = 0; i < 2000 && !done; ++i) {
+      write_package(dir, i % 2 == 0 ? 90.0 : 70.0);
+      ++exports;
+    }
+  });
+  int reads = 0;
+  std::vector<std::string> failures;
+  // Reads are much quicker than exports (which flush to disk): read on until 40 exports have
+  // overlapped them (bounded in time and count).
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (exports < 40 && reads < 200000 && std::chrono::steady_clock::now() < until) {
+    try {
+      const io::LoadedPackage p = io::read_controller_package(dir);
+      const double mass = p.model->user_mass_kg;
+      if (mass != 70.0 && mass != 90.0) failures.push_back("mass " + std::to_string(mass));
+    } catch (const std::exception& e) {
+      failures.push_back(e.what());
+    }
+    ++reads;
+  }
+  done = true;
+  writer.join();
+  EXPECT_GE(exports.load(), 20) << "too few exports overlapped the reads to test anything";
+  EXPECT_TRUE(failures.empty()) << failures.size() << " of " << reads << " reads failed, first: "
+                                << failures.front();
 }
 
 TEST(PackageIntegrity, ADirectoryThatIsNotAPackageIsNeverReplaced) {

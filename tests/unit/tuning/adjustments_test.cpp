@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "legtune/core/gait_model.hpp"
+#include "legtune/core/phase.hpp"
 #include "legtune/core/units.hpp"
 #include "legtune/data/synthetic.hpp"
 #include "legtune/fit/sit_stand_fit.hpp"
@@ -105,6 +107,32 @@ TEST(SitStandScale, DirectionsMeetAtStandingWithoutAJump) {
   const fit::SitStandTorqueScale same = fit::blended_sit_stand_scale(10, 10);
   EXPECT_TRUE(same.sit_to_stand.isApproxToConstant(1.1));
   EXPECT_TRUE(same.stand_to_sit.isApproxToConstant(1.1));
+}
+
+/// The bump must be back to zero by the end of the cycle: the knee's reference wraps from s = 1 to
+/// the next stride's s = 0 at heel strike, where the bump is zero (stance). Brute force over
+/// knee trajectories peaking late in swing and over toe-offs: the step across the wrap is no
+/// larger than the largest step between neighbouring samples inside the cycle, and so is every
+/// sample of the last tenth of a percent (no jump at heel strike).
+TEST(SwingFlexion, TheBumpIsContinuousAcrossHeelStrike) {
+  int cases = 0;
+  for (double peak = 0.70; peak <= 0.985; peak += 0.015) {
+    for (double toe_off = 0.55; toe_off <= 0.68; toe_off += 0.03) {
+      Curve knee;
+      for (int k = 0; k < kN; ++k) {
+        const double s = phase_at(static_cast<std::size_t>(k));
+        knee[k] = 0.6 * std::exp(-std::pow((s - peak) / 0.08, 2));  // one late swing peak
+      }
+      const Curve psi = swing_flexion_offset(knee, toe_off, 15.0);
+      double interior = 0.0;
+      for (int k = 1; k < kN; ++k) interior = std::max(interior, std::abs(psi[k] - psi[k - 1]));
+      const double across = std::abs(psi[kN - 1] - psi[0]);
+      EXPECT_LE(across, interior + 1e-12) << "peak " << peak << " toe-off " << toe_off;
+      EXPECT_EQ(psi[0], 0.0);
+      ++cases;
+    }
+  }
+  EXPECT_GT(cases, 50);
 }
 
 }  // namespace
