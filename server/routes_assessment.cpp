@@ -1,4 +1,5 @@
 #include <array>
+#include <mutex>
 #include <optional>
 #include <random>
 #include <vector>
@@ -22,6 +23,13 @@ namespace {
 constexpr int kMaxTrials = 20;
 constexpr double kMaxOutcomeSeconds = 3600.0;
 constexpr const char* kPresentations[] = {"first", "second"};
+
+/// Recording a trial and revealing read the assessment, check it, then write: one at a time, so a
+/// trial is never stored after the reveal that summarised the assessment without it.
+std::mutex& assessment_writes() {
+  static std::mutex mutex;
+  return mutex;
+}
 
 std::string trial_name(int index, std::size_t presentation) {
   return "trial-" + std::to_string(index) + "-" + kPresentations[presentation];
@@ -176,6 +184,13 @@ json create(ApiContext& ctx, const httplib::Request& req, httplib::Response& res
   require_in_range("trials", static_cast<double>(trials), 1, kMaxTrials);
   a.a = resolve_profile(ctx, patient.id, a.profile_a, "profile_a");
   a.b = resolve_profile(ctx, patient.id, a.profile_b, "profile_b");
+  // A profile the data cannot realise (a sit-stand preset on walking-only data) would fail at its
+  // trial's export, in front of the patient, and so unblind the assessment: refused now.
+  ctx.baseline.require_ready();
+  for (const auto& [profile, field] : {std::pair{&a.a, "profile_a."}, std::pair{&a.b, "profile_b."}}) {
+    if (const auto unfitted = ctx.baseline.session().find_unfitted(profile->parameters))
+      throw_violation(*unfitted, field);
+  }
   const auto orders =
       assess::blinded_orders(static_cast<std::size_t>(trials), std::random_device{}());
   for (std::size_t i = 0; i < orders.size(); ++i)
@@ -188,6 +203,7 @@ json create(ApiContext& ctx, const httplib::Request& req, httplib::Response& res
 
 json export_trial(ApiContext& ctx, const httplib::Request& req) {
   const PatientRecord patient = require_patient(ctx, req);
+  std::lock_guard lock(assessment_writes());  // not between an abandon's check and its write
   AssessmentRecord a = require_assessment(ctx, req, patient.id);
   const TrialRecord& trial = require_trial(a, req);
   require_open(a);
@@ -258,6 +274,7 @@ void keep_correction(TrialRecord& trial, bool replace) {
 
 json record_trial(ApiContext& ctx, const httplib::Request& req) {
   const PatientRecord patient = require_patient(ctx, req);
+  std::lock_guard lock(assessment_writes());
   AssessmentRecord a = require_assessment(ctx, req, patient.id);
   TrialRecord& trial = require_trial(a, req);
   require_open(a);
@@ -282,8 +299,9 @@ json record_trial(ApiContext& ctx, const httplib::Request& req) {
 
 json abandon(ApiContext& ctx, const httplib::Request& req) {
   const PatientRecord patient = require_patient(ctx, req);
-  AssessmentRecord a = require_assessment(ctx, req, patient.id);
   require_known_keys(parse_body(req.body), {});
+  std::lock_guard lock(assessment_writes());
+  AssessmentRecord a = require_assessment(ctx, req, patient.id);
   if (!a.revealed_utc.empty())
     throw_conflict(
         {{"error", "The assessment has been revealed: it is complete and stays as it is."},
@@ -299,6 +317,9 @@ json abandon(ApiContext& ctx, const httplib::Request& req) {
 
 json reveal(ApiContext& ctx, const httplib::Request& req) {
   const PatientRecord patient = require_patient(ctx, req);
+  // Read and checked before anything is revealed: a malformed request must not end the blinding.
+  require_known_keys(parse_body(req.body), {});
+  std::lock_guard lock(assessment_writes());
   AssessmentRecord a = require_assessment(ctx, req, patient.id);
   if (!a.abandoned_utc.empty())
     throw_conflict({{"error", "The assessment was abandoned: it cannot be revealed."},
