@@ -203,7 +203,7 @@ json create(ApiContext& ctx, const httplib::Request& req, httplib::Response& res
 
 json export_trial(ApiContext& ctx, const httplib::Request& req) {
   const PatientRecord patient = require_patient(ctx, req);
-  std::lock_guard lock(assessment_writes());  // not between an abandon's check and its write
+  std::lock_guard writes(assessment_writes());  // not between an abandon's check and write
   AssessmentRecord a = require_assessment(ctx, req, patient.id);
   const TrialRecord& trial = require_trial(a, req);
   require_open(a);
