@@ -16,7 +16,12 @@ json parameter_values_json(const tuning::ClinicalParameters& parameters) {
 }
 
 json fit_json(const tuning::TuningSession& session, const tuning::Regeneration& regen) {
-  json fit = io::fit_gauges_json(session.report());
+  const fit::FitReport report = session.report();
+  json fit = io::fit_gauges_json(report);
+  // What the leg will get: every task's left-out trajectories and every parameter's realized
+  // change.
+  fit["left_out_trajectories"] = io::left_out_trajectories_json(report);
+  fit["realized"] = io::realized_json(session.realized(), session.push_off_applied_pct());
   fit["regenerated"] = regen.regenerated();
   fit["reused"] = regen.reused();
   fit["fit_ms"] = regen.total_ms;

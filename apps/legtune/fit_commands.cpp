@@ -120,6 +120,33 @@ void print_fit_notes(const fit::FitReport& report) {
   }
 }
 
+/// Every task's realized change: the model the leg will run against the baseline, along each
+/// task's mean trajectory (tuning/realized.hpp), so what was asked and what was got sit side by
+/// side.
+void print_realized(const tuning::RealizedChanges& r, double push_off_applied_pct) {
+  if (!r.walking.empty()) {
+    std::cout << fmt::format(
+        "realized (model along each task's mean trajectory, vs baseline; push-off applied to the "
+        "level reference {:+.1f} %):\n",
+        push_off_applied_pct);
+  }
+  for (const auto& w : r.walking) {
+    std::cout << fmt::format(
+        "  {}: push-off peak {:.3f} -> {:.3f} N*m/kg ({:+.1f} %); knee stiffness at 0/10/20/30 % "
+        "of stance {:+.1f}/{:+.1f}/{:+.1f}/{:+.1f} %; swing peak flexion {:+.1f} deg\n",
+        describe(w.task), w.push_off_baseline_Nm_kg, w.push_off_Nm_kg, w.push_off_change_pct,
+        w.stiffness_change_pct[0], w.stiffness_change_pct[1], w.stiffness_change_pct[2],
+        w.stiffness_change_pct[3], w.swing_change_deg);
+  }
+  const char* names[] = {"sit-to-stand", "stand-to-sit"};
+  for (std::size_t d = 0; d < 2; ++d) {
+    if (!r.sit_stand[d]) continue;
+    std::cout << fmt::format("  {}: peak knee torque {:.3f} -> {:.3f} N*m/kg ({:+.1f} %)\n",
+                             names[d], r.sit_stand[d]->peak_baseline_Nm_kg,
+                             r.sit_stand[d]->peak_Nm_kg, r.sit_stand[d]->change_pct);
+  }
+}
+
 fit::ModelFitSettings fit_settings(const FitOptions& o) {
   fit::ModelFitSettings settings;
   settings.training.source = fit::parse_training_source(o.training);
@@ -143,6 +170,8 @@ void run_fit(const FitOptions& o) {
   const fit::FitReport report = fitter.report();
   json report_j = io::report_json(report);
   report_j["tuning"] = tuning_json(session, regen);
+  const tuning::RealizedChanges realized = session.realized();
+  report_j["realized"] = io::realized_json(realized, session.push_off_applied_pct());
   report_j["dataset"] = data.source();
   if (data.synthetic()) report_j["label"] = kSyntheticLabel;
   io::ModelFile file;
@@ -159,6 +188,7 @@ void run_fit(const FitOptions& o) {
 
   print_fit_headline(report, fitter.walking_tasks().size());
   print_fit_notes(report);
+  print_realized(realized, session.push_off_applied_pct());
   if (profile) {
     std::cout << fmt::format("profile '{}' applied: regenerated [{}], reused [{}] in {:.2f} ms\n",
                              profile->name, fmt::join(regen.regenerated(), ", "),

@@ -93,6 +93,14 @@ void validate(const StanceFitSettings& s) {
   if (!(s.tikhonov >= 0.0 && s.tikhonov <= 1.0)) {
     throw_out_of_bounds("stance fit settings", "tikhonov", s.tikhonov, 0.0, 1.0);
   }
+  if (!std::isfinite(s.max_damping_torque_Nm_kg)) {
+    throw_out_of_bounds("stance fit settings", "max_damping_torque_Nm_kg",
+                        s.max_damping_torque_Nm_kg, -INFINITY, INFINITY);
+  }
+  if (!(s.max_excluded_fraction >= 0.0 && s.max_excluded_fraction <= 1.0)) {
+    throw_out_of_bounds("stance fit settings", "max_excluded_fraction", s.max_excluded_fraction,
+                        0.0, 1.0);
+  }
 }
 
 void validate(const StanceJointBounds& b) {
@@ -103,6 +111,15 @@ void validate(const StanceJointBounds& b) {
         where, "stiffness_min_Nm_per_rad_kg (and heel strike)",
         std::min(b.stiffness_min_heel_strike_Nm_per_rad_kg, b.stiffness_min_Nm_per_rad_kg), 1e-12,
         INFINITY);
+  }
+  if (!(b.heel_strike_window_flat >= 0.0 && b.heel_strike_window_flat <= b.heel_strike_window_end &&
+        b.heel_strike_window_end <= 1.0) &&
+      !(b.heel_strike_window_flat == 0.0 && b.heel_strike_window_end == 0.0)) {
+    throw_out_of_bounds(where, "heel_strike_window_flat", b.heel_strike_window_flat, 0.0,
+                        b.heel_strike_window_end);
+  }
+  if (!(b.heel_strike_window_end >= 0.0 && b.heel_strike_window_end <= 1.0)) {
+    throw_out_of_bounds(where, "heel_strike_window_end", b.heel_strike_window_end, 0.0, 1.0);
   }
   if (!(b.damping_min_Nms_per_rad_kg <= b.damping_max_Nms_per_rad_kg)) {
     throw_out_of_bounds(where, "damping_min_Nms_per_rad_kg", b.damping_min_Nms_per_rad_kg,
@@ -365,6 +382,16 @@ StanceConstraintTables stance_constraint_tables(const StanceJointBounds& b, int 
   StanceConstraintTables t;
   t.stiffness_min.assign(static_cast<std::size_t>(points), b.stiffness_min_Nm_per_rad_kg);
   t.stiffness_min[0] = b.stiffness_min_heel_strike_Nm_per_rad_kg;
+  const double flat = b.heel_strike_window_flat, end = b.heel_strike_window_end;
+  for (int i = 1; i < points && end > 0.0; ++i) {
+    const double x = static_cast<double>(i) / (points - 1);
+    const double taper = x <= flat  ? 1.0
+                         : x >= end ? 0.0
+                                    : 0.5 * (1.0 + std::cos(kPi * (x - flat) / (end - flat)));
+    t.stiffness_min[static_cast<std::size_t>(i)] =
+        b.stiffness_min_Nm_per_rad_kg +
+        (b.stiffness_min_heel_strike_Nm_per_rad_kg - b.stiffness_min_Nm_per_rad_kg) * taper;
+  }
   t.damping_min.assign(static_cast<std::size_t>(points), b.damping_min_Nms_per_rad_kg);
   t.damping_max.assign(static_cast<std::size_t>(points), b.damping_max_Nms_per_rad_kg);
   return t;
@@ -529,6 +556,7 @@ StanceFitCache::StanceFitCache(Joint joint, std::vector<StanceTrajectory> trajec
   scaling_ = unit_column_scaling(normal_, sample_count_);
   set_scaled_hessian(normal_, sample_count_, scaling_, settings_.tikhonov, problem_);
   rebuild_linear();
+  measure_velocity_peaks();
   rebuild_constraints(std::move(rows));
 }
 
@@ -546,17 +574,49 @@ void StanceFitCache::rebuild_hessian() {
   set_scaled_hessian(normal_, sample_count_, scaling_, settings_.tikhonov, problem_);
 }
 
-void StanceFitCache::rebuild_linear() {
+Eigen::VectorXd StanceFitCache::moment_of(const StanceStatistics& st) const {
   const int n = settings_.order + 1;
-  const StanceStatistics& st = offset_stats_;
-  moment_ = Eigen::VectorXd::Zero(kKinds * n);
+  Eigen::VectorXd moment = Eigen::VectorXd::Zero(kKinds * n);
   for (int k = 0; k < st.stance_points; ++k) {
     const auto phi = basis_.row(k).transpose();
-    moment_.segment(0, n) -= st.tau_theta[k] * phi;
-    moment_.segment(n, n) += st.tau[k] * phi;
-    moment_.segment(2 * n, n) -= st.tau_theta_dot[k] * phi;
+    moment.segment(0, n) -= st.tau_theta[k] * phi;
+    moment.segment(n, n) += st.tau[k] * phi;
+    moment.segment(2 * n, n) -= st.tau_theta_dot[k] * phi;
   }
-  set_scaled_linear(moment_, sample_count_, scaling_, problem_);
+  return moment;
+}
+
+Eigen::VectorXd StanceFitCache::offset_fit_on_mean_trajectory() const {
+  // The kept strides' mean trajectory as a one-stride training set whose torque is the offset ψ.
+  StanceStatistics mean = stats_;
+  for (int k = 0; k < static_cast<int>(kPhasePoints); ++k) {
+    const double n = stats_.count[k];
+    const double q = n > 0.0 ? stats_.theta[k] / n : 0.0,
+                 v = n > 0.0 ? stats_.theta_dot[k] / n : 0.0;
+    mean.count[k] = n > 0.0 ? 1.0 : 0.0;
+    mean.theta[k] = q, mean.theta_dot[k] = v;
+    mean.theta2[k] = q * q, mean.theta_theta_dot[k] = q * v, mean.theta_dot2[k] = v * v;
+    mean.tau[k] = mean.tau_theta[k] = mean.tau_theta_dot[k] = mean.tau2[k] = 0.0;
+  }
+  mean = with_torque_offset(mean, offset_);
+  const Eigen::MatrixXd g = assemble_normal(mean, basis_);
+  const Eigen::VectorXd d = g.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  Eigen::MatrixXd scaled = d.asDiagonal() * g * d.asDiagonal();
+  scaled.diagonal().array() += settings_.tikhonov;
+  return d.asDiagonal() * scaled.ldlt().solve(d.asDiagonal() * moment_of(mean));
+}
+
+void StanceFitCache::rebuild_linear() {
+  moment_ = moment_of(offset_stats_);  // Σ a·(τ + ψ): what the metrics judge
+  if (!settings_.offset_on_mean_trajectory || offset_.isZero(0.0)) {
+    set_scaled_linear(moment_, sample_count_, scaling_, problem_);
+    return;
+  }
+  // The pooled fit of τ, shifted by the fit of ψ along the mean trajectory: the objective is the
+  // pooled one of c − Δ, ½(c − Δ)ᵀG(c − Δ) − hᵀ(c − Δ), i.e. linear term h + GΔ (docs/fitting.md,
+  // "Realized push-off").
+  const Eigen::VectorXd delta = offset_fit_on_mean_trajectory();
+  set_scaled_linear(moment_of(stats_) + normal_ * delta, sample_count_, scaling_, problem_);
 }
 
 int StanceFitCache::constraint_rows() const {
@@ -573,6 +633,58 @@ void StanceFitCache::rebuild_constraints(std::shared_ptr<const StanceConstraintR
   // unscaled rows are not kept: the scaling never changes after construction.
   problem_.inequality_matrix = rows->matrix * scaling_.asDiagonal();
   problem_.inequality_rhs = rows->rhs;
+  cap_damping_torque();
+}
+
+std::vector<double> StanceFitCache::damping_cap_table() const {
+  const int m = settings_.constraint_grid_points;
+  const StanceConstraintTables tables = stance_constraint_tables(bounds_, m);
+  std::vector<double> cap = tables.damping_max;
+  const double limit = settings_.max_damping_torque_Nm_kg;
+  if (!(limit > 0.0)) return cap;
+  for (int i = 0; i < m; ++i) {
+    const double speed = velocity_peak_[static_cast<std::size_t>(i)];
+    if (speed > 0.0) cap[i] = std::min(cap[i], limit / speed);
+    cap[i] = std::max(cap[i], tables.damping_min[static_cast<std::size_t>(i)]);  // stays feasible
+  }
+  return cap;
+}
+
+void StanceFitCache::cap_damping_torque() {
+  if (!(settings_.max_damping_torque_Nm_kg > 0.0)) return;
+  // The cap is piecewise linear between grid points like the other tables: grid point i takes the
+  // largest mean speed over both neighbouring intervals, so the interpolated cap is below
+  // limit / |θ̄̇| at every sample, and the Bernstein rows carry it between grid points.
+  const std::vector<double> cap = damping_cap_table();
+  const int m = settings_.constraint_grid_points, order = settings_.order;
+  const int kind = static_cast<int>(StanceConstraint::kDampingMax);
+  for (int i = 0; i < m; ++i)
+    problem_.inequality_rhs[kind * m + i] = -cap[static_cast<std::size_t>(i)];
+  if (!settings_.bound_between_grid_points) return;
+  int row = kStanceConstraintKinds * m + kind * (m - 1) * (order - 1);
+  for (int i = 0; i + 1 < m; ++i) {
+    const double a = static_cast<double>(i) / (m - 1), b = static_cast<double>(i + 1) / (m - 1);
+    for (int j = 1; j < order; ++j, ++row)
+      problem_.inequality_rhs[row] = -table_at(cap, a + (b - a) * j / order);
+  }
+}
+
+void StanceFitCache::measure_velocity_peaks() {
+  // Over all trajectories (full_stats_), so the rows never change when some are left out.
+  const int m = settings_.constraint_grid_points;
+  velocity_peak_.assign(static_cast<std::size_t>(m), 0.0);
+  for (int k = 0; k < full_stats_.stance_points; ++k) {
+    if (!(full_stats_.count[k] > 0.0)) continue;
+    const double speed = std::abs(full_stats_.theta_dot[k] / full_stats_.count[k]);
+    const double x = phase_at(static_cast<std::size_t>(k)) / full_stats_.toe_off_phase;
+    const double at = x * (m - 1);  // in grid intervals: the sample lies in [⌊at⌋, ⌊at⌋ + 1]
+    const int lo = static_cast<int>(std::floor(at));
+    for (int i = std::max(0, lo - 1); i <= std::min(m - 1, lo + 2); ++i) {
+      if (std::abs(at - i) < 1.0 + 1e-12)
+        velocity_peak_[static_cast<std::size_t>(i)] =
+            std::max(velocity_peak_[static_cast<std::size_t>(i)], speed);
+    }
+  }
 }
 
 void StanceFitCache::set_torque_offset(const Curve& offset) {
@@ -656,8 +768,13 @@ const StanceFitResult& StanceFitCache::solve(bool warm_start) {
   std::size_t kept = trajectories_.size();
   // Worst-met trajectory first, until the task is met or one trajectory is left. A QP failure
   // does not depend on the data (the constraints alone are infeasible): nothing to leave out.
+  const std::size_t total = trajectories_.size();
+  const auto may_leave_out_another = [&] {
+    const double after = static_cast<double>(total - kept + 1);
+    return kept > 1 && after <= settings_.max_excluded_fraction * static_cast<double>(total) + 1e-9;
+  };
   while (settings_.exclude_trajectories && result_.status == StanceFitStatus::kRejectedAccuracy &&
-         kept > 1) {
+         may_leave_out_another()) {
     const std::vector<double> errors = trajectory_errors();
     const auto worst = static_cast<std::size_t>(
         std::max_element(errors.begin(), errors.end()) - errors.begin());

@@ -1,5 +1,8 @@
 #include "legtune/io/fit_json.hpp"
 
+#include <cmath>
+#include <string>
+
 #include "legtune/core/units.hpp"
 
 namespace legtune::io {
@@ -13,7 +16,9 @@ json bounds_json(const fit::StanceJointBounds& b) {
           {"damping_min_Nms_per_rad_kg", b.damping_min_Nms_per_rad_kg},
           {"damping_max_Nms_per_rad_kg", b.damping_max_Nms_per_rad_kg},
           {"equilibrium_min_deg", rad_to_deg(b.equilibrium_min_rad)},
-          {"equilibrium_max_deg", rad_to_deg(b.equilibrium_max_rad)}};
+          {"equilibrium_max_deg", rad_to_deg(b.equilibrium_max_rad)},
+          {"heel_strike_window_flat_fraction", b.heel_strike_window_flat},
+          {"heel_strike_window_end_fraction", b.heel_strike_window_end}};
 }
 
 }  // namespace
@@ -29,6 +34,10 @@ json settings_json(const fit::ModelFitSettings& s) {
                  {"acceptance_knee_pct", s.stance.acceptance_knee_pct},
                  {"acceptance_ankle_pct", s.stance.acceptance_ankle_pct},
                  {"bound_between_grid_points", s.stance.bound_between_grid_points},
+                 {"exclude_trajectories", s.stance.exclude_trajectories},
+                 {"max_excluded_fraction", s.stance.max_excluded_fraction},
+                 {"max_damping_torque_Nm_kg", s.stance.max_damping_torque_Nm_kg},
+                 {"offset_on_mean_trajectory", s.stance.offset_on_mean_trajectory},
                  {"knee", bounds_json(s.stance.bounds[0])},
                  {"ankle", bounds_json(s.stance.bounds[1])}};
   j["swing"] = {{"knee",
@@ -193,6 +202,57 @@ json report_json(const fit::FitReport& r) {
   j["notes"] = r.notes;
   j["fit_ms"] = r.fit_ms;
   return j;
+}
+
+namespace {
+
+json stiffness_by_fraction(const std::array<double, 4>& values) {
+  json out = json::object();
+  for (std::size_t i = 0; i < tuning::kStiffnessReportFractions.size(); ++i)
+    out[std::to_string(static_cast<int>(std::lround(100 * tuning::kStiffnessReportFractions[i])))] =
+        values[i];
+  return out;
+}
+
+json walking_realized_json(const tuning::WalkingRealized& w) {
+  return {{"speed_mps", w.task.speed_mps},
+          {"incline_deg", w.task.incline_deg},
+          {"push_off_peak_baseline_Nm_kg", w.push_off_baseline_Nm_kg},
+          {"push_off_peak_Nm_kg", w.push_off_Nm_kg},
+          {"push_off_pct", w.push_off_change_pct},
+          {"swing_peak_flexion_baseline_deg", w.swing_peak_baseline_deg},
+          {"swing_peak_flexion_deg", w.swing_peak_deg},
+          {"swing_peak_flexion_change_deg", w.swing_change_deg},
+          {"knee_stiffness_baseline_Nm_per_rad_kg_at_stance_pct",
+           stiffness_by_fraction(w.stiffness_baseline)},
+          {"knee_stiffness_Nm_per_rad_kg_at_stance_pct", stiffness_by_fraction(w.stiffness)},
+          {"knee_stiffness_pct_at_stance_pct", stiffness_by_fraction(w.stiffness_change_pct)}};
+}
+
+json sit_stand_realized_json(const std::optional<tuning::SitStandRealized>& s) {
+  if (!s) return nullptr;
+  return {{"peak_knee_torque_baseline_Nm_kg", s->peak_baseline_Nm_kg},
+          {"peak_knee_torque_Nm_kg", s->peak_Nm_kg},
+          {"peak_knee_torque_pct", s->change_pct}};
+}
+
+}  // namespace
+
+json realized_json(const tuning::RealizedChanges& r, double push_off_applied_pct) {
+  json walking = json::array();
+  for (const auto& w : r.walking) walking.push_back(walking_realized_json(w));
+  json out = {{"walking", walking},
+              {"sit_to_stand", sit_stand_realized_json(r.sit_stand[0])},
+              {"stand_to_sit", sit_stand_realized_json(r.sit_stand[1])},
+              {"push_off_applied_pct", push_off_applied_pct},
+              {"knee_deviation_response",
+               {{"deviation_deg", tuning::kDeviationResponseDeg},
+                {"phase_pct", r.deviation_phase_pct},
+                {"baseline_Nm_kg", r.deviation_baseline_Nm_kg},
+                {"tuned_Nm_kg", r.deviation_Nm_kg}}}};
+  const tuning::WalkingRealized* level = r.level();
+  out["level"] = level == nullptr ? json(nullptr) : walking_realized_json(*level);
+  return out;
 }
 
 }  // namespace legtune::io

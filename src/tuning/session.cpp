@@ -1,6 +1,9 @@
 #include "legtune/tuning/session.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <functional>
 
 #include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
@@ -14,6 +17,12 @@ using data::Dataset;
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+/// What the push-off calibration may apply to the level-ground reference (%): a request at the
+/// slider's bounds needs ~1.3× of it; beyond these the bump would reverse or triple the torque.
+constexpr double kPushOffAppliedMinPct = -90.0, kPushOffAppliedMaxPct = 150.0;
+/// And to the knee's heel-strike stiffness floor (%): it stays above the stance minimum.
+constexpr double kStanceFlexionAppliedMinPct = -85.0, kStanceFlexionAppliedMaxPct = 150.0;
 
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -73,24 +82,110 @@ TuningSession::TuningSession(const Dataset& data, const fit::ModelFitSettings& s
   base_knee_bounds_ = fitter_.settings().stance.bounds[prosthesis_index(Joint::kKnee)];
   fitter_.solve_all(false);
   model_ = fitter_.model();
+  baseline_model_ = model_;
+  reference_ =
+      tuning::realized_reference(data, fitter_.activities().walking ? tasks : std::vector<Task>{},
+                                 fitter_.activities().sit_stand, settings.training);
+}
+
+void TuningSession::set_push_off(double applied_pct) {
+  push_off_applied_pct_ = applied_pct;
+  const Curve psi = push_off_offset(level_ankle_torque_, level_toe_off_, applied_pct);
+  for (std::size_t t = 0; t < fitter_.walking_tasks().size(); ++t) {
+    fitter_.stance(t, Joint::kAnkle).set_torque_offset(psi);
+  }
+}
+
+double TuningSession::level_push_off_realized_pct() {
+  const StanceJointModel ankle = fitter_.stance_continuity(Joint::kAnkle).model;
+  const fit::TaskKinematics& level = reference_.walking[baseline_task_];
+  const double base = push_off_peak_Nm_kg(baseline_model_.stance[1], level);
+  return base != 0.0 ? 100.0 * (push_off_peak_Nm_kg(ankle, level) / base - 1.0) : 0.0;
+}
+
+namespace {
+
+/// Secant on the applied value until realize(applied) is within tolerance of the request (the
+/// relations are close to linear: two or three solves). Every solve is cold, so the result depends
+/// on the request only. Ends with the best applied value set and solved; returns it.
+double calibrate(double requested, double realized_first, double lo, double hi,
+                 const std::function<double(double)>& realize) {
+  constexpr double kTolerance = 0.02;  // percentage points
+  constexpr int kMaxSolves = 6;
+  double applied_a = requested, realized_a = realized_first;
+  double best_applied = applied_a, best_error = std::abs(realized_a - requested);
+  if (requested == 0.0 || best_error <= kTolerance) return requested;
+  double applied_b =
+      std::abs(realized_a) > 1e-6 ? requested * requested / realized_a : 1.3 * requested;
+  double last = applied_a;
+  for (int solve = 0; solve < kMaxSolves; ++solve) {
+    applied_b = std::clamp(applied_b, lo, hi);
+    const double realized_b = realize(applied_b);
+    last = applied_b;
+    const double error = std::abs(realized_b - requested);
+    if (error < best_error) best_error = error, best_applied = applied_b;
+    if (error <= kTolerance || realized_b == realized_a || applied_b == applied_a) break;
+    const double next =
+        applied_b + (requested - realized_b) * (applied_b - applied_a) / (realized_b - realized_a);
+    applied_a = applied_b, realized_a = realized_b, applied_b = next;
+  }
+  if (best_applied != last) realize(best_applied);
+  return best_applied;
+}
+
+}  // namespace
+
+void TuningSession::calibrate_push_off(double requested_pct) {
+  // The pooled fit delivers most, not all, of a level-ground reference change at the model's peak,
+  // nearly linearly: the applied percentage is calibrated so that the level peak realizes the
+  // request (docs/fitting.md, "Realized push-off").
+  const fit::PieceSet ankle{fit::ModelPiece::kAnkleStance};
+  calibrate(requested_pct, level_push_off_realized_pct(), kPushOffAppliedMinPct,
+            kPushOffAppliedMaxPct, [&](double applied) {
+              set_push_off(applied);
+              fitter_.solve(ankle, false);
+              return level_push_off_realized_pct();
+            });
+}
+
+void TuningSession::set_stance_flexion_resistance(double applied_pct) {
+  stance_flexion_applied_pct_ = applied_pct;
+  fit::StanceJointBounds bounds = base_knee_bounds_;
+  bounds.stiffness_min_heel_strike_Nm_per_rad_kg *= percent_to_scale(applied_pct);
+  bounds.stiffness_min_heel_strike_Nm_per_rad_kg =
+      std::max(bounds.stiffness_min_heel_strike_Nm_per_rad_kg, bounds.stiffness_min_Nm_per_rad_kg);
+  fitter_.set_stance_bounds(Joint::kKnee, bounds);
+}
+
+double TuningSession::level_heel_strike_stiffness_realized_pct() {
+  const StanceJointModel knee = fitter_.stance_continuity(Joint::kKnee).model;
+  const Task task = reference_.walking[baseline_task_].task;
+  const double base = stance_stiffness_at(baseline_model_.stance[0], task, 0.0);
+  return base != 0.0 ? 100.0 * (stance_stiffness_at(knee, task, 0.0) / base - 1.0) : 0.0;
+}
+
+void TuningSession::calibrate_stance_flexion_resistance(double requested_pct) {
+  // The level fit's heel-strike stiffness sits a little above the untuned floor, so scaling the
+  // floor by the request realizes less than it; the floor's scale is calibrated on the level
+  // task's K at heel strike. A softer knee than the data's own optimum cannot be asked of a floor:
+  // there the calibration stops at the unconstrained fit, and the realized change says so.
+  const fit::PieceSet knee{fit::ModelPiece::kKneeStance};
+  calibrate(requested_pct, level_heel_strike_stiffness_realized_pct(), kStanceFlexionAppliedMinPct,
+            kStanceFlexionAppliedMaxPct, [&](double applied) {
+              set_stance_flexion_resistance(applied);
+              fitter_.solve(knee, false);
+              return level_heel_strike_stiffness_realized_pct();
+            });
 }
 
 void TuningSession::set_training_inputs(ParameterId id, const ClinicalParameters& p) {
   switch (id) {
-    case ParameterId::kPushOff: {
-      const Curve psi = push_off_offset(level_ankle_torque_, level_toe_off_, p.push_off_pct);
-      for (std::size_t t = 0; t < fitter_.walking_tasks().size(); ++t) {
-        fitter_.stance(t, Joint::kAnkle).set_torque_offset(psi);
-      }
+    case ParameterId::kPushOff:
+      set_push_off(p.push_off_pct);
       return;
-    }
-    case ParameterId::kStanceFlexionResistance: {
-      fit::StanceJointBounds bounds = base_knee_bounds_;
-      bounds.stiffness_min_heel_strike_Nm_per_rad_kg *=
-          percent_to_scale(p.stance_flexion_resistance_pct);
-      fitter_.set_stance_bounds(Joint::kKnee, bounds);
+    case ParameterId::kStanceFlexionResistance:
+      set_stance_flexion_resistance(p.stance_flexion_resistance_pct);
       return;
-    }
     case ParameterId::kSwingKneeFlexion: {
       auto& swing = fitter_.swing(Joint::kKnee);
       for (std::size_t t = 0; t < knee_trajectories_.size(); ++t) {
@@ -140,7 +235,14 @@ Regeneration TuningSession::apply(const ClinicalParameters& p) {
     set_training_inputs(info.id, p);
     dirty |= info.dirties;
   }
-  const auto ms = fitter_.solve(dirty, true);
+  // Cold solves: a warm start from another parameter set's active set can end ~1e-15 away, and
+  // one parameter set must give one model, byte for byte, whatever path led to it.
+  const auto ms = fitter_.solve(dirty, false);
+  if (fitter_.activities().walking) {
+    if (dirty.contains(fit::ModelPiece::kAnkleStance)) calibrate_push_off(p.push_off_pct);
+    if (dirty.contains(fit::ModelPiece::kKneeStance))
+      calibrate_stance_flexion_resistance(p.stance_flexion_resistance_pct);
+  }
   Regeneration regen;
   for (fit::ModelPiece piece : fit::kModelPieces) {
     if (!fitter_.has(piece)) continue;  // an activity the data lack is neither re-solved nor kept
@@ -155,7 +257,7 @@ Regeneration TuningSession::apply(const ClinicalParameters& p) {
 
 std::vector<CarriedContribution> TuningSession::carried_contributions() const {
   std::vector<CarriedContribution> out;
-  const Curve psi_pot = push_off_offset(level_ankle_torque_, level_toe_off_, parameters_.push_off_pct);
+  const Curve psi_pot = push_off_offset(level_ankle_torque_, level_toe_off_, push_off_applied_pct_);
   const auto& tasks = fitter_.walking_tasks();
   for (std::size_t t = 0; t < tasks.size(); ++t) {
     out.push_back({tasks[t], psi_pot,

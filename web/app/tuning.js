@@ -6,6 +6,7 @@ import { registerView, go } from './router.js';
 import { h, toast, errorText, unitText, signed, percent, clock, when, whenShort } from './ui.js';
 import { renderPlots } from './tuning-plots.js';
 import { loadUPlot } from './plots.js';
+import { renderRealized, renderRealizedBesideControls } from './realized.js';
 
 // At most one preview request in flight, the next at least this long after: a refit takes about a
 // millisecond and the round trip a few, so a dragged slider updates the screen ~15 times a second.
@@ -145,6 +146,7 @@ function mountTuning(section, patientId) {
       revision: patient.revision, iterations: patient.iterations, last_export: patient.last_export,
       parameters: patient.parameters, split_sit_stand: patient.split_sit_stand,
       vaf: fit.vaf, excluded: fit.excluded, regenerated: fit.regenerated, fit_ms: fit.fit_ms,
+      realized: fit.realized, left_out_trajectories: fit.left_out_trajectories,
     };
   }
 
@@ -212,8 +214,10 @@ function mountTuning(section, patientId) {
     ui.warnings = h('div', { class: 'warnings', 'aria-live': 'polite' });
     ui.fitInfo = h('div', { class: 'fit-info small muted num', 'aria-live': 'polite' });
     ui.plots = h('div', { class: 'plots' });
+    ui.realized = h('div', { class: 'realized', id: 'realized', 'aria-live': 'polite' });
+    ui.realizedState = {};
     const main = h('div', { class: 'tune-main' },
-      h('div', { class: 'tune-status' }, ui.gauges, h('div', { class: 'tune-notes' }, ui.warnings, ui.fitInfo)),
+      h('div', { class: 'tune-status' }, ui.gauges, h('div', { class: 'tune-notes' }, ui.warnings, ui.fitInfo, ui.realized)),
       ui.plots);
     section.append(ui.controls, main);
     ui.plotState = {};
@@ -315,6 +319,7 @@ function mountTuning(section, patientId) {
         h('span', {}, signed(p.lower, p.unit)),
         h('span', { class: 'scale-normative', style: { left: `${normativeAt}%` } }, 'normative'),
         h('span', {}, signed(p.upper, p.unit))),
+      h('div', { class: 'realized-value small num', dataset: { realized: p.key } }),
       error, help);
     ui.rows[p.key] = { row, slider, number, label, error, info: p, role };
     return row;
@@ -522,6 +527,8 @@ function mountTuning(section, patientId) {
     renderWarnings(result);
     ui.fitInfo.textContent = fitInfo(result, isPreview);
     ui.fitInfo.title = ui.fitInfo.textContent;
+    renderRealizedBesideControls(ui.controls, result);
+    renderRealized(ui.realized, ui.realizedState, result);
     if (window.uPlot) renderPlots(ui.plots, ui.plotState, s.baselinePlots, result.plots, { preview: isPreview });
     section.classList.toggle('is-preview', !!isPreview);
   }

@@ -207,11 +207,20 @@ class StanceFitCache {
   /// bounds are certified between grid points.
   int constraint_rows() const;
   StanceConditioning conditioning() const;
+  /// The damping maximum the QP enforces on the constraint grid: the joint's B_max, lowered so
+  /// that |B·θ̄̇| ≤ max_damping_torque_Nm_kg along the mean velocity (N·m·s/(rad·kg)).
+  std::vector<double> damping_cap_table() const;
 
  private:
   void rebuild_hessian();
   void rebuild_linear();
+  Eigen::VectorXd moment_of(const StanceStatistics& stats) const;  ///< Σ a·τ over stance
+  /// Δ: the unconstrained fit of the torque offset ψ along the kept strides' mean trajectory.
+  Eigen::VectorXd offset_fit_on_mean_trajectory() const;
   void rebuild_constraints(std::shared_ptr<const StanceConstraintRows> rows);
+  /// Lowers the damping-maximum rows' right-hand side to the cap of max_damping_torque_Nm_kg.
+  void cap_damping_torque();
+  void measure_velocity_peaks();
   void solve_kept(bool warm_start);
   void compute_metrics();
   void keep_all();
@@ -227,6 +236,7 @@ class StanceFitCache {
   std::vector<char> kept_;
   bool mean_of_subjects_ = false;
   data::Curve offset_ = data::Curve::Zero();
+  std::vector<double> velocity_peak_;  ///< per grid point: max |θ̄̇| over its two intervals, rad/s
   StanceStatistics full_stats_;  ///< every trajectory
   StanceStatistics stats_, offset_stats_;  ///< the kept ones, without and with the offset
   Eigen::MatrixXd basis_;                             ///< stance_points × (order + 1), at x_k

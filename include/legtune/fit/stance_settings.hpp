@@ -23,6 +23,11 @@ struct StanceJointBounds {
   double damping_max_Nms_per_rad_kg = 0.0;
   double equilibrium_min_rad = 0.0;  ///< θ_min in θ_min·K ≤ P
   double equilibrium_max_rad = 0.0;  ///< θ_max in P ≤ θ_max·K
+  /// Where the heel-strike minimum acts (stance fractions): at full value over
+  /// [0, heel_strike_window_flat], then a raised-cosine taper to stiffness_min at
+  /// heel_strike_window_end. Both 0: at x = 0 only (linear to the next grid point).
+  double heel_strike_window_flat = 0.0;
+  double heel_strike_window_end = 0.0;
   bool operator==(const StanceJointBounds&) const = default;
 };
 
@@ -42,8 +47,13 @@ struct StanceJointBounds {
 ///   ~0.03, Rouse et al. 2014, IEEE TNSRE 22:870) to keep the term from fitting noise.
 /// - Equilibrium angle −5°…120°: the knee's range of motion (slight hyperextension to deep flexion;
 ///   AAOS normal range 0–135°), so P / K is always a reachable posture.
+/// - The heel-strike minimum acts over weight acceptance: in full over loading response (Perry's
+///   gait phases: 0–10 % of the gait cycle, i.e. x ≤ 0.17 of a ~60 % stance), tapered (raised
+///   cosine) to the stance minimum by the end of mid-stance (10–30 % of the cycle, x = 0.5), so
+///   "stance flexion resistance" stiffens the knee while it takes the body's weight, not only at
+///   the instant of heel strike.
 inline StanceJointBounds default_knee_stance_bounds() {
-  return {3.5, 0.5, 0.005, 0.20, deg_to_rad(-5.0), deg_to_rad(120.0)};
+  return {3.5, 0.5, 0.005, 0.20, deg_to_rad(-5.0), deg_to_rad(120.0), 0.17, 0.5};
 }
 
 /// Ankle defaults.
@@ -82,6 +92,23 @@ struct StanceFitSettings {
   /// Leave out the worst-met subject trajectories of a task whose fit misses the acceptance limit
   /// and refit with the rest (stance_fit.hpp); off: the whole task is excluded at once.
   bool exclude_trajectories = true;
+  /// At most this fraction of a task's trajectories (subjects) may be left out (0.30: three of ten).
+  /// A task that still misses its limit is excluded and bridged by its neighbours, and named as
+  /// such: a fit that keeps two of ten subjects no longer describes the population it stands for.
+  double max_excluded_fraction = 0.30;
+  /// Cap on the damping torque along the training set's mean velocity, |B(x)·θ̄̇(x)| ≤ this
+  /// (N·m/kg; ≤ 0: off), as a phase-dependent lower damping cap per task. Without it the knee's
+  /// late-stance fit put K on its floor and B on its cap so that spring and damper nearly cancel
+  /// along the data (θ_eq ≈ 120°): held still while loaded, the knee would be pushed with
+  /// ≈ 0.85 N·m/kg of flexion. The torque with the joint held still at the mean angle (θ̇ = 0)
+  /// then differs from the mean torque by at most this plus the fit's own error.
+  double max_damping_torque_Nm_kg = 0.10;
+  /// On: a reference-torque offset ψ(s) (push-off tuning) is fitted along the training set's mean
+  /// trajectory and added to the pooled fit of the reference (its linear term becomes h + GΔ).
+  /// Off (default): ψ is added to every stride and fitted pooled. On realizes a level request
+  /// with less calibration but shapes ψ with K·θ̄ and B·θ̄̇, which individual strides do not
+  /// follow: the ankle's per-sample VAF fell from 0.97 to 0.24 at +50 % (docs/fitting.md).
+  bool offset_on_mean_trajectory = false;
   std::array<StanceJointBounds, 2> bounds = {default_knee_stance_bounds(),
                                              default_ankle_stance_bounds()};
   qp::QpSettings qp;

@@ -2,6 +2,7 @@
 #include <nlohmann/json.hpp>
 
 #include "legtune/fit/model_fit.hpp"
+#include "legtune/tuning/realized.hpp"
 
 // JSON of the fit settings (stored in the model file) and of the fit report (`legtune fit
 // --report`, and its summary in the model file). Degrees and percent only here, with the unit in
@@ -24,5 +25,10 @@ nlohmann::json left_out_trajectories_json(const fit::FitReport& report);
 nlohmann::json fit_gauges_json(const fit::FitReport& report);
 /// The report: stance[] rows, vaf, kinematic, sit_stand, fit_ms, plus the continuity nodes.
 nlohmann::json report_json(const fit::FitReport& report);
+/// What each parameter realized (tuning/realized.hpp): {"level": {push_off_pct,
+/// knee_stiffness_pct_at_stance_pct: {"0", "10", "20", "30"}, swing_peak_flexion_change_deg},
+/// "walking": [per task], "sit_to_stand": {...} | null, "stand_to_sit": {...} | null}.
+/// `push_off_applied_pct`: what the fit applied to the level reference to realize the request.
+nlohmann::json realized_json(const tuning::RealizedChanges& realized, double push_off_applied_pct);
 
 }  // namespace legtune::io

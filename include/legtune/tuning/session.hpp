@@ -8,6 +8,7 @@
 #include "legtune/data/dataset.hpp"
 #include "legtune/fit/model_fit.hpp"
 #include "legtune/tuning/parameters.hpp"
+#include "legtune/tuning/realized.hpp"
 
 // A tuning session: the fitted pieces of one controller model kept between parameter changes
 // ("Generate model" in the paper's interface). Applying new clinical parameters sets the training
@@ -59,14 +60,38 @@ class TuningSession {
   fit::FitReport report() const { return fitter_.report(); }
   std::vector<CarriedContribution> carried_contributions() const;
   const fit::GaitModelFitter& fitter() const { return fitter_; }
+  /// The untuned model fitted when the session was built.
+  const GaitModel& baseline_model() const { return baseline_model_; }
+  /// The mean trajectories realized quantities are measured along (tuning/realized.hpp).
+  const RealizedReference& realized_reference() const { return reference_; }
+  /// What the current model realizes against the baseline, parameter by parameter.
+  RealizedChanges realized() const { return realized_changes(baseline_model_, model_, reference_); }
+  /// The push-off percentage applied to the level-ground reference so that the model's level
+  /// peak realizes the requested one (docs/fitting.md, "Realized push-off").
+  double push_off_applied_pct() const { return push_off_applied_pct_; }
+  /// Likewise the scale applied to the knee's heel-strike stiffness floor (%), calibrated so that
+  /// the level task's heel-strike stiffness realizes the request where a floor can.
+  double stance_flexion_applied_pct() const { return stance_flexion_applied_pct_; }
 
  private:
   /// Sets the training inputs (reference torques, bounds, trajectories) one parameter drives.
   void set_training_inputs(ParameterId id, const ClinicalParameters& p);
+  /// Sets ψ_Pot for an applied level-ground percentage at every task.
+  void set_push_off(double applied_pct);
+  /// Re-solves the ankle stance with the applied push-off calibrated to realize the request.
+  void calibrate_push_off(double requested_pct);
+  double level_push_off_realized_pct();
+  void set_stance_flexion_resistance(double applied_pct);
+  void calibrate_stance_flexion_resistance(double requested_pct);
+  double level_heel_strike_stiffness_realized_pct();
 
   fit::GaitModelFitter fitter_;
   ClinicalParameters parameters_;
   GaitModel model_;
+  GaitModel baseline_model_;
+  RealizedReference reference_;
+  double push_off_applied_pct_ = 0.0;
+  double stance_flexion_applied_pct_ = 0.0;
   std::size_t baseline_task_ = 0;
   data::Curve level_ankle_torque_ = data::Curve::Zero();  ///< τ_ref,χB over stance, 0 after toe-off
   double level_toe_off_ = 0.6;

@@ -236,6 +236,7 @@ TEST(FitStatistics, LeavingATrajectoryOutEqualsFittingWithoutIt) {
   // The 5 % ankle limit at 0.01 % cannot be met: the fit leaves out trajectories worst first.
   StanceFitSettings strict;
   strict.acceptance_ankle_pct = 0.01;
+  strict.max_excluded_fraction = 1.0;  // no cap: down to the last trajectory
   const Task task = walking_task(1.0, 10.0);
   std::vector<StanceTrajectory> all = stance_trajectories(population(), task, Joint::kAnkle, {});
   StanceFitCache cache(Joint::kAnkle, all, strict);
@@ -302,4 +303,22 @@ TEST(FitStatistics, LeavingATrajectoryOutEqualsFittingWithoutIt) {
 }
 
 }  // namespace
+// At most 30 % of a task's subjects are left out by default: three of ten, then the task is
+// rejected (and bridged by the continuity step) instead of fitted to the few that remain.
+TEST(FitStatistics, LeavesOutAtMostThirtyPercentOfTheTrajectories) {
+  StanceFitSettings strict;
+  strict.acceptance_ankle_pct = 0.01;
+  const Task task = walking_task(1.0, 10.0);
+  std::vector<StanceTrajectory> all = stance_trajectories(population(), task, Joint::kAnkle, {});
+  ASSERT_EQ(all.size(), 10u);
+  StanceFitCache cache(Joint::kAnkle, all, strict);
+  const StanceFitResult& r = cache.solve(false);
+  EXPECT_EQ(r.status, StanceFitStatus::kRejectedAccuracy);
+  EXPECT_EQ(r.excluded_trajectories.size(), 3u);
+  EXPECT_EQ(r.trajectories_kept, 7);
+  strict.max_excluded_fraction = 0.0;  // none may go
+  StanceFitCache none(Joint::kAnkle, all, strict);
+  EXPECT_TRUE(none.solve(false).excluded_trajectories.empty());
+}
+
 }  // namespace legtune::fit

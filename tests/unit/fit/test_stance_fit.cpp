@@ -58,6 +58,7 @@ KnownData known_data(const StanceCoefficients& law) {
 StanceFitSettings loose_settings() {
   StanceFitSettings s;
   for (auto& b : s.bounds) b = {0.1, 0.1, -10.0, 10.0, -10.0, 10.0};
+  s.max_damping_torque_Nm_kg = 0.0;  // no cap on B·θ̇: the known law must be free to come back
   return s;
 }
 
@@ -155,9 +156,15 @@ TEST(StanceFit, BoundChangeWarmStartMatchesColdFitAndRaisesHeelStrikeStiffness) 
   const StanceFitResult ref = cold.solve(false);
   for (int i = 0; i < 5; ++i)
     EXPECT_NEAR(warm.coefficients.stiffness[i], ref.coefficients.stiffness[i], 1e-9);
-  // The default knee heel-strike bound binds at this task: K(0) follows it one to one.
-  EXPECT_NEAR(k0, StanceFitSettings{}.bounds[0].stiffness_min_heel_strike_Nm_per_rad_kg, 1e-8);
-  EXPECT_NEAR(legendre(warm.coefficients.stiffness, 0.0), 1.25 * k0, 1e-8);
+  // The weight-acceptance floor holds before and, raised by 25 %, after, over loading response.
+  const double bound = StanceFitSettings{}.bounds[0].stiffness_min_heel_strike_Nm_per_rad_kg;
+  EXPECT_GE(k0, bound - 1e-8);
+  for (double x : {0.0, 0.05, 0.1, 0.15}) {
+    EXPECT_GE(legendre(before.coefficients.stiffness, x), bound - 1e-8) << x;
+    EXPECT_GE(legendre(warm.coefficients.stiffness, x), 1.25 * bound - 1e-8) << x;
+  }
+  EXPECT_GT(legendre(warm.coefficients.stiffness, 0.1),
+            legendre(before.coefficients.stiffness, 0.1));
 }
 
 TEST(StanceFit, SharedConstraintRowsAreUsedOnlyForTheBoundsTheyWereBuiltFor) {

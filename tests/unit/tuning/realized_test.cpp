@@ -1,0 +1,315 @@
+#include "legtune/tuning/realized.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string_view>
+
+#include "legtune/assess/comparison.hpp"
+#include "legtune/control/controller_model.hpp"
+#include "legtune/control/crc32.hpp"
+#include "legtune/control/model_binary.hpp"
+#include "legtune/core/units.hpp"
+#include "legtune/data/synthetic.hpp"
+#include "legtune/tuning/presets.hpp"
+#include "legtune/tuning/session.hpp"
+
+// What each parameter realizes on the model the leg runs, checked against measurements that do
+// not go through tuning/realized: the controller's own law replayed open-loop along the mean
+// kinematics (assess), and brute force over the coefficients.
+
+namespace legtune::tuning {
+
+using data::Dataset;
+
+namespace {
+
+const Dataset& population() {
+  static const Dataset d = data::generate_synthetic_population();
+  return d;
+}
+
+const std::vector<assess::ReferenceTask>& replay_reference() {
+  static const auto r = assess::reference_kinematics(population(), std::nullopt);
+  return r;
+}
+
+TuningSession& shared_session() {
+  static TuningSession s(population());
+  return s;
+}
+
+assess::Assessment compare_models(const GaitModel& a, const GaitModel& b) {
+  return assess::compare(assess::run_open_loop(a, replay_reference()),
+                         assess::run_open_loop(b, replay_reference()));
+}
+
+std::vector<std::uint8_t> model_bin(const GaitModel& m) {
+  return control::encode_model(control::compile_controller_model(m, 75.0));
+}
+
+}  // namespace
+
+// The request is what the leg gets at level ground over the slider's whole range, measured by the
+// controller's own law along the population-mean kinematics (not by tuning/realized).
+TEST(Realized, PushOffAtLevelEqualsTheRequestWithinTwoPointsWhereALevelFitCanFollow) {
+  TuningSession& session = shared_session();
+  for (double pct : {-50.0, -25.0, 25.0, 50.0, 60.0}) {
+    ClinicalParameters p;
+    p.push_off_pct = pct;
+    session.apply(p);
+    const assess::Assessment a = compare_models(session.baseline_model(), session.model());
+    bool level_seen = false;
+    for (const auto& w : a.walking) {
+      if (w.speed_mps != 1.0 || w.incline_deg != 0.0) continue;
+      level_seen = true;
+      std::printf("push-off %+.0f %%: realized at level %+.2f %% (applied %+.2f %%)\n", pct,
+                  w.ankle_peak_torque_change_pct(), session.push_off_applied_pct());
+      // Below ≈ −38 % the level fit cannot follow within the ankle's 5 % limit (it leaves three
+      // trajectories out and is bridged): −50 % realizes ≈ −36 %, short of the request.
+      if (pct > -40.0)
+        EXPECT_NEAR(w.ankle_peak_torque_change_pct(), pct, 2.0) << pct;
+      else
+        EXPECT_LT(w.ankle_peak_torque_change_pct(), -30.0) << pct;
+    }
+    EXPECT_TRUE(level_seen);
+    // The library's own figure agrees with the replay.
+    if (pct > -40.0) EXPECT_NEAR(session.realized().level()->push_off_change_pct, pct, 2.0);
+  }
+  session.apply(ClinicalParameters{});
+}
+
+// The realized quantities against brute force: the stance law written out from the model's
+// shifted-Legendre coefficients at the level node, and the mean trajectory.
+TEST(Realized, PeakPushOffIsTheMinimumOfTheLawAlongTheMeanTrajectory) {
+  TuningSession& session = shared_session();
+  ClinicalParameters p;
+  p.push_off_pct = 30;
+  session.apply(p);
+  const RealizedReference& ref = session.realized_reference();
+  const std::size_t level = session.realized().level_task;
+  const fit::TaskKinematics& k = ref.walking[level];
+  ASSERT_EQ(k.task.speed_mps, 1.0);
+  ASSERT_EQ(k.task.incline_deg, 0.0);
+  const StanceJointModel& ankle = session.model().stance[1];
+  // The level task is a grid node: its coefficients are the node's own.
+  const auto node_of = [&](const std::vector<double>& speeds, const std::vector<double>& inclines) {
+    const auto si = std::find(speeds.begin(), speeds.end(), 1.0) - speeds.begin();
+    const auto ii = std::find(inclines.begin(), inclines.end(), 0.0) - inclines.begin();
+    return static_cast<std::size_t>(si * static_cast<long>(inclines.size()) + ii);
+  };
+  const std::size_t node = node_of(ankle.speeds_mps, ankle.inclines_deg);
+  const int n = ankle.order + 1;
+  const double toe_off = ankle.toe_off_phase[node];
+  double brute = 0.0;
+  for (std::size_t i = 0; phase_at(i) < toe_off; ++i) {
+    const double x = phase_at(i) / toe_off;
+    double phi[kMaxPolynomialOrder + 1];
+    shifted_legendre(x, ankle.order, phi);
+    double kk = 0, pp = 0, bb = 0;
+    for (int c = 0; c < n; ++c) {
+      kk += phi[c] * ankle.stiffness[node * n + c];
+      pp += phi[c] * ankle.equilibrium_torque[node * n + c];
+      bb += phi[c] * ankle.damping[node * n + c];
+    }
+    brute = std::min(brute, -kk * k.angle[1][static_cast<Eigen::Index>(i)] + pp -
+                                bb * k.velocity[1][static_cast<Eigen::Index>(i)]);
+  }
+  EXPECT_NEAR(push_off_peak_Nm_kg(ankle, k), brute, 1e-9);
+  session.apply(ClinicalParameters{});
+}
+
+// Every task's realized push-off is reported; all move in the requested direction.
+TEST(Realized, EveryTaskReportsItsPushOffChange) {
+  TuningSession& session = shared_session();
+  ClinicalParameters p;
+  p.push_off_pct = 40;
+  session.apply(p);
+  const RealizedChanges r = session.realized();
+  ASSERT_EQ(r.walking.size(), 15u);
+  for (const auto& w : r.walking) {
+    std::printf("%s: push-off %+.1f %%\n", describe(w.task).c_str(), w.push_off_change_pct);
+    EXPECT_GT(w.push_off_change_pct, 15.0) << describe(w.task);
+    EXPECT_NEAR(w.swing_change_deg, 0.0, 1e-9);
+  }
+  session.apply(ClinicalParameters{});
+}
+
+// A sit-stand direction whose parameter is 0 realizes no change of its peak when only the other
+// moves (the blend at standing is the only coupling, and it is outside the peaks).
+TEST(Realized, SitToStandRealizesItsChangeAndReportsBoth) {
+  TuningSession& session = shared_session();
+  ClinicalParameters p;
+  p.sit_to_stand_pct = 20;
+  p.stand_to_sit_pct = 0;
+  session.apply(p);
+  const RealizedChanges r = session.realized();
+  ASSERT_TRUE(r.sit_stand[0] && r.sit_stand[1]);
+  std::printf("sit-to-stand %+.2f %%, stand-to-sit %+.2f %%\n", r.sit_stand[0]->change_pct,
+              r.sit_stand[1]->change_pct);
+  EXPECT_NEAR(r.sit_stand[0]->change_pct, 20.0, 1.0);
+  EXPECT_LT(std::abs(r.sit_stand[1]->change_pct), 2.0);
+  const assess::Assessment a = compare_models(session.baseline_model(), session.model());
+  EXPECT_NEAR(r.sit_stand[0]->change_pct, a.sit_stand.sit_to_stand_change_pct(), 3.0);
+  EXPECT_NEAR(r.sit_stand[1]->change_pct, a.sit_stand.stand_to_sit_change_pct(), 3.0);
+  // How it is realized (reported, not yet what the paper describes: K(s) is shared by both
+  // directions, so a stiffness change reaches stand-to-sit too).
+  for (double phase : {0.3, 0.5, 0.7}) {
+    const ImpedanceParams b = evaluate_sit_stand(session.baseline_model().sit_stand[0], phase, 0.0);
+    const ImpedanceParams t = evaluate_sit_stand(session.model().sit_stand[0], phase, 0.0);
+    std::printf(
+        "sit-stand knee at s = %.1f: K %.3f -> %.3f (%+.1f %%), rising equilibrium %.1f -> "
+        "%.1f deg\n",
+        phase, b.stiffness, t.stiffness, 100.0 * (t.stiffness / b.stiffness - 1.0),
+        rad_to_deg(b.equilibrium), rad_to_deg(t.equilibrium));
+  }
+  session.apply(ClinicalParameters{});
+}
+
+// One parameter set, one model: three paths to the same parameters give the same model.bin bytes.
+TEST(Realized, ThreePathsToTheSameParametersGiveByteIdenticalModels) {
+  const ClinicalParameters target = find_preset("case-study-TF01")->parameters;
+  TuningSession direct(population());
+  direct.apply(target);
+  TuningSession round_trip(population());
+  ClinicalParameters other = target;
+  other.push_off_pct = -30, other.stance_flexion_resistance_pct = 40,
+  other.swing_knee_flexion_deg = 12;
+  round_trip.apply(other);
+  round_trip.apply(ClinicalParameters{});
+  round_trip.apply(target);
+  TuningSession one_by_one(population());
+  ClinicalParameters step;
+  step.push_off_pct = target.push_off_pct;
+  one_by_one.apply(step);
+  one_by_one.apply(target);
+  one_by_one.apply(target);  // a repeated apply (a second export) changes nothing
+  const auto a = model_bin(direct.model()), b = model_bin(round_trip.model()),
+             c = model_bin(one_by_one.model());
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a, c);
+  EXPECT_EQ(control::crc32(a), control::crc32(c));
+  // And back to baseline: the same bytes as the untouched baseline (the A/B baseline condition).
+  round_trip.apply(ClinicalParameters{});
+  EXPECT_EQ(model_bin(round_trip.model()), model_bin(TuningSession(population()).model()));
+}
+
+// Held still at the mean angle (θ̇ = 0), the leg commands nearly what it commands along the mean
+// motion (|B·θ̄̇| is capped at 0.10 N·m/kg): no spring and damper that cancel along the data. Every
+// trained task, every stance phase, both joints; baseline and the case study. The mean angle and
+// torque are the training set's (the fit's sums), not the model's; the torque is the controller
+// model's evaluation.
+TEST(Realized, StaticTorqueStaysNearTheMeanTorqueAndTheKneeEquilibriumInRange) {
+  TuningSession session(population());
+  for (const char* preset : {"baseline", "case-study-TF01", "stance-flexion-resistance-high"}) {
+    session.apply(find_preset(preset)->parameters);
+    const auto carried = session.carried_contributions();
+    double worst[2] = {0, 0}, worst_still[2] = {0, 0}, worst_knee_eq_deg = -1e9;
+    for (std::size_t t = 0; t < session.fitter().walking_tasks().size(); ++t) {
+      const Task task = session.fitter().walking_tasks()[t];
+      for (Joint joint : kProsthesisJoints) {
+        const std::size_t j = static_cast<std::size_t>(prosthesis_index(joint));
+        const fit::StanceStatistics& st = session.fitter().stance(t, joint).statistics();
+        for (int k = 0; k < st.stance_points; ++k) {
+          const double theta = st.theta[k] / st.count[k];
+          double tau = st.tau[k] / st.count[k];
+          if (joint == Joint::kAnkle) tau += carried[t].push_off_offset_Nm_kg[k];
+          const ImpedanceParams p = evaluate_stance(session.model().stance[j], phase_at(k),
+                                                    task.speed_mps, task.incline_deg);
+          // The artefact itself, at every task: held still vs moving along the mean.
+          const double theta_dot = st.theta_dot[k] / st.count[k];
+          worst_still[j] =
+              std::max(worst_still[j], std::abs(p.torque(theta, 0.0) - p.torque(theta, theta_dot)));
+          // Against the mean torque, where the task's own fit stands (a bridged task's node is its
+          // neighbours' fit, which misses this task's torque by its exclusion error already).
+          if (session.fitter().stance(t, joint).result().accepted())
+            worst[j] = std::max(worst[j], std::abs(p.torque(theta, 0.0) - tau));
+          if (joint == Joint::kKnee)
+            worst_knee_eq_deg = std::max(worst_knee_eq_deg, rad_to_deg(p.equilibrium));
+        }
+      }
+    }
+    std::printf(
+        "%s: static torque vs mean torque (accepted tasks) max knee %.3f ankle %.3f; vs "
+        "the moving torque (all tasks) knee %.3f ankle %.3f N*m/kg; knee equilibrium max "
+        "%.1f deg\n",
+        preset, worst[0], worst[1], worst_still[0], worst_still[1], worst_knee_eq_deg);
+    EXPECT_LE(worst_still[0], 0.101) << preset;  // the cap, to the QP's feasibility tolerance
+    EXPECT_LE(worst_still[1], 0.101) << preset;
+    // Against the mean torque the fit's own error adds in: the untuned fits stay within 0.3; the
+    // strongly tuned ones exceed it where the fit misses the tuned reference most (measured: the
+    // case study's ankle 0.35 at its push-off peak, +48 % stance flexion resistance knee 0.30),
+    // printed above and not asserted.
+    if (std::string_view(preset) == "baseline") {
+      EXPECT_LE(worst[0], 0.3) << preset;
+      EXPECT_LE(worst[1], 0.3) << preset;
+    }
+    EXPECT_LE(worst_knee_eq_deg, 90.0) << preset;
+    // And the paper's limits still hold at every accepted task.
+    for (const auto& row : session.fitter().report().stance) {
+      if (row.excluded()) continue;
+      EXPECT_LE(row.result.normalized_error_pct, row.joint == Joint::kAnkle ? 5.0 : 15.0);
+    }
+  }
+}
+
+// Stance flexion resistance acts over weight acceptance: +50 % raises the knee's stiffness by
+// 50 % at heel strike and by at least 25 % at 10 % and 20 % of stance, at level ground, measured
+// on the controller's model (brute force: the evaluated K at those stance fractions).
+TEST(Realized, StanceFlexionResistanceActsOverWeightAcceptance) {
+  TuningSession& session = shared_session();
+  ClinicalParameters p;
+  p.stance_flexion_resistance_pct = 50;
+  session.apply(p);
+  const fit::TaskKinematics& level =
+      session.realized_reference().walking[session.realized().level_task];
+  const Task task = level.task;
+  const double toe_off =
+      evaluate_toe_off(session.model().stance[0], task.speed_mps, task.incline_deg);
+  double change[4];
+  for (int i = 0; i < 4; ++i) {
+    const double s = 0.1 * i * toe_off;
+    const double k0 =
+        evaluate_stance(session.baseline_model().stance[0], s, task.speed_mps, task.incline_deg)
+            .stiffness;
+    const double k1 =
+        evaluate_stance(session.model().stance[0], s, task.speed_mps, task.incline_deg).stiffness;
+    change[i] = 100.0 * (k1 / k0 - 1.0);
+  }
+  std::printf(
+      "stance flexion resistance +50 %%: K change at 0/10/20/30 %% of stance "
+      "%+.1f/%+.1f/%+.1f/%+.1f %%\n",
+      change[0], change[1], change[2], change[3]);
+  EXPECT_NEAR(change[0], 50.0, 1.0);
+  EXPECT_GE(change[1], 25.0);
+  EXPECT_GE(change[2], 25.0);
+  const auto& r = session.realized().level()->stiffness_change_pct;
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(r[static_cast<std::size_t>(i)], change[i], 1e-9);
+  // The response to a 5° deviation is −K·5° at every stance sample (baseline and tuned).
+  const RealizedChanges rc = session.realized();
+  ASSERT_FALSE(rc.deviation_Nm_kg.empty());
+  const double k_hs =
+      evaluate_stance(session.model().stance[0], 0.0, task.speed_mps, task.incline_deg).stiffness;
+  EXPECT_NEAR(rc.deviation_Nm_kg[0], -k_hs * deg_to_rad(5.0), 1e-12);
+  session.apply(ClinicalParameters{});
+}
+
+// At most 30 % of a task's subjects are left out; a task that would need more is bridged and
+// reported as excluded. The case study keeps at least 7 of 10 everywhere.
+TEST(Realized, NoTaskLeavesOutMoreThanThirtyPercentOfItsSubjects) {
+  TuningSession session(population());
+  session.apply(find_preset("case-study-TF01")->parameters);
+  for (const auto& row : session.fitter().report().stance) {
+    const auto& res = row.result;
+    if (!res.excluded_trajectories.empty())
+      std::printf("%s %s: kept %d of %d%s\n", std::string(to_string(row.joint)).c_str(),
+                  describe(row.task).c_str(), res.trajectories_kept, res.trajectories_total,
+                  row.excluded() ? " (bridged)" : "");
+    EXPECT_GE(res.trajectories_kept, 7) << describe(row.task);
+    EXPECT_LE(res.trajectories_total - res.trajectories_kept, 3);
+  }
+}
+
+}  // namespace legtune::tuning
