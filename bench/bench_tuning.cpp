@@ -1,7 +1,9 @@
 // Target: a one-parameter change regenerates the model in under 3 ms on one core. Timed: apply()
 // of a TuningSession — adjusting the training set or constraints, re-solving the affected fits
-// warm-started, and assembling the GaitModel. The session (the data read once into fit caches) is
-// built outside the timed loop: that is what the interface keeps while the clinician drags a slider.
+// cold (one parameter set, one model), the calibration solves of push-off and stance flexion
+// resistance, and assembling the GaitModel. The session (the data read once into fit caches) is
+// built outside the timed loop: that is what the interface keeps while the clinician drags a
+// slider.
 
 #include <benchmark/benchmark.h>
 

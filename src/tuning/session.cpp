@@ -139,13 +139,26 @@ void TuningSession::calibrate_push_off(double requested_pct) {
   // The pooled fit delivers most, not all, of a level-ground reference change at the model's peak,
   // nearly linearly: the applied percentage is calibrated so that the level peak realizes the
   // request (docs/fitting.md, "Realized push-off").
-  const fit::PieceSet ankle{fit::ModelPiece::kAnkleStance};
+  bool iterated = false;
   calibrate(requested_pct, level_push_off_realized_pct(), kPushOffAppliedMinPct,
             kPushOffAppliedMaxPct, [&](double applied) {
               set_push_off(applied);
-              fitter_.solve(ankle, false);
+              solve_level_first(Joint::kAnkle);
+              iterated = true;
               return level_push_off_realized_pct();
             });
+  if (iterated) fitter_.solve({fit::ModelPiece::kAnkleStance}, false);
+}
+
+void TuningSession::solve_level_first(Joint joint) {
+  // While calibrating, only the level task's fit is measured: the model at a grid node is that
+  // node's own fit when it is accepted. A rejected level task is bridged from its neighbours,
+  // which must then be solved for these inputs too (never stale from another parameter set).
+  fit::StanceFitCache& level = fitter_.stance(baseline_task_, joint);
+  if (!level.solve(false).accepted())
+    fitter_.solve(
+        {joint == Joint::kAnkle ? fit::ModelPiece::kAnkleStance : fit::ModelPiece::kKneeStance},
+        false);
 }
 
 void TuningSession::set_stance_flexion_resistance(double applied_pct) {
@@ -169,13 +182,15 @@ void TuningSession::calibrate_stance_flexion_resistance(double requested_pct) {
   // floor by the request realizes less than it; the floor's scale is calibrated on the level
   // task's K at heel strike. A softer knee than the data's own optimum cannot be asked of a floor:
   // there the calibration stops at the unconstrained fit, and the realized change says so.
-  const fit::PieceSet knee{fit::ModelPiece::kKneeStance};
+  bool iterated = false;
   calibrate(requested_pct, level_heel_strike_stiffness_realized_pct(), kStanceFlexionAppliedMinPct,
             kStanceFlexionAppliedMaxPct, [&](double applied) {
               set_stance_flexion_resistance(applied);
-              fitter_.solve(knee, false);
+              solve_level_first(Joint::kKnee);
+              iterated = true;
               return level_heel_strike_stiffness_realized_pct();
             });
+  if (iterated) fitter_.solve({fit::ModelPiece::kKneeStance}, false);
 }
 
 void TuningSession::set_training_inputs(ParameterId id, const ClinicalParameters& p) {

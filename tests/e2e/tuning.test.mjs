@@ -92,6 +92,17 @@ test('moving a slider previews a real refit: the gauges and plots change', async
   assert.ok(await page.locator('#preview-badge').isVisible(), 'the preview is marked as not recorded');
   const pixelsAfter = await cell.screenshot();
   assert.ok(!pixelsBefore.equals(pixelsAfter), 'the level-ground ankle torque plot changed');
+  // What the leg will get: the realized change beside the slider, every task's push-off, the
+  // left-out trajectories and the 5° deviation response, all from the preview's `realized`.
+  const realized = body.realized.level.push_off_pct;
+  assert.ok(Math.abs(realized - 60) <= 2, `level push-off realized ${realized} %`);
+  await page.waitForFunction(() => /Realized/.test(document.querySelector('[data-realized="push_off_pct"]').textContent));
+  assert.match(await page.locator('[data-realized="push_off_pct"]').textContent(), new RegExp(`\\+${realized.toFixed(1)} %`));
+  assert.equal(await page.locator('#realized-push-off tr').count(), body.realized.walking.length);
+  const leftOut = body.left_out_trajectories.reduce((n, t) => n + t.left_out.length, 0);
+  assert.equal(await page.locator('#left-out-trajectories li').count(), body.left_out_trajectories.length);
+  if (leftOut) assert.match(await page.locator('#left-out-trajectories').textContent(), new RegExp(body.left_out_trajectories[0].left_out[0].subject));
+  assert.ok(await page.locator('#deviation-response-plot canvas').count() > 0, 'the 5° deviation response is drawn');
   // Nothing recorded by a preview.
   assert.equal((await server.api('GET', `/api/patients/${patient.id}/iterations`)).body.iterations.length, 0);
 });

@@ -84,6 +84,9 @@ class TuningSession {
   void set_stance_flexion_resistance(double applied_pct);
   void calibrate_stance_flexion_resistance(double requested_pct);
   double level_heel_strike_stiffness_realized_pct();
+  /// Solves the level task's stance fit of a joint, and the joint's other tasks only if it is
+  /// rejected (calibration steps; the whole piece is solved once afterwards).
+  void solve_level_first(Joint joint);
 
   fit::GaitModelFitter fitter_;
   ClinicalParameters parameters_;

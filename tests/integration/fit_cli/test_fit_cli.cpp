@@ -53,7 +53,9 @@ class FitCli : public ::testing::Test {
       // A real profile: the fit applies it through a tuning session.
       const CliRun made = run("profile new " + profile.string() + " --preset baseline --name \"clinic A\"");
       EXPECT_EQ(made.code, 0) << made.out;
-      EXPECT_EQ(run("profile set " + profile.string() + " push_off_pct=20").code, 0);
+      // +10 %: a change every ankle task still meets within its limit (from +15 %, realized at
+      // level, the −10° ankle fits leave out three subjects and are bridged; docs/tuning.md).
+      EXPECT_EQ(run("profile set " + profile.string() + " push_off_pct=10").code, 0);
       const CliRun r = run("fit --data synthetic --profile " + profile.string() + " --out " +
                            out.string() + " --report " + (dir() / "report.json").string());
       EXPECT_EQ(r.code, 0) << r.out;
@@ -95,7 +97,10 @@ TEST_F(FitCli, FitWritesModelAndReportWithTheIssueFields) {
   EXPECT_EQ(m["version"], 2);
   EXPECT_EQ(m["model"]["activities"], json({{"walking", true}, {"sit_stand", true}}));
   EXPECT_EQ(m["profile"]["name"], "clinic A");
-  EXPECT_EQ(m["profile"]["parameters"]["push_off_pct"], 20.0);
+  EXPECT_EQ(m["profile"]["parameters"]["push_off_pct"], 10.0);
+  // What the push-off realized at level, from the model itself (tuning/realized.hpp).
+  EXPECT_NEAR(report["realized"]["level"]["push_off_pct"].get<double>(), 10.0, 2.0);
+  EXPECT_EQ(report["realized"]["walking"].size(), 15u);
   EXPECT_EQ(report["tuning"]["regenerated"], json::array({"ankle stance"}));
   EXPECT_EQ(report["tuning"]["carried"].size(), 15u);
   EXPECT_EQ(m["model"]["stance"]["knee"]["basis"], "shifted_legendre_on_stance_fraction");
@@ -116,10 +121,12 @@ TEST_F(FitCli, EvalRoundTripPrintsTheImpedanceAndSwingAngle) {
     }
     EXPECT_GT(j[joint]["stiffness_Nm_per_rad_kg"].get<double>(), 0.0);
   }
-  // Knee stiffness at heel strike equals the default heel-strike bound where it binds (level 1.0).
+  // Knee stiffness at heel strike holds the default heel-strike floor (level 1.0; the floor acts
+  // over loading response, so the fit need not sit on it at x = 0 itself).
   const CliRun hs = run("eval --model " + model().string() + " --speed 1.0 --incline 0 --phase 0");
-  EXPECT_NEAR(json_of(hs.out)["knee"]["stiffness_Nm_per_rad_kg"].get<double>(),
-              legtune::fit::default_knee_stance_bounds().stiffness_min_heel_strike_Nm_per_rad_kg, 1e-6);
+  EXPECT_GE(
+      json_of(hs.out)["knee"]["stiffness_Nm_per_rad_kg"].get<double>(),
+      legtune::fit::default_knee_stance_bounds().stiffness_min_heel_strike_Nm_per_rad_kg - 1e-6);
   // Peak swing flexion of the level task is a knee swing angle of ~60°.
   const CliRun sw =
       run("eval --model " + model().string() + " --speed 1.0 --incline 0 --phase 0.72");

@@ -237,6 +237,9 @@ TEST(FitStatistics, LeavingATrajectoryOutEqualsFittingWithoutIt) {
   StanceFitSettings strict;
   strict.acceptance_ankle_pct = 0.01;
   strict.max_excluded_fraction = 1.0;  // no cap: down to the last trajectory
+  // The damping-torque cap follows the mean velocity of all the cache's trajectories, which a
+  // cache of one subject does not have: off, so both fits solve the same problem.
+  strict.max_damping_torque_Nm_kg = 0.0;
   const Task task = walking_task(1.0, 10.0);
   std::vector<StanceTrajectory> all = stance_trajectories(population(), task, Joint::kAnkle, {});
   StanceFitCache cache(Joint::kAnkle, all, strict);
