@@ -54,10 +54,19 @@ export function renderRealized(container, store, result) {
   const leftOut = (result.left_out_trajectories || []).map((t) =>
     h('li', {}, `${t.joint} ${taskText(t)}: ${t.left_out.map((e) => e.subject).join(', ')} left out ` +
       `(${t.trajectories_kept} of ${t.trajectories_total} kept)`));
-  if (!store.plot) store.plot = h('div', { class: 'realized-plot', id: 'deviation-response-plot' });
+  if (!store.plot) {
+    store.chartBox = h('div', { class: 'realized-chart' });
+    store.plot = h('div', { class: 'realized-plot', id: 'deviation-response-plot' },
+      h('div', {
+        class: 'small muted realized-caption',
+        title: 'The knee torque change if the knee bends 5° more than on the mean trajectory, over stance at level ground (N·m/kg against the gait cycle %): what stance flexion resistance changes',
+      }, 'Knee, 5° more bend (N·m/kg): ',
+        h('span', { class: 'realized-key-baseline' }, 'baseline'), ' / ', h('span', { class: 'realized-key-tuned' }, 'tuned')),
+      store.chartBox);
+  }
   container.replaceChildren(
     h('details', { class: 'realized-tasks' },
-      h('summary', {}, 'Push-off realized per task'),
+      h('summary', {}, 'Push-off per task'),
       h('table', { class: 'small num', id: 'realized-push-off' }, h('tbody', {}, ...rows))),
     h('div', { class: leftOut.length ? 'notice warn small' : 'small muted', id: 'left-out-trajectories' },
       leftOut.length ? h('strong', {}, 'Left out of the fit: ') : 'No trajectory left out of any fit.',
@@ -69,16 +78,14 @@ export function renderRealized(container, store, result) {
 function drawDeviation(store, d) {
   if (!d || !d.phase_pct?.length) return;
   const spec = {
-    title: `Knee response to a ${d.deviation_deg}° deviation (level)`,
-    xLabel: 'Gait cycle (%)',
-    yLabel: 'Torque change (N·m/kg)',
     x: d.phase_pct,
+    legend: false,
     series: [
-      { label: 'baseline', values: d.baseline_Nm_kg, colour: baselineColour() },
+      { label: 'baseline', values: d.baseline_Nm_kg, colour: baselineColour(), dash: [4, 3] },
       { label: 'tuned', values: d.tuned_Nm_kg, colour: tunedColour() },
     ],
     compact: true,
   };
   if (store.chart) store.chart.update(spec);
-  else store.chart = linePlot(store.plot, spec);
+  else store.chart = linePlot(store.chartBox, spec);
 }
