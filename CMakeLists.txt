@@ -85,13 +85,39 @@ target_link_libraries(legtune
   PUBLIC legtune_core legtune_control legtune_package Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Boost::headers
   PRIVATE PkgConfig::MATIO ZLIB::ZLIB legtune_warnings)
 
+# legtune_sim: the virtual leg (src/sim): MuJoCo physics of the prosthesis running the exported
+# package through the leg's own shared library (abi/). Nothing else in the library, and neither
+# the leg's library nor control, links it.
+find_package(mujoco REQUIRED)
+# Debian's mujoco config lists /usr/include/libqhull_r/ among its include directories, which only
+# libqhull-dev provides and which the physics headers never include: keep the directories that exist.
+get_target_property(mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+set(mujoco_existing_includes "")
+foreach(dir IN LISTS mujoco_includes)
+  if(EXISTS "${dir}")
+    list(APPEND mujoco_existing_includes "${dir}")
+  endif()
+endforeach()
+set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${mujoco_existing_includes}")
+file(GLOB_RECURSE LEGTUNE_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)
+set(LEGTUNE_OSL_DEVICE_FILE ${CMAKE_CURRENT_SOURCE_DIR}/devices/open_source_leg.xml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${LEGTUNE_OSL_DEVICE_FILE})
+file(READ ${LEGTUNE_OSL_DEVICE_FILE} LEGTUNE_OSL_MJCF)
+configure_file(cmake/builtin_device.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_device.cpp
+               @ONLY)
+add_library(legtune_sim STATIC ${LEGTUNE_SIM_SOURCES}
+            ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_device.cpp)
+target_include_directories(legtune_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/sim)
+target_link_libraries(legtune_sim PUBLIC legtune::legtune
+  PRIVATE mujoco::mujoco legtune_controller legtune_warnings)
+
 # legtune_server: the tuning interface's HTTP service with the page embedded (server/).
 add_subdirectory(server)
 
 file(GLOB LEGTUNE_APP_SOURCES CONFIGURE_DEPENDS apps/legtune/*.cpp)
 add_executable(legtune_cli ${LEGTUNE_APP_SOURCES})
 set_target_properties(legtune_cli PROPERTIES OUTPUT_NAME legtune)
-target_link_libraries(legtune_cli PRIVATE legtune::legtune legtune_server CLI11::CLI11 legtune_warnings)
+target_link_libraries(legtune_cli PRIVATE legtune::legtune legtune_sim legtune_server CLI11::CLI11 legtune_warnings)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/abi/CMakeLists.txt)
   add_subdirectory(abi)

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "legtune/core/task.hpp"
 #include "legtune/data/load_settings.hpp"
 
 // Each subcommand family lives in its own file and registers itself on the root app here.
@@ -24,6 +25,12 @@ void register_controller_commands(CLI::App& app);
 void check_numeric_options(CLI::App& app);
 /// `serve`: the tuning interface (apps/legtune/serve_command.cpp).
 void register_serve_command(CLI::App& app);
+
+/// `legtune simulate` (apps/legtune/simulate_command.cpp): the virtual leg.
+void register_simulate_command(CLI::App& app);
+/// "1.0,5" → walking task (1.0 m/s, +5 deg): exactly two finite numbers, else an error naming
+/// `option`.
+Task parse_task_option(std::string_view option, const std::string& text);
 
 /// Adds `--data PATH` ("synthetic" or omitted selects the embedded synthetic population).
 CLI::Option* add_data_option(CLI::App* cmd, std::string& spec);

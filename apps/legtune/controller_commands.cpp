@@ -22,12 +22,10 @@ using data::kSyntheticLabel;
 using data::load_dataset;
 using data::Trial;
 
-namespace {
-
 /// "1.0,5" → walking task (1.0 m/s, +5 deg). Exactly two finite numbers: "1.0,0,5" is an error.
-Task parse_task(const std::string& text) {
+Task parse_task_option(std::string_view option, const std::string& text) {
   const auto fail = [&] {
-    throw_unexpected("--trace-task", "value", "SPEED_MPS,INCLINE_DEG (e.g. 1.0,0)",
+    throw_unexpected(option, "value", "SPEED_MPS,INCLINE_DEG (e.g. 1.0,0)",
                      "'" + text + "'");
   };
   const auto comma = text.find(',');
@@ -43,6 +41,8 @@ Task parse_task(const std::string& text) {
   }
   return walking_task(values[0], values[1]);
 }
+
+namespace {
 
 void register_check(CLI::App* controller) {
   struct Options {
@@ -166,7 +166,7 @@ void print_replay_report(const assess::ReplayReport& report, const std::string& 
 }
 
 void run_replay(const ReplayOptions& o) {
-  const Task trace_task = parse_task(o.trace_task);  // checked before anything runs
+  const Task trace_task = parse_task_option("--trace-task", o.trace_task);  // checked before anything runs
   const io::LoadedPackage p = io::read_controller_package(o.package);
   if (!p.model->activities.walking) {
     throw Error("replay: " + o.package +

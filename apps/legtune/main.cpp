@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   legtune::cli::register_fit_commands(app);
   legtune::cli::register_controller_commands(app);
   legtune::cli::register_serve_command(app);
+  legtune::cli::register_simulate_command(app);
   legtune::cli::check_numeric_options(app);
   try {
     app.parse(argc, argv);

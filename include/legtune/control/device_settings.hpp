@@ -30,6 +30,7 @@ struct JointLimits {
   // the torque limit is what bounds it.
   /// Swing tracking: θ_d is followed as a stiff impedance (K_swing, B_swing), not a position loop,
   /// so every mode commands the same (K, B, θ_eq) triple the leg's impedance driver accepts.
+  /// (The knee's default damping is set in default_knee_limits(): chosen with the virtual leg.)
   double swing_stiffness_Nm_per_rad = 150.0;
   double swing_damping_Nms_per_rad = 3.0;
   /// Safe mode is damping only: τ = −B_safe θ̇, a passive resistance that can never inject energy.
