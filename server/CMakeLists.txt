@@ -55,5 +55,5 @@ add_library(legtune_server STATIC ${server_sources} ${embedded_cpp})
 target_include_directories(legtune_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(legtune_server
   PUBLIC legtune::legtune PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads
-  PRIVATE legtune_warnings)
+  PRIVATE legtune_sim legtune_warnings)
 target_compile_definitions(legtune_server PRIVATE LEGTUNE_VERSION="${PROJECT_VERSION}")

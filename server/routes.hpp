@@ -72,5 +72,6 @@ void register_patient_routes(httplib::Server& http, ApiContext& ctx);
 void register_tuning_routes(httplib::Server& http, ApiContext& ctx);
 void register_export_routes(httplib::Server& http, ApiContext& ctx);
 void register_assessment_routes(httplib::Server& http, ApiContext& ctx);
+void register_virtual_leg_routes(httplib::Server& http, ApiContext& ctx);  // routes_virtual_leg.cpp
 
 }  // namespace legtune::server

@@ -120,6 +120,7 @@ struct Server::Impl {
     register_patient_routes(http, ctx);
     register_tuning_routes(http, ctx);
     register_export_routes(http, ctx);
+    register_virtual_leg_routes(http, ctx);
     register_assessment_routes(http, ctx);
     register_static_routes(http);
   }

@@ -120,7 +120,7 @@ nlohmann::json drive_json(const JointDrive& d) {
 }
 
 /// The damping ratio the swing suggestion aims at (docs/simulation.md: chosen with the simulator).
-constexpr double kSuggestedSwingDampingRatio = 1.1;
+constexpr double kSuggestedSwingDampingRatio = 1.4;
 
 nlohmann::json device_json(const VirtualLeg& leg) {
   const DeviceFigures& f = leg.plant().figures();

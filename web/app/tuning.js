@@ -6,6 +6,7 @@ import { registerView, go } from './router.js';
 import { h, toast, errorText, unitText, signed, percent, clock, when, whenShort } from './ui.js';
 import { renderPlots } from './tuning-plots.js';
 import { loadUPlot } from './plots.js';
+import { createVirtualLegPanel } from './virtual-leg.js';
 
 // At most one preview request in flight, the next at least this long after: a refit takes about a
 // millisecond and the round trip a few, so a dragged slider updates the screen ~15 times a second.
@@ -212,8 +213,9 @@ function mountTuning(section, patientId) {
     ui.warnings = h('div', { class: 'warnings', 'aria-live': 'polite' });
     ui.fitInfo = h('div', { class: 'fit-info small muted num', 'aria-live': 'polite' });
     ui.plots = h('div', { class: 'plots' });
+    ui.virtualLeg = createVirtualLegPanel();
     const main = h('div', { class: 'tune-main' },
-      h('div', { class: 'tune-status' }, ui.gauges, h('div', { class: 'tune-notes' }, ui.warnings, ui.fitInfo)),
+      h('div', { class: 'tune-status' }, ui.gauges, h('div', { class: 'tune-notes' }, ui.warnings, ui.fitInfo, ui.virtualLeg.panel)),
       ui.plots);
     section.append(ui.controls, main);
     ui.plotState = {};
@@ -443,6 +445,7 @@ function mountTuning(section, patientId) {
       });
       recorded(result);
       toast(`Iteration ${s.iterations} recorded`, 'info', 2500);
+      ui.virtualLeg.refresh(base);
     } catch (error) {
       if (error instanceof ApiError && error.status === 409) await staleRevision(snapshot());
       else reportError(error);
