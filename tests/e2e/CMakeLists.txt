@@ -8,7 +8,8 @@ if(NOT NODE_EXECUTABLE)
 endif()
 # Each registered file by name (add yours here once it passes under ctest).
 set(e2e_tests ${CMAKE_CURRENT_SOURCE_DIR}/tuning.test.mjs ${CMAKE_CURRENT_SOURCE_DIR}/sessions.test.mjs
-              ${CMAKE_CURRENT_SOURCE_DIR}/activities.test.mjs)
+              ${CMAKE_CURRENT_SOURCE_DIR}/activities.test.mjs
+              ${CMAKE_CURRENT_SOURCE_DIR}/virtual-leg.test.mjs)
 foreach(file ${e2e_tests})
   get_filename_component(name ${file} NAME_WE)
   add_test(NAME e2e_${name}
