@@ -63,6 +63,10 @@ nlohmann::json assessments_json(ApiContext& ctx, Id patient);
 void stream_events(ApiContext& ctx, httplib::Response& res, const std::string& topic,
                    std::string first);
 
+/// The patient's last generated model and the baseline on the virtual leg (routes_virtual_leg.cpp):
+/// both reports, the clinical sentences, the level swing curves. Takes the patient's lock.
+nlohmann::json virtual_leg_json(ApiContext& ctx, const PatientRecord& patient, bool all_tasks);
+
 /// The /api/status object.
 nlohmann::json status_json(const ApiContext& ctx);
 

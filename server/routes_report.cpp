@@ -43,6 +43,7 @@ json report_data(ApiContext& ctx, const PatientRecord& patient) {
           {"minutes_per_iteration", history["minutes_per_iteration"]},
           {"exports", exports},
           {"assessments", assessments_json(ctx, patient.id)},
+          {"virtual_leg", virtual_leg_json(ctx, patient, false)},
           {"generated_utc", io::utc_now_iso8601()},
           {"data", ctx.baseline.status_json()["data"]}};
 }

@@ -69,7 +69,12 @@ json virtual_leg(ApiContext& ctx, const httplib::Request& req) {
   const PatientRecord patient = require_patient(ctx, req);
   const json body = parse_body(req.body);
   require_known_keys(body, {"all_tasks"});
-  const bool all_tasks = bool_field(body, "all_tasks").value_or(false);
+  return virtual_leg_json(ctx, patient, bool_field(body, "all_tasks").value_or(false));
+}
+
+}  // namespace
+
+json virtual_leg_json(ApiContext& ctx, const PatientRecord& patient, bool all_tasks) {
   ctx.baseline.require_ready();
   GaitModel tuned_model;
   {
@@ -98,8 +103,6 @@ json virtual_leg(ApiContext& ctx, const httplib::Request& req) {
           {"user_mass_kg", patient.mass_kg},
           {"sim_ms", b.sim_ms + t.sim_ms}};
 }
-
-}  // namespace
 
 void register_virtual_leg_routes(httplib::Server& http, ApiContext& ctx) {
   post_json(http, R"(/api/patients/([^/]+)/virtual-leg)",

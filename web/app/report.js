@@ -53,6 +53,7 @@ export async function renderReport(root, { id }, life = {}) {
         multiples),
       iterationSection(data, table),
       exportSection(data),
+      virtualLegSection(data),
       assessmentSection(data)),
     status));
   await drawFigures(id, data, figures, multiples, life, status);
@@ -139,6 +140,17 @@ function iterationSection(data, table) {
           h('td', {}, changed.join(', ') || 'nothing'),
           h('td', { class: 'st-num' }, `${percent(gaugeValue(it.fit, GAUGES[0]))} / ${percent(gaugeValue(it.fit, GAUGES[1]))}`));
       }))) : null);
+}
+
+/// The final model against the baseline on the simulated leg (docs/simulation.md), in words.
+function virtualLegSection(data) {
+  const v = data.virtual_leg;
+  if (!v) return null;
+  return h('section', { class: 'st-report-section', 'aria-labelledby': 'virtual-leg-title', id: 'report-virtual-leg' },
+    h('h2', { id: 'virtual-leg-title' }, 'Virtual leg: baseline against final tuning'),
+    h('ul', {}, v.summary.map((line) => h('li', {}, line))),
+    h('p', { class: 'small muted' }, `Simulated Open-Source Leg at ${v.user_mass_kg} kg running the exported controller; `
+      + 'swing from toe-off to heel strike, stance under the recorded load and 20 % more.'));
 }
 
 function exportSection(data) {

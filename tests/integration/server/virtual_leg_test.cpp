@@ -53,6 +53,11 @@ TEST(ServerVirtualLeg, TheGeneratedModelAgainstTheBaselineOnTheSimulatedLeg) {
   EXPECT_EQ(curves["phase_pct"].size(), curves["tuned_knee_deg"].size());
   EXPECT_GT(curves["phase_pct"].size(), 50u);
   EXPECT_EQ(r.body["user_mass_kg"], 75.0);
+  // The session report carries the same simulation of the final model.
+  const Reply report = c.get(patient_path(id, "/report"));
+  ASSERT_EQ(report.status, 200) << report.body.dump();
+  EXPECT_EQ(report.body["virtual_leg"]["summary"], r.body["summary"]);
+  EXPECT_EQ(report.body["virtual_leg"]["tuned"]["tasks"], r.body["tuned"]["tasks"]);
 }
 
 TEST(ServerVirtualLeg, ErrorsNameTheFieldOrThePatient) {
