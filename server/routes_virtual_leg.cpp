@@ -1,3 +1,5 @@
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -83,9 +85,11 @@ json virtual_leg_json(ApiContext& ctx, const PatientRecord& patient, bool all_ta
     tuning->apply_recorded();  // the last generated model, not a preview
     tuned_model = tuning->session.model();
   }
-  // Scratch packages: the directory name comes from the patient's id only.
-  const std::filesystem::path dir =
-      ctx.export_dir / "virtual-leg" / ("patient-" + std::to_string(patient.id));
+  // Scratch packages, not exports: outside the export directory (which holds only what was sent
+  // to the leg), under the system's temporary directory; the name comes from the patient's id.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("legtune-virtual-leg-" + std::to_string(::getpid())) /
+                                    ("patient-" + std::to_string(patient.id));
   const auto base_pkg =
       write_scratch_package(dir, ctx.baseline.session().model(), patient.mass_kg, "baseline");
   const auto tuned_pkg = write_scratch_package(dir, tuned_model, patient.mass_kg, "tuned");
