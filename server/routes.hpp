@@ -70,6 +70,10 @@ nlohmann::json assessments_json(ApiContext& ctx, Id patient);
 void stream_events(ApiContext& ctx, httplib::Response& res, const std::string& topic,
                    std::string first);
 
+/// The patient's last generated model and the baseline on the virtual leg (routes_virtual_leg.cpp):
+/// both reports, the clinical sentences, the level swing curves. Takes the patient's lock.
+nlohmann::json virtual_leg_json(ApiContext& ctx, const PatientRecord& patient, bool all_tasks);
+
 /// The /api/status object.
 nlohmann::json status_json(const ApiContext& ctx);
 
@@ -79,5 +83,6 @@ void register_patient_routes(httplib::Server& http, ApiContext& ctx);
 void register_tuning_routes(httplib::Server& http, ApiContext& ctx);
 void register_export_routes(httplib::Server& http, ApiContext& ctx);
 void register_assessment_routes(httplib::Server& http, ApiContext& ctx);
+void register_virtual_leg_routes(httplib::Server& http, ApiContext& ctx);  // routes_virtual_leg.cpp
 
 }  // namespace legtune::server

@@ -21,6 +21,9 @@ foreach(kind unit integration)
         if(area STREQUAL "abi")  # the leg's shared library, through its C header
           target_link_libraries(${target} PRIVATE legtune_controller)
         endif()
+        if(area STREQUAL "sim")  # the virtual leg (MuJoCo + the leg's library)
+          target_link_libraries(${target} PRIVATE legtune_sim)
+        endif()
         if(area STREQUAL "server")
           find_package(ZLIB REQUIRED)  # compressed request bodies in limits_test
           target_link_libraries(${target} PRIVATE legtune_server ZLIB::ZLIB)

@@ -9,6 +9,7 @@ import { loadUPlot } from './plots.js';
 import { legStateView, crcText } from './leg-state.js';
 import { openPresetPicker, presetLabel } from './preset-picker.js';
 import { renderRealized, renderRealizedBesideControls } from './realized.js';
+import { createVirtualLegPanel } from './virtual-leg.js';
 
 // At most one preview request in flight, the next at least this long after: a refit takes about a
 // millisecond and the round trip a few, so a dragged slider updates the screen ~15 times a second.
@@ -218,8 +219,9 @@ function mountTuning(section, patientId) {
     ui.plots = h('div', { class: 'plots' });
     ui.realized = h('div', { class: 'realized', id: 'realized', 'aria-live': 'polite' });
     ui.realizedState = {};
+    ui.virtualLeg = createVirtualLegPanel();
     const main = h('div', { class: 'tune-main' },
-      h('div', { class: 'tune-status' }, ui.gauges, h('div', { class: 'tune-notes' }, ui.warnings, ui.fitInfo, ui.realized)),
+      h('div', { class: 'tune-status' }, ui.gauges, h('div', { class: 'tune-notes' }, ui.warnings, ui.fitInfo, ui.realized, ui.virtualLeg.panel)),
       ui.plots);
     section.append(ui.controls, main);
     ui.plotState = {};
@@ -459,6 +461,7 @@ function mountTuning(section, patientId) {
       });
       recorded(result);
       toast(`Iteration ${s.iterations} recorded`, 'info', 2500);
+      ui.virtualLeg.refresh(base);
       return true;
     } catch (error) {
       if (error instanceof ApiError && error.status === 409) await staleRevision(snapshot());
