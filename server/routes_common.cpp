@@ -68,15 +68,21 @@ void get_json(httplib::Server& http, const std::string& pattern, JsonHandler han
   http.Get(pattern, wrap(std::move(handler)));
 }
 
-void post_json(httplib::Server& http, const std::string& pattern, JsonHandler handler) {
+namespace {
+
+std::size_t body_limit(const httplib::Server& http) {
   const auto* guarded = dynamic_cast<const GuardedServer*>(&http);
-  const std::size_t limit =
-      guarded != nullptr ? guarded->max_body_bytes() : ServerOptions{}.max_body_bytes;
-  http.Post(pattern, wrap_with_body(std::move(handler), limit));
+  return guarded != nullptr ? guarded->max_body_bytes() : ServerOptions{}.max_body_bytes;
+}
+
+}  // namespace
+
+void post_json(httplib::Server& http, const std::string& pattern, JsonHandler handler) {
+  http.Post(pattern, wrap_with_body(std::move(handler), body_limit(http)));
 }
 
 void patch_json(httplib::Server& http, const std::string& pattern, JsonHandler handler) {
-  http.Patch(pattern, wrap(std::move(handler)));
+  http.Patch(pattern, wrap_with_body(std::move(handler), body_limit(http)));
 }
 
 long long path_integer(const httplib::Request& req, int group, std::string_view field) {

@@ -64,6 +64,17 @@ TEST(ServerClinicSession, PatientNotesAreTheRecordedOnesAndAnEditChangesOnlyWhat
   EXPECT_EQ(c.patch(patient_path(id), {{"age", 3}}).body["field"], "age");
   EXPECT_EQ(c.get(patient_path(id)).body["mass_kg"], 85.5);  // refused edits changed nothing
   EXPECT_EQ(c.patch(patient_path(999999), {{"name", "x"}}).status, 404);
+
+  // An edit changes what the leg gets (the mass scales its torques): another page may not send one,
+  // and its body is held to the same limit as every other request's.
+  const auto foreign = c.raw().Patch(patient_path(id).c_str(),
+                                     {{"Origin", "http://evil.example"}},
+                                     json{{"mass_kg", 40}}.dump(), "application/json");
+  ASSERT_TRUE(foreign);
+  EXPECT_EQ(foreign->status, 403);
+  const auto huge = c.patch(patient_path(id), {{"notes", std::string(200000, 'x')}});
+  EXPECT_EQ(huge.status, 413);
+  EXPECT_EQ(c.get(patient_path(id)).body["mass_kg"], 85.5);
 }
 
 TEST(ServerClinicSession, AnEditedMassScalesTheNextExport) {
