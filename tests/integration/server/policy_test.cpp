@@ -31,10 +31,30 @@ httplib::Result raw_post(int port, const std::string& path, const httplib::Heade
   return c.Post(path.c_str(), headers, body, type);
 }
 
+/// A GET that stops at the end of the first event when the answer is an event stream (a stream
+/// wrongly accepted must fail the test, not hold it open).
 httplib::Result raw_get(int port, const std::string& path, const httplib::Headers& headers) {
   httplib::Client c("127.0.0.1", port);
   c.set_read_timeout(30, 0);
-  return c.Get(path.c_str(), headers);
+  httplib::Response head;
+  std::string body;
+  auto r = c.Get(
+      path.c_str(), headers,
+      [&](const httplib::Response& response) {
+        head = response;
+        return true;
+      },
+      [&](const char* data, std::size_t n) {
+        body.append(data, n);
+        return body.find("\n\n") == std::string::npos;
+      });
+  if (!r && !body.empty()) {  // stopped inside a stream: what arrived is the answer
+    auto response = std::make_unique<httplib::Response>(head);
+    response->body = body;
+    return httplib::Result(std::move(response), httplib::Error::Success);
+  }
+  if (r) r->body = body;
+  return r;
 }
 
 std::size_t iteration_count(Client& c, Id id) {
