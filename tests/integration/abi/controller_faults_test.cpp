@@ -213,7 +213,7 @@ TEST(AbiFaults, HotReloadDuringBackToBackExportsNeverSeesTwoExportsMixed) {
   int loads = 0, refused = 0, busy = 0;
   std::string first_error;
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (exports < 40 && loads < 100000 && std::chrono::steady_clock::now() < until) {
+  while (exports < 300 && loads < 1000000 && std::chrono::steady_clock::now() < until) {
     const int32_t status = legtune_load_model(leg.pkg.c_str());
     for (int i = 0; i < 5; ++i) leg.walk();  // the running model keeps running between reloads
     ++loads;

@@ -146,10 +146,10 @@ TEST(PackageIntegrity, ReadersNeverSeeTwoExportsMixedDuringBackToBackExports) {
   });
   int reads = 0;
   std::vector<std::string> failures;
-  // Reads are much quicker than exports (which flush to disk): read on until 40 exports have
+  // Reads are much quicker than exports (which flush to disk): read on until 300 exports have
   // overlapped them (bounded in time and count).
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (exports < 40 && reads < 200000 && std::chrono::steady_clock::now() < until) {
+  while (exports < 300 && reads < 1000000 && std::chrono::steady_clock::now() < until) {
     try {
       const io::LoadedPackage p = io::read_controller_package(dir);
       const double mass = p.model->user_mass_kg;
