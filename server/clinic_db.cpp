@@ -512,22 +512,19 @@ void ClinicDb::record_trial(Id assessment_id, const TrialRecord& trial) {
 }
 
 void ClinicDb::reveal(Id assessment_id, const std::string& revealed_utc) {
-  std::lock_guard lock(mutex_);
-  sql::Transaction t(db_);
-  sql::Statement(db_, "UPDATE assessments SET revealed_utc = ? WHERE id = ?")
-      .bind(1, revealed_utc)
-      .bind(2, assessment_id)
-      .run();
-  t.commit();
+  stamp_assessment("UPDATE assessments SET revealed_utc = ? WHERE id = ?", assessment_id,
+                   revealed_utc);
 }
 
 void ClinicDb::abandon(Id assessment_id, const std::string& abandoned_utc) {
+  stamp_assessment("UPDATE assessments SET abandoned_utc = ? WHERE id = ?", assessment_id,
+                   abandoned_utc);
+}
+
+void ClinicDb::stamp_assessment(const char* update, Id assessment_id, const std::string& utc) {
   std::lock_guard lock(mutex_);
   sql::Transaction t(db_);
-  sql::Statement(db_, "UPDATE assessments SET abandoned_utc = ? WHERE id = ?")
-      .bind(1, abandoned_utc)
-      .bind(2, assessment_id)
-      .run();
+  sql::Statement(db_, update).bind(1, utc).bind(2, assessment_id).run();
   t.commit();
 }
 

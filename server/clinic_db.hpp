@@ -123,6 +123,8 @@ class ClinicDb {
 
  private:
   void migrate();
+  /// Runs `update` (an UPDATE of one time column with parameters utc, id) in one transaction.
+  void stamp_assessment(const char* update, Id assessment_id, const std::string& utc);
   std::vector<TrialRecord> trials(Id assessment_id);
 
   std::filesystem::path path_;
