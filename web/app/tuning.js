@@ -175,6 +175,8 @@ function mountTuning(section, patientId) {
     } else if (s.shown) show(s.shown, { preview: !sameValues(s.values, s.generated?.parameters) });
     performance.mark('legtune-complete');
     document.documentElement.dataset.tuningComplete = 'true';
+    // A patient with a recorded model sees it on the virtual leg without generating again.
+    if (s.generated?.revision) ui.virtualLeg.refresh(base);
   }
 
   /// While the service loads the data set and fits the baseline (503), show its progress.
