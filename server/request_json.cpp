@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "http_error.hpp"
 #include "legtune/core/error.hpp"
@@ -96,6 +98,11 @@ std::optional<long long> integer_field(const json& object, std::string_view key,
   if (v == nullptr) return std::nullopt;
   if (!v->is_number_integer())
     throw_bad_request(name_of(prefix, key), name_of(prefix, key) + " must be an integer");
+  // An unsigned value past the signed range would wrap (2^64 - 1 read as -1): refused as written.
+  if (v->is_number_unsigned() &&
+      v->get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<long long>::max()))
+    throw_bad_request(name_of(prefix, key),
+                      name_of(prefix, key) + " = " + v->dump() + " is larger than any allowed value");
   return v->get<long long>();
 }
 

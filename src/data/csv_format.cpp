@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <optional>
 #include <string>
@@ -463,7 +464,26 @@ Dataset parse_csv(std::string_view text, std::string_view name, const LoadSettin
   return reader.finish();
 }
 
+/// The header is checked before the file is read whole: a file that is not this format (a
+/// gigabyte of NUL bytes, another CSV) is refused after reading at most its first line.
+void check_header_first(const std::filesystem::path& path) {
+  constexpr std::size_t kMaxHeaderBytes = 4096;  // the header is about 330 bytes
+  require_regular_file(path, kCsvFileKind);
+  std::ifstream in(path, std::ios::binary);
+  std::string start(kMaxHeaderBytes, '\0');
+  in.read(start.data(), static_cast<std::streamsize>(start.size()));
+  start.resize(static_cast<std::size_t>(in.gcount()));
+  const std::size_t end = start.find('\n');
+  if (end == std::string::npos && start.size() == kMaxHeaderBytes) {
+    throw Error(path.string() + ":1: header: expected '" + csv_header() + "', got a first line " +
+                "longer than " + std::to_string(kMaxHeaderBytes) + " bytes, starting " +
+                quoted_text(start, kMaxQuotedBytes));
+  }
+  if (!start.empty()) check_header(std::string_view(start).substr(0, end), path.string());
+}
+
 Dataset read_csv(const std::filesystem::path& path, const LoadSettings& settings) {
+  check_header_first(path);
   const std::string text = read_file(path, kCsvFileKind);
   return parse_csv(text, path.string(), settings);
 }

@@ -400,6 +400,12 @@ void check_mat_v5_structure(const std::filesystem::path& path, std::uint64_t max
                   std::to_string(file_size));
     }
     const std::string where = file + ": file: the data element at byte " + std::to_string(at);
+    // A MAT v5 file's variables are arrays, plain or compressed; anything else (a header followed
+    // by zeros reads as type 0, size 0, eight bytes at a time) is refused at once, not walked.
+    if (type != kMiCompressed && type != kMiMatrix) {
+      throw Error(where + " has MAT type " + std::to_string(type) +
+                  ": a MAT v5 file's variables are arrays (type 14) or compressed arrays (type 15)");
+    }
     if (type == kMiCompressed) {
       InflateReader r(in, size, budget, where);
       Walker w(r, file, swap);

@@ -265,6 +265,20 @@ TEST(ServerClinicSession, MinutesPerIterationAreReportedPerActivityAsThePaperDoe
   EXPECT_EQ(c.get(patient_path(id, "/report")).body["minutes_per_iteration_by_activity"], by);
 }
 
+TEST(ServerClinicSession, AnIntegerPastTheSignedRangeIsRefusedAsWrittenNotWrapped) {
+  Client c = shared().client();
+  const Id id = new_patient(c, {{"name", "I.W."}, {"mass_kg", 70}});
+  const Reply r = c.post_text(patient_path(id, "/assessments"),
+                              R"({"profile_a":"baseline","profile_b":"push-off-high",)"
+                              R"("trials":18446744073709551615})");
+  EXPECT_EQ(r.status, 400) << r.body.dump();
+  EXPECT_EQ(r.body["field"], "trials");
+  const std::string text = r.body["error"];
+  EXPECT_NE(text.find("18446744073709551615"), std::string::npos) << text;
+  EXPECT_EQ(text.find("-1"), std::string::npos) << text;
+  EXPECT_EQ(c.get(patient_path(id, "/assessments")).body["assessments"].size(), 0u);
+}
+
 }  // namespace
 
 }  // namespace legtune::server

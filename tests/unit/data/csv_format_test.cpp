@@ -343,5 +343,19 @@ TEST_F(CsvBadInput, AcceptsWindowsLineEndings) {
   }
 }
 
+
+// A file that is not this format is refused at its first line, before the rest is read: a large
+// file of NUL bytes used to be read whole (a 900 MB one took 24 s and 3.8 GB).
+TEST_F(CsvTest, AFileOfNulBytesIsRefusedAtItsFirstLine) {
+  const auto file = path("zeros.csv");
+  write_file_atomically(file, std::string(std::size_t{16} << 20, '\0'));
+  expect_error([&] { (void)read_csv(file, LoadSettings{}); },
+               {file.string() + ":1: header", "a first line longer than 4096 bytes", "\\x00"});
+  const auto other = path("other.csv");
+  write_file_atomically(other, "time,value\n" + std::string(std::size_t{4} << 20, 'x'));
+  expect_error([&] { (void)read_csv(other, LoadSettings{}); },
+               {other.string() + ":1: header: column 1", "got 'time'"});
+}
+
 }  // namespace
 }  // namespace legtune::data

@@ -125,6 +125,17 @@ TEST(MatStructure, FuzzFindingOfAFileWithoutAV5HeaderIsRefused) {
                          "bytes 124-127 = 36 0a 00 20", "MAT v4"});
 }
 
+// A v5 header followed by zeros (type 0, size 0, eight bytes at a time) is refused at its first
+// element: walking it took 60 s for 128 MB.
+TEST(MatStructure, AHeaderFollowedByZerosIsRefusedAtItsFirstElement) {
+  TempDir dir;
+  const auto file = dir / "Normalized.mat";
+  const std::string header = written_v5(file, false).substr(0, 128);
+  write_file_atomically(file, header + std::string(std::size_t{32} << 20, '\0'));
+  refused_quickly(file, {"the data element at byte 128 has MAT type 0",
+                         "arrays (type 14) or compressed arrays (type 15)"});
+}
+
 TEST(MatStructure, OnlyV5AndV73HeadersReachMatio) {
   TempDir dir;
   const auto file = dir / "Normalized.mat";
