@@ -199,6 +199,13 @@ void legtune_terminate(void) {
   lib.activities.store(0);
 }
 
+void legtune_reset(void) {
+  Library& lib = library();
+  std::lock_guard<std::mutex> lock(lib.load_mutex);
+  Controller* c = lib.controller.load(std::memory_order_acquire);
+  if (c != nullptr) c->reset();
+}
+
 int32_t legtune_model_activities(void) {
   return library().activities.load();
 }

@@ -109,6 +109,10 @@ LEGTUNE_API int32_t legtune_load_model(const char* path);
 LEGTUNE_API void legtune_step(const LegtuneInputs* inputs, LegtuneOutputs* outputs);
 /* Releases everything; legtune_step must not be running. */
 LEGTUNE_API void legtune_terminate(void);
+/* The running controller back to its state just after its model was loaded (safe mode, then the
+ * ramp in; phase estimate and fault timers cleared), keeping the model; legtune_step must not be
+ * running. A restart without re-reading and re-validating the package. No-op without a model. */
+LEGTUNE_API void legtune_reset(void);
 /* The activities of the last model loaded (an OR of LEGTUNE_ACTIVITY_* bits; 0 without a model):
  * a model fitted from walking data alone has no sit-stand, and a sit-stand request then sets
  * LEGTUNE_STATUS_ACTIVITY_UNAVAILABLE instead of switching. */

@@ -15,7 +15,12 @@ std::mutex& library_mutex() {
 
 LegLibrarySession::LegLibrarySession(const std::filesystem::path& package)
     : lock_(library_mutex()), package_(package.string()) {
-  restart();
+  legtune_terminate();
+  const int32_t status = legtune_load_model(package_.c_str());
+  if (status != LEGTUNE_OK) {
+    throw Error("virtual leg: the leg's library refused " + package_ + " (status " +
+                std::to_string(status) + "): " + legtune_last_error());
+  }
 }
 
 LegLibrarySession::~LegLibrarySession() {
@@ -23,12 +28,7 @@ LegLibrarySession::~LegLibrarySession() {
 }
 
 void LegLibrarySession::restart() {
-  legtune_terminate();
-  const int32_t status = legtune_load_model(package_.c_str());
-  if (status != LEGTUNE_OK) {
-    throw Error("virtual leg: the leg's library refused " + package_ + " (status " +
-                std::to_string(status) + "): " + legtune_last_error());
-  }
+  legtune_reset();
 }
 
 LegtuneOutputs LegLibrarySession::step(const LegtuneInputs& inputs) {

@@ -14,13 +14,15 @@ namespace legtune::sim {
 class LegLibrarySession {
  public:
   /// Starts a fresh controller (legtune_terminate, then legtune_load_model(package)). Throws
-  /// legtune::Error with the library's message if the package does not load.
+  /// legtune::Error with the library's message if the package does not load. The package is read
+  /// and validated once per session; restart() gives each run its fresh controller.
   explicit LegLibrarySession(const std::filesystem::path& package);
   ~LegLibrarySession();
   LegLibrarySession(const LegLibrarySession&) = delete;
   LegLibrarySession& operator=(const LegLibrarySession&) = delete;
 
-  /// A fresh controller from the same package (the previous one's state is gone).
+  /// The controller back to its state just after the load (legtune_reset): the previous run's
+  /// state is gone, the package is not read again.
   void restart();
   LegtuneOutputs step(const LegtuneInputs& inputs);
 

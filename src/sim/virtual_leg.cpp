@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine.hpp"
+#include "leg_library.hpp"
 #include "legtune/core/units.hpp"
 #include "legtune/io/controller_package.hpp"
 
@@ -235,8 +236,13 @@ HipPath swing_hip_path(Engine& engine, const TaskStride& st, double s0, double e
 }  // namespace
 
 SwingResult VirtualLeg::swing(const TaskStride& st, std::vector<TraceRow>* trace) const {
-  Engine engine(plant_, st.task.incline_deg);
   LegLibrarySession leg(package_);
+  return swing(st, leg, trace);
+}
+
+SwingResult VirtualLeg::swing(const TaskStride& st, LegLibrarySession& leg,
+                              std::vector<TraceRow>* trace) const {
+  Engine engine(plant_, st.task.incline_deg);
   const double T = st.period_s, stride_start = kWarmupStrides * T;
   RunSpec spec;
   spec.stride_start_s = stride_start;
@@ -247,6 +253,7 @@ SwingResult VirtualLeg::swing(const TaskStride& st, std::vector<TraceRow>* trace
   torque_limits(*model_, plant_.figures(), spec);
   spec.hip = swing_hip_path(engine, st, (spec.t_start_s - stride_start) / T,
                             plant_.figures().hip_height_excursion_m);
+  leg.restart();
   warm_up(leg, st, spec.mass_kg, engine.gravity(), spec.t_start_s);
   const std::vector<StepSample> samples = engine.run(leg, st, spec);
   return swing_metrics(samples, st, *model_, plant_.figures(), trace);
@@ -271,6 +278,12 @@ void stance_reference(const TaskStride& st, StanceResult& r) {
 }  // namespace
 
 StanceResult VirtualLeg::stance(const TaskStride& st, std::vector<TraceRow>* trace) const {
+  LegLibrarySession leg(package_);
+  return stance(st, leg, trace);
+}
+
+StanceResult VirtualLeg::stance(const TaskStride& st, LegLibrarySession& leg,
+                                std::vector<TraceRow>* trace) const {
   const double T = st.period_s, stride_start = kWarmupStrides * T;
   RunSpec spec;
   spec.stride_start_s = stride_start;
@@ -283,9 +296,8 @@ StanceResult VirtualLeg::stance(const TaskStride& st, std::vector<TraceRow>* tra
   StanceResult r;
   stance_reference(st, r);
   std::vector<StepSample> samples;
+  Engine engine(plant_, st.task.incline_deg);  // each run starts from mj_resetData
   for (const double scale : {1.0, kPlus20}) {
-    Engine engine(plant_, st.task.incline_deg);
-    LegLibrarySession leg(package_);
     spec.load_scale = scale;
     // The hip held where the heel touches the ground at heel strike (heights are reported).
     double toe = 0.0, heel = 0.0;
@@ -294,6 +306,7 @@ StanceResult VirtualLeg::stance(const TaskStride& st, std::vector<TraceRow>* tra
     spec.hip.z0 = spec.hip.z1 = -heel / engine.ground_normal_z();
     // At +20 % only the loading response is read: the run stops at mid-stance.
     if (scale != 1.0) spec.t_end_s = stride_start + 0.5 * st.toe_off_phase * T;
+    leg.restart();
     warm_up(leg, st, spec.mass_kg, engine.gravity(), spec.t_start_s);
     samples = engine.run(leg, st, spec);
     const LoadingResponse lr = loading_response(samples, st.toe_off_phase);

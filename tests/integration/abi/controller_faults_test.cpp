@@ -294,5 +294,44 @@ TEST(AbiFaults, CorruptPackagesOfferedForHotReloadAreRefusedAndTheModelKeepsRunn
   EXPECT_TRUE(has(leg.walk(), StatusFlag::kModelRamping));
 }
 
+TEST(AbiFaults, ResetRepeatsAFreshlyLoadedControllerBitForBit) {
+  // The answer to compare with is a fresh load of the same package (terminate, load), walked
+  // through the same inputs; legtune_reset after 3 s of walking must give the same outputs.
+  Leg leg;
+  const auto walk_record = [&](double seconds) {
+    std::vector<LegtuneOutputs> out;
+    leg.t = 0.0;
+    while (leg.t < seconds) out.push_back(leg.walk());
+    return out;
+  };
+  const auto same = [](const LegtuneOutputs& a, const LegtuneOutputs& b) {
+    return a.knee_stiffness_Nm_per_rad == b.knee_stiffness_Nm_per_rad &&
+           a.knee_damping_Nms_per_rad == b.knee_damping_Nms_per_rad &&
+           a.knee_equilibrium_deg == b.knee_equilibrium_deg &&
+           a.knee_torque_Nm == b.knee_torque_Nm &&
+           a.ankle_stiffness_Nm_per_rad == b.ankle_stiffness_Nm_per_rad &&
+           a.ankle_damping_Nms_per_rad == b.ankle_damping_Nms_per_rad &&
+           a.ankle_equilibrium_deg == b.ankle_equilibrium_deg &&
+           a.ankle_torque_Nm == b.ankle_torque_Nm && a.phase == b.phase &&
+           a.knee_mode == b.knee_mode && a.ankle_mode == b.ankle_mode &&
+           a.status_flags == b.status_flags;
+  };
+  const std::vector<LegtuneOutputs> fresh = walk_record(3.0);
+  legtune_terminate();
+  ASSERT_EQ(legtune_load_model(leg.pkg.c_str()), LEGTUNE_OK) << legtune_last_error();
+  const std::vector<LegtuneOutputs> reloaded = walk_record(3.0);
+  legtune_reset();
+  const std::vector<LegtuneOutputs> reset = walk_record(3.0);
+  ASSERT_EQ(fresh.size(), reset.size());
+  ASSERT_GT(fresh.size(), 500u);
+  bool swung = false;
+  for (std::size_t i = 0; i < fresh.size(); ++i) {
+    EXPECT_TRUE(same(fresh[i], reloaded[i])) << "tick " << i;
+    EXPECT_TRUE(same(fresh[i], reset[i])) << "tick " << i;
+    swung = swung || fresh[i].knee_mode == LEGTUNE_MODE_SWING;
+  }
+  EXPECT_TRUE(swung);  // the walk reached swing: the reset cleared a controller in use
+}
+
 }  // namespace
 }  // namespace legtune
