@@ -125,19 +125,18 @@ TEST(VirtualLegStance, AStifferKneeYieldsLessUnderPlus20Load) {
   }
 }
 
-TEST(VirtualLegStance, FlexionResistancePlus50ChangesTheYieldUnderPlus20LoadByUnder2Deg) {
-  // What the virtual leg finds: stance flexion resistance raises the knee's minimum stiffness at
-  // heel strike only (K_min,hs, docs/tuning.md), where the controller is still blending in from
-  // swing; the refit stiffness is back at the baseline's by ~13 % of the stride, and the
-  // loading-response yield under +20 % load does not drop: it rises by 0.4–1.6°
-  // (docs/simulation.md). A parameter that resists loading-response flexion will move this by more
-  // and must change it.
+TEST(VirtualLegStance, FlexionResistancePlus50ReducesTheYieldUnderPlus20Load) {
+  // The check, measured by the stance bench: stance flexion resistance +50 % (the
+  // knee's minimum stiffness over weight acceptance, docs/tuning.md) makes the knee
+  // yield less under the same +20 % load at every trained task. Measured 1.4-4.4 deg less
+  // (docs/simulation.md); 1 deg is the margin that a parameter which did not resist would miss.
   const SimulationReport base = simulate(world().leg("baseline"), world().strides, Bench::kStance);
   const SimulationReport tuned =
       simulate(world().leg("resistance_plus50"), world().strides, Bench::kStance);
+  ASSERT_EQ(base.tasks.size(), 15u);
   for (std::size_t i = 0; i < base.tasks.size(); ++i) {
     const StanceResult &b = *base.tasks[i].stance, &t = *tuned.tasks[i].stance;
-    EXPECT_NEAR(t.knee_loading_yield_plus20_deg, b.knee_loading_yield_plus20_deg, 2.0)
+    EXPECT_LT(t.knee_loading_yield_plus20_deg, b.knee_loading_yield_plus20_deg - 1.0)
         << describe(base.tasks[i].task);
   }
 }
