@@ -13,7 +13,10 @@
      damping = motor_damping * ratio^2 (0.16e-3 * 41.5^2 = 0.2756 N m s/rad). The joints below
      therefore carry no armature or damping of their own. -->
 <mujoco model="open_source_leg">
-  <compiler angle="radian"/>
+  <!-- fusestatic: the pylon and ankle assembly (no joints) are compiled into the shank's one
+       rigid body, their masses and inertias summed by the compiler: the same physics (the benches'
+       figures agree to 1e-13) with two bodies fewer to step. -->
+  <compiler angle="radian" fusestatic="true"/>
   <!-- Physics at 1 kHz; the controller runs at 200 Hz on top (every 5th step). -->
   <option timestep="0.001" gravity="0 0 -9.81" integrator="Euler"/>
   <!-- At most two contacts (toe, heel) and two joint stops are ever active: a small arena keeps
@@ -45,8 +48,9 @@
   </default>
 
   <worldbody>
-    <!-- The ground: tilted to the task's incline when a bench runs. Only the foot touches it. -->
-    <body name="ground">
+    <!-- The ground: tilted to the task's incline when a bench runs. Only the foot touches it.
+         mocap: a body of its own (not fused into the world), placed by the simulation. -->
+    <body name="ground" mocap="true">
       <geom name="ground" type="plane" size="20 20 0.1" contype="1" conaffinity="1"/>
     </body>
     <!-- The thigh is driven kinematically: two stiff prescribed joints (hip height, thigh angle)

@@ -53,6 +53,7 @@ Engine::Engine(const LegPlant& plant, double incline_deg)
   q[2] = std::sin(-g / 2);
   q[3] = 0.0;
   for (int i = 0; i < 3; ++i) m_->body_pos[3 * ground + i] = 0.0;
+  mj_resetData(m_, d_);  // a mocap ground takes its pose from the data, reset from the model
 }
 
 Engine::~Engine() {
