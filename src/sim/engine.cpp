@@ -26,6 +26,12 @@ void HipPath::at(double s, double out[3]) const {
     out[2] = p.acceleration;
     return;
   }
+  if (half_excursion == 0.0) {  // a hip held still (the stance bench): no trigonometry per step
+    out[0] = z0 + (z1 - z0) * ((s - s0) / (s1 - s0));
+    out[1] = (z1 - z0) / (s1 - s0);
+    out[2] = 0.0;
+    return;
+  }
   // Normative shape: lowest in double support (s = 0.05, 0.55), highest in mid-stance and
   // mid-swing; plus the straight line that puts the toe on the ground at s0 and the heel at s1.
   constexpr double w = 4.0 * std::numbers::pi;
