@@ -141,9 +141,12 @@ void print_realized(const tuning::RealizedChanges& r, double push_off_applied_pc
   const char* names[] = {"sit-to-stand", "stand-to-sit"};
   for (std::size_t d = 0; d < 2; ++d) {
     if (!r.sit_stand[d]) continue;
-    std::cout << fmt::format("  {}: peak knee torque {:.3f} -> {:.3f} N*m/kg ({:+.1f} %)\n",
-                             names[d], r.sit_stand[d]->peak_baseline_Nm_kg,
-                             r.sit_stand[d]->peak_Nm_kg, r.sit_stand[d]->change_pct);
+    const tuning::SitStandRealized& s = *r.sit_stand[d];
+    std::cout << fmt::format(
+        "  {}: peak knee torque {:.3f} -> {:.3f} N*m/kg ({:+.1f} %); along the motion K {:.1f} %, "
+        "B {:.1f} %, theta_eq {:.1f} deg, torque {:.1f} %\n",
+        names[d], s.peak_baseline_Nm_kg, s.peak_Nm_kg, s.change_pct, s.stiffness_change_pct,
+        s.damping_change_pct, s.equilibrium_change_deg, s.torque_change_pct);
   }
 }
 

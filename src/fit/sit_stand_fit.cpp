@@ -445,7 +445,7 @@ SitStandFitCache::SitStandFitCache(Joint joint, const std::array<SitStandSums, 2
   scaling_ = unit_column_scaling(g, samples);
   set_scaled_hessian(g, samples, scaling_, settings.tikhonov, problem_);
   const auto& b = settings.bounds[static_cast<std::size_t>(prosthesis_index(joint))];
-  build_constraints(b);
+  build_constraints(b, 0);
 
   SitStandJointModel& model = result_.model;
   model.joint = joint;
@@ -498,7 +498,7 @@ void constraint_row(SitStandConstraint kind, const Eigen::RowVectorXd& phi, int 
 
 }  // namespace
 
-void SitStandFitCache::build_constraints(const SitStandJointBounds& b) {
+void SitStandFitCache::build_constraints(const SitStandJointBounds& b, int equalities) {
   const int m = settings_.constraint_grid_points, order = settings_.order, n = order + 1;
   const int blocks = velocity_dependent_ ? 4 : 3, nu = blocks * n, kinds = constraint_kinds();
   const int interior = std::max(0, order - 1), rows = kinds * (m + (m - 1) * interior);
@@ -530,7 +530,37 @@ void SitStandFitCache::build_constraints(const SitStandJointBounds& b) {
     }
   }
   problem_.inequality_matrix = problem_.inequality_matrix * scaling_.asDiagonal();
-  solver_.reserve(nu, 0, rows);
+  solver_.reserve(nu, equalities, rows);
+}
+
+void SitStandFitCache::hold_impedance(const std::optional<SitStandJointModel>& impedance,
+                                      double equilibrium_min_rad) {
+  SitStandJointBounds b = settings_.bounds[static_cast<std::size_t>(prosthesis_index(joint_))];
+  if (!impedance) {
+    build_constraints(b, 0);  // the untuned problem, row for row
+    return;
+  }
+  const int n = settings_.order + 1, blocks = velocity_dependent_ ? 4 : 3, nu = blocks * n;
+  if (impedance->order != settings_.order ||
+      impedance->stiffness.size() != static_cast<std::size_t>(n) ||
+      impedance->damping.size() != static_cast<std::size_t>(n)) {
+    throw_unexpected("sit-stand fit", "held impedance", "a model of order " + std::to_string(n - 1),
+                     "order " + std::to_string(impedance->order));
+  }
+  // Only the equilibria's lower (extension) bound moves, and never above the joint's own.
+  b.equilibrium_min_rad = std::min(b.equilibrium_min_rad, equilibrium_min_rad);
+  build_constraints(b, 2 * n);
+  // K block (0) and B block (last) equal to the held coefficients, in the scaled variables
+  // (c = scaling ∘ x).
+  problem_.equality_matrix = Eigen::MatrixXd::Zero(2 * n, nu);
+  problem_.equality_rhs.resize(2 * n);
+  for (int i = 0; i < n; ++i) {
+    const int k = i, d = (blocks - 1) * n + i;
+    problem_.equality_matrix(i, k) = scaling_[k];
+    problem_.equality_rhs[i] = impedance->stiffness[static_cast<std::size_t>(i)];
+    problem_.equality_matrix(n + i, d) = scaling_[d];
+    problem_.equality_rhs[n + i] = impedance->damping[static_cast<std::size_t>(i)];
+  }
 }
 
 void SitStandFitCache::rebuild_linear() {

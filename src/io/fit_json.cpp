@@ -233,7 +233,12 @@ json sit_stand_realized_json(const std::optional<tuning::SitStandRealized>& s) {
   if (!s) return nullptr;
   return {{"peak_knee_torque_baseline_Nm_kg", s->peak_baseline_Nm_kg},
           {"peak_knee_torque_Nm_kg", s->peak_Nm_kg},
-          {"peak_knee_torque_pct", s->change_pct}};
+          {"peak_knee_torque_pct", s->change_pct},
+          {"knee_stiffness_change_pct", s->stiffness_change_pct},
+          {"knee_damping_change_pct", s->damping_change_pct},
+          {"knee_equilibrium_change_deg", s->equilibrium_change_deg},
+          {"knee_equilibrium_change_pct", s->equilibrium_change_pct},
+          {"knee_torque_change_pct", s->torque_change_pct}};
 }
 
 }  // namespace

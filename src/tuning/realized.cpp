@@ -106,6 +106,36 @@ double sit_stand_peak_knee_torque_Nm_kg(const SitStandJointModel& knee, const Si
   return peak;
 }
 
+SitStandRealized sit_stand_realized(const SitStandJointModel& base, const SitStandJointModel& tuned,
+                                    const SitStandPhaseMap& map, const fit::TaskKinematics& k) {
+  SitStandRealized r;
+  r.peak_baseline_Nm_kg = sit_stand_peak_knee_torque_Nm_kg(base, map, k);
+  r.peak_Nm_kg = sit_stand_peak_knee_torque_Nm_kg(tuned, map, k);
+  r.change_pct = change_pct(r.peak_baseline_Nm_kg, r.peak_Nm_kg);
+  // Largest change and largest baseline magnitude of K, B, θ_eq, τ along the trajectory.
+  std::array<double, 4> change{}, scale{};
+  for (Eigen::Index i = 0; i < k.thigh.size(); ++i) {
+    const double s = map.phase(k.thigh[i]), w = k.velocity[kJointKnee][i];
+    const double theta = k.angle[kJointKnee][i];
+    const ImpedanceParams b = evaluate_sit_stand(base, s, w), t = evaluate_sit_stand(tuned, s, w);
+    const std::array<double, 4> vb = {b.stiffness, b.damping, b.equilibrium, b.torque(theta, w)};
+    const std::array<double, 4> vt = {t.stiffness, t.damping, t.equilibrium, t.torque(theta, w)};
+    for (std::size_t q = 0; q < 4; ++q) {
+      change[q] = std::max(change[q], std::abs(vt[q] - vb[q]));
+      scale[q] = std::max(scale[q], std::abs(vb[q]));
+    }
+  }
+  auto relative = [&](std::size_t q) {
+    return scale[q] > 0.0 ? 100.0 * change[q] / scale[q] : 0.0;
+  };
+  r.stiffness_change_pct = relative(0);
+  r.damping_change_pct = relative(1);
+  r.equilibrium_change_deg = rad_to_deg(change[2]);
+  r.equilibrium_change_pct = relative(2);
+  r.torque_change_pct = relative(3);
+  return r;
+}
+
 double static_torque_deviation_Nm_kg(const StanceJointModel& joint, const fit::TaskKinematics& k) {
   const std::size_t j = static_cast<std::size_t>(prosthesis_index(joint.joint));
   const std::size_t n = stance_samples(joint, k.task);
@@ -159,13 +189,9 @@ RealizedChanges realized_changes(const GaitModel& base, const GaitModel& tuned,
     if (!reference.sit_stand[d]) continue;
     if (!(base.activities.sit_stand && tuned.activities.sit_stand))
       throw Error("realized changes: the reference has sit-stand but a model has no sit-stand");
-    SitStandRealized s;
-    s.peak_baseline_Nm_kg = sit_stand_peak_knee_torque_Nm_kg(
-        base.sit_stand[kJointKnee], base.sit_stand_phase, *reference.sit_stand[d]);
-    s.peak_Nm_kg = sit_stand_peak_knee_torque_Nm_kg(tuned.sit_stand[kJointKnee],
-                                                    tuned.sit_stand_phase, *reference.sit_stand[d]);
-    s.change_pct = change_pct(s.peak_baseline_Nm_kg, s.peak_Nm_kg);
-    out.sit_stand[d] = s;
+    // The phase map is the data's, the same in both models.
+    out.sit_stand[d] = sit_stand_realized(base.sit_stand[kJointKnee], tuned.sit_stand[kJointKnee],
+                                          base.sit_stand_phase, *reference.sit_stand[d]);
   }
   return out;
 }

@@ -210,11 +210,18 @@ void TuningSession::set_training_inputs(ParameterId id, const ClinicalParameters
       return;
     }
     case ParameterId::kSitToStand:
-    case ParameterId::kStandToSit:
+    case ParameterId::kStandToSit: {
       // One scale curve from both (blended around standing): set from the pair either way.
-      fitter_.sit_stand(Joint::kKnee)
-          .set_torque_scale(fit::blended_sit_stand_scale(p.sit_to_stand_pct, p.stand_to_sit_pct));
+      fit::SitStandFitCache& knee = fitter_.sit_stand(Joint::kKnee);
+      knee.set_torque_scale(fit::blended_sit_stand_scale(p.sit_to_stand_pct, p.stand_to_sit_pct));
+      // K(s) and B(s) are shared by both directions: held at the untuned fit while tuned, so a
+      // change goes through the equilibria (e₁ rising, e₁ + e₂ sitting down) and a direction left
+      // at 0 % keeps its impedance. All zero: the untuned fit itself.
+      const bool tuned = p.sit_to_stand_pct != 0.0 || p.stand_to_sit_pct != 0.0;
+      knee.hold_impedance(tuned ? std::optional(baseline_model_.sit_stand[0]) : std::nullopt,
+                          fit::kTunedEquilibriumMinRad);
       return;
+    }
   }
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 #include <array>
+#include <optional>
 #include <string>
 
 #include "legtune/core/gait_model.hpp"
@@ -83,6 +84,14 @@ struct SitStandFitSettings {
                                                default_ankle_sit_stand_bounds()};
   qp::QpSettings qp;
 };
+
+/// The equilibria's lower (extension) bound while K and B are held at the untuned fit
+/// (SitStandFitCache::hold_impedance): −40°. The untuned rising equilibrium already lies on the
+/// knee's −5° bound mid-rise, so with K held, more extensor torque can only come from an
+/// equilibrium beyond full extension (docs/fitting.md, "Sit-stand tuning", has what each setting
+/// needs). A knee that stops relaxes toward it and is held at its extension stop, pressed by
+/// K·(−5° − θ_eq): the stable posture of a standing prosthetic knee. The upper bounds stay.
+inline constexpr double kTunedEquilibriumMinRad = -40.0 * 3.14159265358979323846 / 180.0;
 
 /// Multiplicative reference-torque scale per motion direction, per normalized-time sample of the
 /// motion (1 = unchanged).
@@ -180,6 +189,13 @@ class SitStandFitCache {
                    const SitStandFitSettings& settings);
   /// Replaces the reference-torque scale (cheap: re-sums the τ terms).
   void set_torque_scale(const SitStandTorqueScale& scale);
+  /// Tuning: holds K(s) and B(s) at `impedance`'s coefficients (equality rows of the same QP) so
+  /// that a torque scale is met through the equilibrium terms P₁, P₂ alone, and lets both
+  /// equilibria (e₁, e₁ + e₂) go down to `equilibrium_min_rad` (beyond the knee's extension: see
+  /// kTunedEquilibriumMinRad). std::nullopt fits K, P₁, P₂, B together under the settings'
+  /// bounds again, the untuned fit.
+  void hold_impedance(const std::optional<SitStandJointModel>& impedance,
+                      double equilibrium_min_rad);
   const SitStandFitResult& solve(bool warm_start = true);
   const SitStandFitResult& result() const { return result_; }
   int unknowns() const { return static_cast<int>(normal_[0].rows()); }
@@ -187,7 +203,7 @@ class SitStandFitCache {
  private:
   void rebuild_linear();
   int constraint_kinds() const { return velocity_dependent_ ? 7 : 5; }
-  void build_constraints(const SitStandJointBounds& bounds);
+  void build_constraints(const SitStandJointBounds& bounds, int equalities);
 
   Joint joint_;
   SitStandFitSettings settings_;

@@ -71,7 +71,20 @@ struct WalkingRealized {
 struct SitStandRealized {
   double peak_baseline_Nm_kg = 0.0, peak_Nm_kg = 0.0;
   double change_pct = 0.0;
+  /// How the change is made, along the direction's mean trajectory (every sample): the largest
+  /// change of the knee's stiffness K and damping B relative to the baseline's largest value
+  /// there, %; of the equilibrium θ_eq(s, θ̇) the leg commands, in degrees and relative to the
+  /// baseline's largest |θ_eq| there, %; and of the torque relative to the baseline's peak |τ|, %.
+  double stiffness_change_pct = 0.0, damping_change_pct = 0.0;
+  double equilibrium_change_deg = 0.0, equilibrium_change_pct = 0.0;
+  double torque_change_pct = 0.0;
 };
+
+/// A sit-stand direction's realized quantities of `tuned` against `baseline` (knee models) along
+/// its mean trajectory.
+SitStandRealized sit_stand_realized(const SitStandJointModel& baseline,
+                                    const SitStandJointModel& tuned, const SitStandPhaseMap& map,
+                                    const fit::TaskKinematics& direction);
 
 struct RealizedChanges {
   std::vector<WalkingRealized> walking;  ///< one per walking task, in the reference's order

@@ -11,6 +11,7 @@
 #include "legtune/control/controller_model.hpp"
 #include "legtune/control/crc32.hpp"
 #include "legtune/control/model_binary.hpp"
+#include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
 #include "legtune/data/synthetic.hpp"
 #include "legtune/tuning/presets.hpp"
@@ -139,7 +140,28 @@ TEST(Realized, EveryTaskReportsItsPushOffChange) {
 
 // A sit-stand direction whose parameter is 0 realizes no change of its peak when only the other
 // moves (the blend at standing is the only coupling, and it is outside the peaks).
-TEST(Realized, SitToStandRealizesItsChangeAndReportsBoth) {
+namespace {
+
+/// The largest change of a curve along a replayed sit-stand motion, relative to the baseline's
+/// largest magnitude there, % (the controller's own law, run_open_loop: not tuning/realized).
+double largest_change_pct(const data::Curve& base, const data::Curve& tuned) {
+  const double scale = base.cwiseAbs().maxCoeff();
+  return scale > 0.0 ? 100.0 * (tuned - base).cwiseAbs().maxCoeff() / scale : 0.0;
+}
+
+const assess::OpenLoopTask& replayed(const assess::OpenLoopRun& run, Activity a) {
+  for (const assess::OpenLoopTask& t : run.tasks)
+    if (t.task.activity == a) return t;
+  throw Error("no replayed task " + describe(sit_stand_task(a)));
+}
+
+}  // namespace
+
+// Split tuning, sit-to-stand +20 %, stand-to-sit 0 %: sit-to-stand's peak knee torque rises
+// +20 ± 1 % through the equilibrium (K and B held), and stand-to-sit's K, B, θ_eq and torque stay
+// within 2 % — measured by replaying the controller's law along the population-mean motions
+// (assess), and compared with what tuning/realized reports.
+TEST(Realized, SitToStandMovesTheEquilibriumAndLeavesStandToSit) {
   TuningSession& session = shared_session();
   ClinicalParameters p;
   p.sit_to_stand_pct = 20;
@@ -147,25 +169,59 @@ TEST(Realized, SitToStandRealizesItsChangeAndReportsBoth) {
   session.apply(p);
   const RealizedChanges r = session.realized();
   ASSERT_TRUE(r.sit_stand[0] && r.sit_stand[1]);
-  std::printf("sit-to-stand %+.2f %%, stand-to-sit %+.2f %%\n", r.sit_stand[0]->change_pct,
-              r.sit_stand[1]->change_pct);
-  EXPECT_NEAR(r.sit_stand[0]->change_pct, 20.0, 1.0);
-  EXPECT_LT(std::abs(r.sit_stand[1]->change_pct), 2.0);
-  const assess::Assessment a = compare_models(session.baseline_model(), session.model());
-  EXPECT_NEAR(r.sit_stand[0]->change_pct, a.sit_stand.sit_to_stand_change_pct(), 3.0);
-  EXPECT_NEAR(r.sit_stand[1]->change_pct, a.sit_stand.stand_to_sit_change_pct(), 3.0);
-  // How it is realized (reported, not yet what the paper describes: K(s) is shared by both
-  // directions, so a stiffness change reaches stand-to-sit too).
-  for (double phase : {0.3, 0.5, 0.7}) {
-    const ImpedanceParams b = evaluate_sit_stand(session.baseline_model().sit_stand[0], phase, 0.0);
-    const ImpedanceParams t = evaluate_sit_stand(session.model().sit_stand[0], phase, 0.0);
+  const assess::OpenLoopRun base =
+      assess::run_open_loop(session.baseline_model(), replay_reference());
+  const assess::OpenLoopRun tuned = assess::run_open_loop(session.model(), replay_reference());
+  const assess::Assessment a = assess::compare(base, tuned);
+  const std::array<Activity, 2> directions = {Activity::kSitToStand, Activity::kStandToSit};
+  std::array<std::array<double, 4>, 2> replay{};  // K, B, θ_eq, τ per direction
+  for (std::size_t d = 0; d < 2; ++d) {
+    const assess::OpenLoopJoint& kb = replayed(base, directions[d]).joints[0];
+    const assess::OpenLoopJoint& kt = replayed(tuned, directions[d]).joints[0];
+    replay[d] = {largest_change_pct(kb.stiffness, kt.stiffness),
+                 largest_change_pct(kb.damping, kt.damping),
+                 largest_change_pct(kb.equilibrium, kt.equilibrium),
+                 largest_change_pct(kb.torque, kt.torque)};
+    const SitStandRealized& s = *r.sit_stand[d];
     std::printf(
-        "sit-stand knee at s = %.1f: K %.3f -> %.3f (%+.1f %%), rising equilibrium %.1f -> "
-        "%.1f deg\n",
-        phase, b.stiffness, t.stiffness, 100.0 * (t.stiffness / b.stiffness - 1.0),
-        rad_to_deg(b.equilibrium), rad_to_deg(t.equilibrium));
+        "%s: peak %+.2f %% (replay %+.2f %%); along the motion K %.2f %%, B %.2f %%, theta_eq "
+        "%.2f deg = %.2f %%, torque %.2f %% (replay K %.2f B %.2f theta_eq %.2f torque %.2f %%)\n",
+        d == 0 ? "sit-to-stand" : "stand-to-sit", s.change_pct,
+        d == 0 ? a.sit_stand.sit_to_stand_change_pct() : a.sit_stand.stand_to_sit_change_pct(),
+        s.stiffness_change_pct, s.damping_change_pct, s.equilibrium_change_deg,
+        s.equilibrium_change_pct, s.torque_change_pct, replay[d][0], replay[d][1], replay[d][2],
+        replay[d][3]);
   }
+  // Sit-to-stand: +20 ± 1 % at the peak, by both measurements, with K and B unchanged; the
+  // equilibrium moves (the torque change has nowhere else to come from).
+  EXPECT_NEAR(a.sit_stand.sit_to_stand_change_pct(), 20.0, 1.0);
+  EXPECT_NEAR(r.sit_stand[0]->change_pct, 20.0, 1.0);
+  EXPECT_LT(replay[0][0], 2.0);
+  EXPECT_LT(replay[0][1], 2.0);
+  EXPECT_GT(r.sit_stand[0]->equilibrium_change_deg, 5.0);
+  // Stand-to-sit: K, B, θ_eq and torque within 2 %, by the replay and as reported.
+  for (std::size_t q = 0; q < 4; ++q) EXPECT_LT(replay[1][q], 2.0) << q;
+  EXPECT_LT(std::abs(a.sit_stand.stand_to_sit_change_pct()), 2.0);
+  const SitStandRealized& sit = *r.sit_stand[1];
+  for (double v : {sit.stiffness_change_pct, sit.damping_change_pct, sit.equilibrium_change_pct,
+                   sit.torque_change_pct, std::abs(sit.change_pct)})
+    EXPECT_LT(v, 2.0);
+  // The realized report agrees with the replay (different velocity means and device limits).
+  EXPECT_NEAR(r.sit_stand[0]->change_pct, a.sit_stand.sit_to_stand_change_pct(), 1.0);
+  EXPECT_NEAR(r.sit_stand[0]->stiffness_change_pct, replay[0][0], 0.5);
   session.apply(ClinicalParameters{});
+}
+
+// The untuned fit is the one the session starts with, byte for byte, after sit-stand tuning.
+TEST(Realized, SitStandBackToZeroIsTheUntunedModel) {
+  TuningSession session(population());
+  const auto untuned = model_bin(session.model());
+  ClinicalParameters p;
+  p.sit_to_stand_pct = 30, p.stand_to_sit_pct = -10;
+  session.apply(p);
+  EXPECT_NE(model_bin(session.model()), untuned);
+  session.apply(ClinicalParameters{});
+  EXPECT_EQ(model_bin(session.model()), untuned);
 }
 
 // One parameter set, one model: three paths to the same parameters give the same model.bin bytes.
