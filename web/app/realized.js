@@ -25,7 +25,13 @@ export function realizedByParameter(realized) {
       `${fmt(level.swing_peak_flexion_change_deg)}° peak at level`);
   }
   for (const [key, d] of [['sit_to_stand_pct', realized?.sit_to_stand], ['stand_to_sit_pct', realized?.stand_to_sit]])
-    if (d) out[key] = entry([d.peak_knee_torque_pct], `${fmt(d.peak_knee_torque_pct)} % peak`);
+    if (d) {
+      // How it is made: the largest K change and equilibrium shift along the motion.
+      const how = Number.isFinite(d.knee_stiffness_change_pct)
+        ? ` (K changed ≤ ${d.knee_stiffness_change_pct.toFixed(1)} %, resting angle ≤ ${d.knee_equilibrium_change_deg.toFixed(1)}°)`
+        : '';
+      out[key] = entry([d.peak_knee_torque_pct], `${fmt(d.peak_knee_torque_pct)} % peak${how}`);
+    }
   return out;
 }
 
