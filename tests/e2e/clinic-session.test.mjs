@@ -106,7 +106,10 @@ test('presets are named buttons: the keyboard moves without applying, a click ap
   await page.click('#preset');
   assert.equal(await page.locator('[data-preset="push-off-high"]').getAttribute('aria-pressed'), 'true');
   await page.keyboard.press('Escape');
+  // The leg already holds the current revision here: wait for this click's own export.
+  const exported = page.waitForResponse((r) => r.url().endsWith(`/api/patients/${patient.id}/export`));
   await page.click('#try-on-leg');
+  await exported;
   await page.waitForSelector('#export-info[data-current-exported="true"]');
   const { iterations } = (await server.api('GET', `/api/patients/${patient.id}/iterations`)).body;
   const last = iterations.at(-1);
