@@ -65,11 +65,18 @@ function sideText(side) {
   return found ? found[1] : (side || '—');
 }
 
+/// The record's controls (name, body mass, side, notes), empty for a new patient or holding
+/// `patient`'s values; the new-patient and the correction forms share them.
+function patientControls(patient = null) {
+  const name = h('input', { type: 'text', name: 'name', required: true, maxlength: 80, autocomplete: 'off', value: patient?.name ?? '' });
+  const mass = h('input', { type: 'number', name: 'mass_kg', required: true, step: '0.1', inputmode: 'decimal', value: patient ? String(patient.mass_kg) : '' });
+  const side = h('select', { name: 'side' }, SIDES.map(([v, t]) => h('option', { value: v, selected: v === patient?.side }, t)));
+  const notes = h('textarea', { name: 'notes', rows: 3, maxlength: 2000 }, patient?.notes || '');
+  return { name, mass, side, notes };
+}
+
 function newPatientForm(status) {
-  const name = h('input', { type: 'text', name: 'name', required: true, maxlength: 80, autocomplete: 'off' });
-  const mass = h('input', { type: 'number', name: 'mass_kg', required: true, step: '0.1', inputmode: 'decimal' });
-  const side = h('select', { name: 'side' }, SIDES.map(([v, t]) => h('option', { value: v }, t)));
-  const notes = h('textarea', { name: 'notes', rows: 3, maxlength: 2000 });
+  const { name, mass, side, notes } = patientControls();
   const form = h('form', { class: 'st-card st-form', id: 'new-patient', 'aria-labelledby': 'new-patient-title' },
     h('h2', { id: 'new-patient-title' }, 'New patient'),
     field('patient-name', 'Name or initials', name, 'Initials are enough; this stays on this computer.'),
@@ -97,10 +104,7 @@ function newPatientForm(status) {
 /// Corrects the record (a typo in the mass scales every exported torque): only the fields changed
 /// are sent, and a new mass is confirmed first, since the next export changes the leg's torques.
 function editPatientForm(patient, status, reload) {
-  const name = h('input', { type: 'text', name: 'name', required: true, maxlength: 80, value: patient.name, autocomplete: 'off' });
-  const mass = h('input', { type: 'number', name: 'mass_kg', required: true, step: '0.1', inputmode: 'decimal', value: String(patient.mass_kg) });
-  const side = h('select', { name: 'side' }, SIDES.map(([v, t]) => h('option', { value: v, selected: v === patient.side }, t)));
-  const notes = h('textarea', { name: 'notes', rows: 3, maxlength: 2000 }, patient.notes || '');
+  const { name, mass, side, notes } = patientControls(patient);
   const form = h('form', { class: 'st-card st-form', id: 'edit-patient', 'aria-labelledby': 'edit-patient-title' },
     h('h2', { id: 'edit-patient-title' }, 'Correct the record'),
     field('edit-name', 'Name or initials', name),
