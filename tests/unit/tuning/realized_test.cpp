@@ -341,10 +341,11 @@ TEST(Realized, StanceFlexionResistanceActsOverWeightAcceptance) {
   EXPECT_NEAR(change[0], 50.0, 1.0);
   EXPECT_GE(change[1], 25.0);
   EXPECT_GE(change[2], 25.0);
-  const auto& r = session.realized().level()->stiffness_change_pct;
+  // realized() returns by value: hold it before taking references into it.
+  const RealizedChanges rc = session.realized();
+  const auto& r = rc.level()->stiffness_change_pct;
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(r[static_cast<std::size_t>(i)], change[i], 1e-9);
   // The response to a 5° deviation is −K·5° at every stance sample (baseline and tuned).
-  const RealizedChanges rc = session.realized();
   ASSERT_FALSE(rc.deviation_Nm_kg.empty());
   const double k_hs =
       evaluate_stance(session.model().stance[0], 0.0, task.speed_mps, task.incline_deg).stiffness;
