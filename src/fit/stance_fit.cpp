@@ -549,7 +549,7 @@ StanceFitCache::StanceFitCache(Joint joint, std::vector<StanceTrajectory> trajec
     basis_.row(k) = Eigen::Map<const Eigen::RowVectorXd>(phi, n);
   }
   sample_count_ = stats_.count.head(stats_.stance_points).sum();
-  solver_.reserve(kKinds * n, 0, constraint_rows());
+  solver_.reserve(kKinds * n, 0, constraint_rows() + static_torque_rows());
   // The column scaling is that of every trajectory; leaving some out keeps it (a diagonal
   // preconditioner need not be exact) so the constraint rows never change with the data.
   normal_ = assemble_normal(stats_, basis_);
@@ -623,6 +623,10 @@ int StanceFitCache::constraint_rows() const {
   return stance_constraint_row_count(settings_);
 }
 
+int StanceFitCache::static_torque_rows() const {
+  return settings_.max_static_torque_error_Nm_kg > 0.0 ? 2 * full_stats_.stance_points : 0;
+}
+
 void StanceFitCache::rebuild_constraints(std::shared_ptr<const StanceConstraintRows> rows) {
   if (!(rows && rows->built_for(settings_, bounds_)))
     rows = stance_constraint_rows(settings_, bounds_);
@@ -634,6 +638,41 @@ void StanceFitCache::rebuild_constraints(std::shared_ptr<const StanceConstraintR
   problem_.inequality_matrix = rows->matrix * scaling_.asDiagonal();
   problem_.inequality_rhs = rows->rhs;
   cap_damping_torque();
+  add_static_torque_band();
+}
+
+void StanceFitCache::add_static_torque_band() {
+  const int rows = static_torque_rows();
+  if (rows == 0) return;
+  const int n = settings_.order + 1, first = constraint_rows();
+  problem_.inequality_matrix.conservativeResize(first + rows, Eigen::NoChange);
+  problem_.inequality_matrix.bottomRows(rows).setZero();
+  problem_.inequality_rhs.conservativeResize(first + rows);
+  // Over every trajectory (full_stats_), so the rows never change when some are left out. The
+  // held-still torque −K·θ̄ + P, bounded above and below: (Kθ̄ − P) ≥ −τ̄ − band and
+  // (−Kθ̄ + P) ≥ τ̄ − band, in the scaled variables.
+  for (int k = 0; k < full_stats_.stance_points; ++k) {
+    if (!(full_stats_.count[k] > 0.0)) continue;  // a zero row, always met
+    const double theta = full_stats_.theta[k] / full_stats_.count[k];
+    const Eigen::RowVectorXd phi = basis_.row(k);
+    auto upper = problem_.inequality_matrix.row(first + 2 * k);
+    upper.segment(0, n) = theta * phi.cwiseProduct(scaling_.segment(0, n).transpose());
+    upper.segment(n, n) = -phi.cwiseProduct(scaling_.segment(n, n).transpose());
+    problem_.inequality_matrix.row(first + 2 * k + 1) = -upper;
+  }
+  set_static_torque_band_rhs();
+}
+
+void StanceFitCache::set_static_torque_band_rhs() {
+  if (static_torque_rows() == 0) return;
+  const int first = constraint_rows();
+  const double band = settings_.max_static_torque_error_Nm_kg;
+  for (int k = 0; k < full_stats_.stance_points; ++k) {
+    const bool sampled = full_stats_.count[k] > 0.0;
+    const double tau = sampled ? full_stats_.tau[k] / full_stats_.count[k] + offset_[k] : 0.0;
+    problem_.inequality_rhs[first + 2 * k] = sampled ? -tau - band : 0.0;
+    problem_.inequality_rhs[first + 2 * k + 1] = sampled ? tau - band : 0.0;
+  }
 }
 
 std::vector<double> StanceFitCache::damping_cap_table() const {
@@ -692,6 +731,7 @@ void StanceFitCache::set_torque_offset(const Curve& offset) {
   offset_ = offset;
   offset_stats_ = with_torque_offset(stats_, offset_);
   rebuild_linear();
+  set_static_torque_band_rhs();
 }
 
 void StanceFitCache::set_bounds(const StanceJointBounds& bounds,

@@ -49,20 +49,47 @@ Curve swing_flexion_offset(const Curve& knee, double toe_off, double flexion_deg
   return bump_curve(p.peak_phase, p.half_width, deg_to_rad(flexion_deg));
 }
 
-PushOffBumpPlacement place_push_off_bump(const Curve& torque, double toe_off) {
+namespace {
+
+/// The most negative torque of `torque` scaled by 1 + height·bump over the bump `p`.
+double scaled_peak(const Curve& torque, const PushOffBumpPlacement& p, double height) {
+  return (torque.array() * (Curve::Ones() + bump_curve(p.peak_phase, p.half_width, height)).array())
+      .minCoeff();
+}
+
+}  // namespace
+
+PushOffBumpPlacement place_push_off_bump(const Curve& torque, double toe_off, double push_off_pct) {
   const int end = first_index_at_or_after(toe_off);
   Eigen::Index at = 0;
-  torque.head(std::max(end, 1)).minCoeff(&at);
+  const double peak = torque.head(std::max(end, 1)).minCoeff(&at);
   PushOffBumpPlacement p;
   p.peak_phase = phase_at(static_cast<std::size_t>(at));
   // Late stance starts at ~30 % of the cycle (Perry's gait phases: terminal stance from 31 %);
   // the bump reaches back there and, symmetric, past toe-off where the torque is ~0 anyway.
   p.half_width = std::max(p.peak_phase - 0.30, 0.05);
-  return p;
+  // A reduction lowers the peak below its shoulders: the reduced torque's peak would move to the
+  // start of late stance and change by much less than asked (−90 % gave −33 % on the synthetic
+  // level torque). The bump is widened, at most back to heel strike, until the reduced torque's
+  // peak is the scaled peak itself (bisection: the scaled peak only rises with the width).
+  const double height = push_off_pct / 100.0;
+  if (height >= 0.0 || peak >= 0.0) return p;
+  const double target = (1.0 + height) * peak;
+  const auto reaches = [&](double width) {
+    return scaled_peak(torque, {p.peak_phase, width}, height) >= target - 1e-12 * std::abs(peak);
+  };
+  double narrow = p.half_width, wide = std::max(p.peak_phase, p.half_width);
+  if (reaches(narrow)) return p;
+  if (!reaches(wide)) return {p.peak_phase, wide};
+  for (int i = 0; i < 60 && wide - narrow > 1e-12; ++i) {
+    const double mid = 0.5 * (narrow + wide);
+    (reaches(mid) ? wide : narrow) = mid;
+  }
+  return {p.peak_phase, wide};
 }
 
 Curve push_off_scale(const Curve& torque, double toe_off, double push_off_pct) {
-  const auto p = place_push_off_bump(torque, toe_off);
+  const auto p = place_push_off_bump(torque, toe_off, push_off_pct);
   return Curve::Ones() + bump_curve(p.peak_phase, p.half_width, push_off_pct / 100.0);
 }
 

@@ -204,8 +204,11 @@ class StanceFitCache {
   /// The QP result of the last solve (multipliers, in the scaled variables).
   const qp::QpResult& last_qp_result() const { return qp_result_; }
   /// Inequality rows of the QP: 5 per grid point, plus 3·(order − 1) per grid interval when the
-  /// bounds are certified between grid points.
+  /// bounds are certified between grid points (the rows shared by every task of the joint).
   int constraint_rows() const;
+  /// The task's own rows after those: 2 per stance sample for the held-still torque band
+  /// (max_static_torque_error_Nm_kg), 0 when it is off.
+  int static_torque_rows() const;
   StanceConditioning conditioning() const;
   /// The damping maximum the QP enforces on the constraint grid: the joint's B_max, lowered so
   /// that |B·θ̄̇| ≤ max_damping_torque_Nm_kg along the mean velocity (N·m·s/(rad·kg)).
@@ -220,6 +223,10 @@ class StanceFitCache {
   void rebuild_constraints(std::shared_ptr<const StanceConstraintRows> rows);
   /// Lowers the damping-maximum rows' right-hand side to the cap of max_damping_torque_Nm_kg.
   void cap_damping_torque();
+  /// Appends the held-still torque band's rows along the mean trajectory of every trajectory;
+  /// their right-hand side follows the torque offset.
+  void add_static_torque_band();
+  void set_static_torque_band_rhs();
   void measure_velocity_peaks();
   void solve_kept(bool warm_start);
   void compute_metrics();

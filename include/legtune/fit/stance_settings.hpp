@@ -103,6 +103,13 @@ struct StanceFitSettings {
   /// ≈ 0.85 N·m/kg of flexion. The torque with the joint held still at the mean angle (θ̇ = 0)
   /// then differs from the mean torque by at most this plus the fit's own error.
   double max_damping_torque_Nm_kg = 0.10;
+  /// Band on the torque with the joint held still at the training set's mean angle (θ̇ = 0):
+  /// |−K(x)·θ̄(x) + P(x) − τ̄(x)| ≤ this at every stance sample, τ̄ the mean reference torque with
+  /// the tuning offset (N·m/kg; ≤ 0: off). The damping cap alone bounds held-still against
+  /// moving; the fit's own error adds to it where a strongly tuned reference is hard to follow
+  /// (measured before the band: 0.35 at the case study's ankle, 0.30 at +48 % stance flexion
+  /// resistance). A leg stopped while loaded then pushes at most this far from the data's torque.
+  double max_static_torque_error_Nm_kg = 0.30;
   /// On: a reference-torque offset ψ(s) (push-off tuning) is fitted along the training set's mean
   /// trajectory and added to the pooled fit of the reference (its linear term becomes h + GΔ).
   /// Off (default): ψ is added to every stride and fitted pooled. On realizes a level request

@@ -30,13 +30,16 @@ data::Curve swing_flexion_offset(const data::Curve& knee_angle_rad, double toe_o
                                  double flexion_deg);
 
 /// Where the push-off bump sits: the level-ground ankle torque's push-off peak (its most negative
-/// value in stance), with a half-width reaching back to the start of late stance.
+/// value in stance), with a half-width reaching back to the start of late stance. A reduction
+/// (push_off_pct < 0) widens it, at most back to heel strike, until the reduced torque's most
+/// negative value is the peak scaled by 1 + push_off_pct/100 (a narrow bump would leave the
+/// shoulders of the push-off hump as the new, barely reduced, peak).
 struct PushOffBumpPlacement {
   double peak_phase = 0.5;
   double half_width = 0.2;
 };
 PushOffBumpPlacement place_push_off_bump(const data::Curve& level_ankle_torque,
-                                         double toe_off_phase);
+                                         double toe_off_phase, double push_off_pct);
 
 /// γ_Pot: 1 away from push-off, 1 + push_off_pct/100 at the push-off peak.
 data::Curve push_off_scale(const data::Curve& level_ankle_torque, double toe_off_phase,

@@ -240,6 +240,7 @@ TEST(FitStatistics, LeavingATrajectoryOutEqualsFittingWithoutIt) {
   // The damping-torque cap follows the mean velocity of all the cache's trajectories, which a
   // cache of one subject does not have: off, so both fits solve the same problem.
   strict.max_damping_torque_Nm_kg = 0.0;
+  strict.max_static_torque_error_Nm_kg = 0.0;  // likewise the held-still band
   const Task task = walking_task(1.0, 10.0);
   std::vector<StanceTrajectory> all = stance_trajectories(population(), task, Joint::kAnkle, {});
   StanceFitCache cache(Joint::kAnkle, all, strict);

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "legtune/core/error.hpp"
 #include "legtune/core/gait_model.hpp"
@@ -59,7 +60,23 @@ StanceFitSettings loose_settings() {
   StanceFitSettings s;
   for (auto& b : s.bounds) b = {0.1, 0.1, -10.0, 10.0, -10.0, 10.0};
   s.max_damping_torque_Nm_kg = 0.0;  // no cap on B·θ̇: the known law must be free to come back
+  s.max_static_torque_error_Nm_kg = 0.0;  // nor on the held-still torque
   return s;
+}
+
+/// The largest |−K·θ̄ + P − τ̄| over the stance samples (the torque with the joint held still at
+/// the mean angle against the mean torque plus `offset`), from the coefficients by hand.
+double worst_held_still_error(const StanceFitResult& r, const StanceStatistics& st,
+                              const Curve& offset) {
+  double worst = 0.0;
+  for (int k = 0; k < st.stance_points; ++k) {
+    const double x = phase_at(static_cast<std::size_t>(k)) / st.toe_off_phase;
+    const double theta = st.theta[k] / st.count[k], tau = st.tau[k] / st.count[k] + offset[k];
+    const double still = -legendre(r.coefficients.stiffness, x) * theta +
+                         legendre(r.coefficients.equilibrium_torque, x);
+    worst = std::max(worst, std::abs(still - tau));
+  }
+  return worst;
 }
 
 TEST(StanceFit, RecoversKnownLawWhenNoConstraintIsActive) {
@@ -233,6 +250,32 @@ TEST(StanceFit, InvalidSettingsAndBoundsAreErrors) {
   EXPECT_THROW(ok.set_bounds(b), Error);
   EXPECT_THROW(
       stance_statistics(StrideBlock(150, 0), StrideBlock(150, 0), StrideBlock(150, 0), 0.6), Error);
+}
+
+// The held-still band is what keeps a strongly tuned fit from pushing a stopped joint far from the
+// data: a sharp push-off offset the 4th-order fit cannot follow breaks the default 0.3 N·m/kg band without
+// it, and meets it at every stance sample with it (checked from the coefficients by hand).
+TEST(StanceFit, HeldStillTorqueStaysInItsBand) {
+  const TrainingStrides strides =
+      training_strides(population(), walking_task(1.0, 0.0), Joint::kAnkle, {});
+  Curve psi;
+  for (int i = 0; i < psi.size(); ++i)
+    psi[i] = -0.6 * std::exp(-std::pow((phase_at(static_cast<std::size_t>(i)) - 0.5) / 0.04, 2));
+  const auto fit_with_band = [&](double band) {
+    StanceFitSettings s;
+    s.max_static_torque_error_Nm_kg = band;
+    StanceFitCache cache(Joint::kAnkle, stance_statistics(strides), s);
+    cache.set_torque_offset(psi);
+    const StanceFitResult r = cache.solve(false);
+    EXPECT_EQ(r.qp_status, qp::QpStatus::kSolved) << band;
+    EXPECT_EQ(cache.static_torque_rows(), band > 0.0 ? 2 * cache.statistics().stance_points : 0);
+    return worst_held_still_error(r, cache.statistics(), psi);
+  };
+  const double without = fit_with_band(0.0), with = fit_with_band(0.3);
+  std::printf("held-still error against the mean torque: %.3f without the band, %.3f with\n",
+              without, with);
+  EXPECT_GT(without, 0.33);
+  EXPECT_LE(with, 0.3 + 1e-7);
 }
 
 TEST(StanceFit, BoundsHoldBetweenGridPoints) {

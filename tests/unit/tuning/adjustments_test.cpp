@@ -91,6 +91,28 @@ TEST(PushOff, ScalesThePeakAndLeavesEarlyStanceAlone) {
   }
 }
 
+// A reduction scales the push-off peak itself: the reduced torque's most negative value, found by
+// brute force over the whole curve, is the peak times 1 + pct/100 at every setting down to the
+// slider's −50 %, and the bump stays off loading response (the first 10 % of the cycle).
+TEST(PushOff, AReductionLowersThePeakByTheRequestNotOnlyItsCentre) {
+  const Curve tau = level(Channel::kAnkleMoment);
+  for (double pct : {-10.0, -25.0, -40.0, -50.0}) {
+    const Curve reduced = tau + push_off_offset(tau, 0.61, pct);
+    // Within 0.1 % of the peak: the widest bump (back to heel strike) can leave the sampled
+    // shoulder a hair below the scaled centre on a flat-topped peak.
+    EXPECT_NEAR(reduced.minCoeff(), (1.0 + pct / 100.0) * tau.minCoeff(),
+                1e-3 * std::abs(tau.minCoeff()))
+        << pct;
+    for (int k = 0; k < 15; ++k) EXPECT_NEAR(reduced[k], tau[k], 1e-3) << pct << " at " << k;
+    // Widened, never narrowed: the bump reaches at least as far back as the increase's.
+    EXPECT_GE(place_push_off_bump(tau, 0.61, pct).half_width,
+              place_push_off_bump(tau, 0.61, -pct).half_width);
+  }
+  // An increase keeps the bump from the start of late stance.
+  EXPECT_DOUBLE_EQ(place_push_off_bump(tau, 0.61, 50.0).half_width,
+                   place_push_off_bump(tau, 0.61, 0.0).half_width);
+}
+
 TEST(SitStandScale, DirectionsMeetAtStandingWithoutAJump) {
   // Time fraction t = k/149 over each motion; sit-to-stand ends standing, stand-to-sit starts so.
   const double sts = 20, sit = -30;

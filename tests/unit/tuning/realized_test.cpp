@@ -68,16 +68,11 @@ TEST(Realized, PushOffAtLevelEqualsTheRequestWithinTwoPointsWhereALevelFitCanFol
       level_seen = true;
       std::printf("push-off %+.0f %%: realized at level %+.2f %% (applied %+.2f %%)\n", pct,
                   w.ankle_peak_torque_change_pct(), session.push_off_applied_pct());
-      // Below ≈ −38 % the level fit cannot follow within the ankle's 5 % limit (it leaves three
-      // trajectories out and is bridged): −50 % realizes ≈ −36 %, short of the request.
-      if (pct > -40.0)
-        EXPECT_NEAR(w.ankle_peak_torque_change_pct(), pct, 2.0) << pct;
-      else
-        EXPECT_LT(w.ankle_peak_torque_change_pct(), -30.0) << pct;
+      EXPECT_NEAR(w.ankle_peak_torque_change_pct(), pct, 2.0) << pct;
     }
     EXPECT_TRUE(level_seen);
     // The library's own figure agrees with the replay.
-    if (pct > -40.0) EXPECT_NEAR(session.realized().level()->push_off_change_pct, pct, 2.0);
+    EXPECT_NEAR(session.realized().level()->push_off_change_pct, pct, 2.0);
   }
   session.apply(ClinicalParameters{});
 }
@@ -259,7 +254,8 @@ TEST(Realized, ThreePathsToTheSameParametersGiveByteIdenticalModels) {
 // model's evaluation.
 TEST(Realized, StaticTorqueStaysNearTheMeanTorqueAndTheKneeEquilibriumInRange) {
   TuningSession session(population());
-  for (const char* preset : {"baseline", "case-study-TF01", "stance-flexion-resistance-high"}) {
+  for (const char* preset : {"baseline", "case-study-TF01", "stance-flexion-resistance-high",
+                             "push-off-high", "push-off-low"}) {
     session.apply(find_preset(preset)->parameters);
     const auto carried = session.carried_contributions();
     double worst[2] = {0, 0}, worst_still[2] = {0, 0}, worst_knee_eq_deg = -1e9;
@@ -294,14 +290,10 @@ TEST(Realized, StaticTorqueStaysNearTheMeanTorqueAndTheKneeEquilibriumInRange) {
         preset, worst[0], worst[1], worst_still[0], worst_still[1], worst_knee_eq_deg);
     EXPECT_LE(worst_still[0], 0.101) << preset;  // the cap, to the QP's feasibility tolerance
     EXPECT_LE(worst_still[1], 0.101) << preset;
-    // Against the mean torque the fit's own error adds in: the untuned fits stay within 0.3; the
-    // strongly tuned ones exceed it where the fit misses the tuned reference most (measured: the
-    // case study's ankle 0.35 at its push-off peak, +48 % stance flexion resistance knee 0.30),
-    // printed above and not asserted.
-    if (std::string_view(preset) == "baseline") {
-      EXPECT_LE(worst[0], 0.3) << preset;
-      EXPECT_LE(worst[1], 0.3) << preset;
-    }
+    // Against the mean torque: the held-still band of the fit, through the model the leg runs
+    // (task continuity and the evaluator's projection), at every task its own fit stands for.
+    EXPECT_LE(worst[0], 0.3 + 1e-6) << preset;
+    EXPECT_LE(worst[1], 0.3 + 1e-6) << preset;
     EXPECT_LE(worst_knee_eq_deg, 90.0) << preset;
     // And the paper's limits still hold at every accepted task.
     for (const auto& row : session.fitter().report().stance) {
