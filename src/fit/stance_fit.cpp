@@ -121,6 +121,11 @@ void validate(const StanceJointBounds& b) {
   if (!(b.heel_strike_window_end >= 0.0 && b.heel_strike_window_end <= 1.0)) {
     throw_out_of_bounds(where, "heel_strike_window_end", b.heel_strike_window_end, 0.0, 1.0);
   }
+  const double ceiling = b.stiffness_max_heel_strike_Nm_per_rad_kg;
+  if (ceiling != 0.0 &&
+      !(ceiling >= b.stiffness_min_heel_strike_Nm_per_rad_kg && ceiling < INFINITY))
+    throw_out_of_bounds(where, "stiffness_max_heel_strike_Nm_per_rad_kg (0: none)", ceiling,
+                        b.stiffness_min_heel_strike_Nm_per_rad_kg, INFINITY);
   if (!(b.damping_min_Nms_per_rad_kg <= b.damping_max_Nms_per_rad_kg)) {
     throw_out_of_bounds(where, "damping_min_Nms_per_rad_kg", b.damping_min_Nms_per_rad_kg,
                         -INFINITY, b.damping_max_Nms_per_rad_kg);
@@ -378,19 +383,22 @@ StanceStatistics with_torque_offset(const StanceStatistics& st, const Curve& psi
   return s;
 }
 
+double heel_strike_taper(const StanceJointBounds& b, double x) {
+  const double flat = b.heel_strike_window_flat, end = b.heel_strike_window_end;
+  if (end <= 0.0) return x <= 0.0 ? 1.0 : 0.0;
+  return x <= flat ? 1.0 : x >= end ? 0.0 : 0.5 * (1.0 + std::cos(kPi * (x - flat) / (end - flat)));
+}
+
 StanceConstraintTables stance_constraint_tables(const StanceJointBounds& b, int points) {
   StanceConstraintTables t;
   t.stiffness_min.assign(static_cast<std::size_t>(points), b.stiffness_min_Nm_per_rad_kg);
   t.stiffness_min[0] = b.stiffness_min_heel_strike_Nm_per_rad_kg;
-  const double flat = b.heel_strike_window_flat, end = b.heel_strike_window_end;
-  for (int i = 1; i < points && end > 0.0; ++i) {
+  for (int i = 1; i < points && b.heel_strike_window_end > 0.0; ++i) {
     const double x = static_cast<double>(i) / (points - 1);
-    const double taper = x <= flat  ? 1.0
-                         : x >= end ? 0.0
-                                    : 0.5 * (1.0 + std::cos(kPi * (x - flat) / (end - flat)));
     t.stiffness_min[static_cast<std::size_t>(i)] =
         b.stiffness_min_Nm_per_rad_kg +
-        (b.stiffness_min_heel_strike_Nm_per_rad_kg - b.stiffness_min_Nm_per_rad_kg) * taper;
+        (b.stiffness_min_heel_strike_Nm_per_rad_kg - b.stiffness_min_Nm_per_rad_kg) *
+            heel_strike_taper(b, x);
   }
   t.damping_min.assign(static_cast<std::size_t>(points), b.damping_min_Nms_per_rad_kg);
   t.damping_max.assign(static_cast<std::size_t>(points), b.damping_max_Nms_per_rad_kg);
@@ -544,8 +552,8 @@ StanceFitCache::StanceFitCache(Joint joint, std::vector<StanceTrajectory> trajec
   basis_.resize(stats_.stance_points, n);
   for (int k = 0; k < stats_.stance_points; ++k) {
     double phi[kMaxPolynomialOrder + 1];  // on the stack: one sample at a time, no allocation
-    shifted_legendre(phase_at(static_cast<std::size_t>(k)) / stats_.toe_off_phase,
-                     settings_.order, phi);
+    shifted_legendre(phase_at(static_cast<std::size_t>(k)) / stats_.toe_off_phase, settings_.order,
+                     phi);
     basis_.row(k) = Eigen::Map<const Eigen::RowVectorXd>(phi, n);
   }
   sample_count_ = stats_.count.head(stats_.stance_points).sum();
@@ -627,6 +635,16 @@ int StanceFitCache::static_torque_rows() const {
   return settings_.max_static_torque_error_Nm_kg > 0.0 ? 2 * full_stats_.stance_points : 0;
 }
 
+std::vector<int> StanceFitCache::stiffness_ceiling_samples() const {
+  std::vector<int> out;
+  if (!(bounds_.stiffness_max_heel_strike_Nm_per_rad_kg > 0.0)) return out;
+  for (int k = 0; k < full_stats_.stance_points; ++k) {
+    const double x = phase_at(static_cast<std::size_t>(k)) / full_stats_.toe_off_phase;
+    if (heel_strike_taper(bounds_, x) > kStiffnessCeilingReleaseTaper) out.push_back(k);
+  }
+  return out;
+}
+
 void StanceFitCache::rebuild_constraints(std::shared_ptr<const StanceConstraintRows> rows) {
   if (!(rows && rows->built_for(settings_, bounds_)))
     rows = stance_constraint_rows(settings_, bounds_);
@@ -639,6 +657,27 @@ void StanceFitCache::rebuild_constraints(std::shared_ptr<const StanceConstraintR
   problem_.inequality_rhs = rows->rhs;
   cap_damping_torque();
   add_static_torque_band();
+  add_stiffness_ceiling();
+  solver_.reserve(nu, 0, static_cast<int>(problem_.inequality_matrix.rows()));
+}
+
+void StanceFitCache::add_stiffness_ceiling() {
+  const std::vector<int> samples = stiffness_ceiling_samples();
+  if (samples.empty()) return;
+  const int n = settings_.order + 1, first = static_cast<int>(problem_.inequality_matrix.rows());
+  const int rows = static_cast<int>(samples.size());
+  problem_.inequality_matrix.conservativeResize(first + rows, Eigen::NoChange);
+  problem_.inequality_matrix.bottomRows(rows).setZero();
+  problem_.inequality_rhs.conservativeResize(first + rows);
+  // −K(x) ≥ −ceiling / taper(x), in the scaled variables.
+  for (int r = 0; r < rows; ++r) {
+    const int k = samples[static_cast<std::size_t>(r)];
+    const double x = phase_at(static_cast<std::size_t>(k)) / full_stats_.toe_off_phase;
+    problem_.inequality_matrix.row(first + r).segment(0, n) =
+        -basis_.row(k).cwiseProduct(scaling_.segment(0, n).transpose());
+    problem_.inequality_rhs[first + r] =
+        -bounds_.stiffness_max_heel_strike_Nm_per_rad_kg / heel_strike_taper(bounds_, x);
+  }
 }
 
 void StanceFitCache::add_static_torque_band() {
@@ -816,8 +855,8 @@ const StanceFitResult& StanceFitCache::solve(bool warm_start) {
   while (settings_.exclude_trajectories && result_.status == StanceFitStatus::kRejectedAccuracy &&
          may_leave_out_another()) {
     const std::vector<double> errors = trajectory_errors();
-    const auto worst = static_cast<std::size_t>(
-        std::max_element(errors.begin(), errors.end()) - errors.begin());
+    const auto worst =
+        static_cast<std::size_t>(std::max_element(errors.begin(), errors.end()) - errors.begin());
     result_.excluded_trajectories.push_back(
         {trajectories_[worst].subject_id, errors[worst], result_.normalized_error_pct});
     leave_out(worst);

@@ -65,15 +65,15 @@ NodeGrid node_grid(const std::vector<StanceNodeFit>& fits) {
   return grid;
 }
 
-/// The nearest accepted node in normalized (speed, incline) distance: a constant extension.
-int nearest_accepted(const NodeGrid& grid, int iv, int ig) {
+/// The nearest node with `filled` set, in normalized (speed, incline) distance.
+int nearest_filled(const NodeGrid& grid, const std::vector<bool>& filled, int iv, int ig) {
   const int nv = grid.nv(), ng = grid.ng();
   const double sv = nv > 1 ? grid.speeds.back() - grid.speeds.front() : 1.0;
   const double sg = ng > 1 ? grid.inclines.back() - grid.inclines.front() : 1.0;
   double best = std::numeric_limits<double>::infinity();
   int best_node = -1;
   for (int j = 0; j < grid.nodes(); ++j) {
-    if (!grid.accepted(j)) continue;
+    if (!filled[static_cast<std::size_t>(j)]) continue;
     const double dv = (grid.speed(j / ng) - grid.speed(iv)) / sv;
     const double dg = (grid.incline(j % ng) - grid.incline(ig)) / sg;
     if (const double d = dv * dv + dg * dg; d < best) best = d, best_node = j;
@@ -82,7 +82,8 @@ int nearest_accepted(const NodeGrid& grid, int iv, int ig) {
 }
 
 /// Where node (iv, ig)'s coefficients come from: its own fit; else the accepted neighbours
-/// bracketing it along incline, then along speed; else the nearest accepted node.
+/// bracketing it along incline, then along speed; else nothing yet (how = "nearest", no weights:
+/// filled by nearest_sources once every fitted and bridged node is known).
 NodeSource node_source(const NodeGrid& grid, int iv, int ig) {
   const int nv = grid.nv(), ng = grid.ng(), node = iv * ng + ig;
   NodeSource src{grid.speed(iv), grid.incline(ig), "", {}};
@@ -107,11 +108,23 @@ NodeSource node_source(const NodeGrid& grid, int iv, int ig) {
     src.weights = bracket(along_v, grid.speeds, iv, node_v);
     src.how = "bridged along speed";
   }
-  if (src.weights.empty()) {
-    src.weights = {{nearest_accepted(grid, iv, ig), 1.0}};
-    src.how = "nearest";
-  }
+  if (src.weights.empty()) src.how = "nearest";
   return src;
+}
+
+/// A node no accepted pair brackets takes the law of the nearest node that has one, fitted or
+/// bridged (a constant extension). Counting bridged nodes keeps a corner on its own slope: the
+/// 1.0 m/s −10° ankle corner, with both −10° neighbours and its −5° neighbour bridged, would
+/// otherwise take the level task's law (the nearest fitted node) along a decline's kinematics.
+void nearest_sources(const NodeGrid& grid, std::vector<NodeSource>& sources) {
+  std::vector<bool> filled(sources.size());
+  for (std::size_t j = 0; j < sources.size(); ++j) filled[j] = !sources[j].weights.empty();
+  for (int node = 0; node < grid.nodes(); ++node) {
+    NodeSource& src = sources[static_cast<std::size_t>(node)];
+    if (!src.weights.empty()) continue;
+    const int from = nearest_filled(grid, filled, node / grid.ng(), node % grid.ng());
+    src.weights = sources[static_cast<std::size_t>(from)].weights;
+  }
 }
 
 /// Writes node's coefficients and toe-off from its source. Toe-off is data, not a fit: every task
@@ -158,13 +171,11 @@ StanceContinuity build_stance_model(Joint joint, const std::vector<StanceNodeFit
   m.stiffness_min = tables.stiffness_min;
   m.damping_min = tables.damping_min;
   m.damping_max = tables.damping_max;
-  for (int iv = 0; iv < grid.nv(); ++iv) {
-    for (int ig = 0; ig < grid.ng(); ++ig) {
-      NodeSource src = node_source(grid, iv, ig);
-      fill_node(m, grid, iv * grid.ng() + ig, src);
-      out.nodes.push_back(std::move(src));
-    }
-  }
+  for (int iv = 0; iv < grid.nv(); ++iv)
+    for (int ig = 0; ig < grid.ng(); ++ig) out.nodes.push_back(node_source(grid, iv, ig));
+  nearest_sources(grid, out.nodes);
+  for (int node = 0; node < grid.nodes(); ++node)
+    fill_node(m, grid, node, out.nodes[static_cast<std::size_t>(node)]);
   return out;
 }
 

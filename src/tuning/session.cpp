@@ -167,6 +167,10 @@ void TuningSession::set_stance_flexion_resistance(double applied_pct) {
   bounds.stiffness_min_heel_strike_Nm_per_rad_kg *= percent_to_scale(applied_pct);
   bounds.stiffness_min_heel_strike_Nm_per_rad_kg =
       std::max(bounds.stiffness_min_heel_strike_Nm_per_rad_kg, bounds.stiffness_min_Nm_per_rad_kg);
+  // Softer: the fit's own heel-strike K sits above the untuned floor, which a lower floor cannot
+  // pull down; a ceiling of the same value over the window does (symmetric with the floor).
+  bounds.stiffness_max_heel_strike_Nm_per_rad_kg =
+      applied_pct < 0.0 ? bounds.stiffness_min_heel_strike_Nm_per_rad_kg : 0.0;
   fitter_.set_stance_bounds(Joint::kKnee, bounds);
 }
 
@@ -179,9 +183,8 @@ double TuningSession::level_heel_strike_stiffness_realized_pct() {
 
 void TuningSession::calibrate_stance_flexion_resistance(double requested_pct) {
   // The level fit's heel-strike stiffness sits a little above the untuned floor, so scaling the
-  // floor by the request realizes less than it; the floor's scale is calibrated on the level
-  // task's K at heel strike. A softer knee than the data's own optimum cannot be asked of a floor:
-  // there the calibration stops at the unconstrained fit, and the realized change says so.
+  // floor by the request realizes less than it; the floor's scale (and, softer, the ceiling's) is
+  // calibrated on the level task's K at heel strike.
   bool iterated = false;
   calibrate(requested_pct, level_heel_strike_stiffness_realized_pct(), kStanceFlexionAppliedMinPct,
             kStanceFlexionAppliedMaxPct, [&](double applied) {
@@ -251,7 +254,8 @@ Regeneration TuningSession::apply(const ClinicalParameters& p) {
   validate(p, "tuning parameters");
   const auto start = Clock::now();
   fit::PieceSet dirty;
-  if (const auto unfitted = find_unfitted(p)) throw Error("tuning parameters: " + unfitted->message);
+  if (const auto unfitted = find_unfitted(p))
+    throw Error("tuning parameters: " + unfitted->message);
   for (const ParameterInfo& info : kParameters) {
     if (value_of(p, info) == value_of(parameters_, info)) continue;
     set_training_inputs(info.id, p);
@@ -268,8 +272,7 @@ Regeneration TuningSession::apply(const ClinicalParameters& p) {
   Regeneration regen;
   for (fit::ModelPiece piece : fit::kModelPieces) {
     if (!fitter_.has(piece)) continue;  // an activity the data lack is neither re-solved nor kept
-    regen.pieces.push_back(
-        {piece, dirty.contains(piece), ms[static_cast<std::size_t>(piece)]});
+    regen.pieces.push_back({piece, dirty.contains(piece), ms[static_cast<std::size_t>(piece)]});
   }
   parameters_ = p;
   model_ = fitter_.model();

@@ -5,9 +5,9 @@
 #include <vector>
 
 #include "legtune/data/dataset.hpp"
-#include "legtune/qp/qp.hpp"
 #include "legtune/fit/stance_settings.hpp"
 #include "legtune/fit/training_set.hpp"
+#include "legtune/qp/qp.hpp"
 
 // Stance impedance fit of one joint at one task: τ̂ = −K(x)θ + P(x) − B(x)θ̇ with K, P,
 // B polynomials of order `order` in the shifted-Legendre basis on the stance fraction
@@ -209,6 +209,9 @@ class StanceFitCache {
   /// The task's own rows after those: 2 per stance sample for the held-still torque band
   /// (max_static_torque_error_Nm_kg), 0 when it is off.
   int static_torque_rows() const;
+  /// The stance samples where the bounds' stiffness ceiling holds (one row each, after the
+  /// band's); empty without a ceiling.
+  std::vector<int> stiffness_ceiling_samples() const;
   StanceConditioning conditioning() const;
   /// The damping maximum the QP enforces on the constraint grid: the joint's B_max, lowered so
   /// that |B·θ̄̇| ≤ max_damping_torque_Nm_kg along the mean velocity (N·m·s/(rad·kg)).
@@ -227,6 +230,8 @@ class StanceFitCache {
   /// their right-hand side follows the torque offset.
   void add_static_torque_band();
   void set_static_torque_band_rhs();
+  /// Appends K(x) ≤ ceiling / taper(x) at stiffness_ceiling_samples().
+  void add_stiffness_ceiling();
   void measure_velocity_peaks();
   void solve_kept(bool warm_start);
   void compute_metrics();
@@ -244,11 +249,11 @@ class StanceFitCache {
   bool mean_of_subjects_ = false;
   data::Curve offset_ = data::Curve::Zero();
   std::vector<double> velocity_peak_;  ///< per grid point: max |θ̄̇| over its two intervals, rad/s
-  StanceStatistics full_stats_;  ///< every trajectory
+  StanceStatistics full_stats_;        ///< every trajectory
   StanceStatistics stats_, offset_stats_;  ///< the kept ones, without and with the offset
-  Eigen::MatrixXd basis_;                             ///< stance_points × (order + 1), at x_k
-  Eigen::MatrixXd normal_;  ///< Σ over samples of aaᵀ (unscaled, unnormalized)
-  Eigen::VectorXd moment_;  ///< Σ over samples of a·τ
+  Eigen::MatrixXd basis_;                  ///< stance_points × (order + 1), at x_k
+  Eigen::MatrixXd normal_;                 ///< Σ over samples of aaᵀ (unscaled, unnormalized)
+  Eigen::VectorXd moment_;                 ///< Σ over samples of a·τ
   double sample_count_ = 0.0;
   Eigen::VectorXd scaling_;  ///< D: coefficients = D·y
   qp::QpSolver solver_;

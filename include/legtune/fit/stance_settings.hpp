@@ -28,8 +28,20 @@ struct StanceJointBounds {
   /// heel_strike_window_end. Both 0: at x = 0 only (linear to the next grid point).
   double heel_strike_window_flat = 0.0;
   double heel_strike_window_end = 0.0;
+  /// A ceiling on K over the same window (0: none): K(x) ≤ this / taper(x) wherever the window's
+  /// raised-cosine taper is above kStiffnessCeilingReleaseTaper, so it holds in full over loading
+  /// response and lets go over mid-stance. A floor cannot soften a knee whose fit sits above it:
+  /// a negative stance flexion resistance sets floor and ceiling at heel strike to one value.
+  double stiffness_max_heel_strike_Nm_per_rad_kg = 0.0;
   bool operator==(const StanceJointBounds&) const = default;
 };
+
+/// Below this taper the stiffness ceiling has let go (it would be 4× its heel-strike value).
+inline constexpr double kStiffnessCeilingReleaseTaper = 0.25;
+
+/// The heel-strike window's weight at stance fraction x: 1 over [0, flat], a raised cosine down
+/// to 0 at `end`, 0 after (with both 0: 1 at x = 0 only).
+double heel_strike_taper(const StanceJointBounds& b, double x);
 
 /// Knee defaults.
 /// - Heel-strike minimum stiffness 3.5 N·m/(rad·kg): the knee's weight-acceptance quasi-stiffness
@@ -92,9 +104,10 @@ struct StanceFitSettings {
   /// Leave out the worst-met subject trajectories of a task whose fit misses the acceptance limit
   /// and refit with the rest (stance_fit.hpp); off: the whole task is excluded at once.
   bool exclude_trajectories = true;
-  /// At most this fraction of a task's trajectories (subjects) may be left out (0.30: three of ten).
-  /// A task that still misses its limit is excluded and bridged by its neighbours, and named as
-  /// such: a fit that keeps two of ten subjects no longer describes the population it stands for.
+  /// At most this fraction of a task's trajectories (subjects) may be left out (0.30: three of
+  /// ten). A task that still misses its limit is excluded and bridged by its neighbours, and named
+  /// as such: a fit that keeps two of ten subjects no longer describes the population it stands
+  /// for.
   double max_excluded_fraction = 0.30;
   /// Cap on the damping torque along the training set's mean velocity, |B(x)·θ̄̇(x)| ≤ this
   /// (N·m/kg; ≤ 0: off), as a phase-dependent lower damping cap per task. Without it the knee's

@@ -3,7 +3,8 @@
 #include "legtune/data/dataset.hpp"
 
 // Training-set adjustments: how clinical parameters become changes of the training data (the
-// paper's tuning methods). Pure functions of curves; shapes and their reasons are in docs/tuning.md.
+// paper's tuning methods). Pure functions of curves; shapes and their reasons are in
+// docs/tuning.md.
 //
 // Both bumps use the compact, C³ profile w(x) = (1 − x²)⁴ for |x| < 1 (0 outside): it is exactly
 // zero outside its support (so stance stays untouched by a swing change), its peak is exactly 1 at

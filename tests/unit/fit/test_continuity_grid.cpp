@@ -20,7 +20,10 @@ constexpr int kOrder = 4, kN = kOrder + 1;
 
 /// A smooth, deliberately non-bilinear coefficient field, distinct per quantity and index.
 double field(int quantity, int i, double v, double g) {
-  return (quantity == 0 ? 3.0 : quantity == 1 ? 0.4 : 0.05) * (1.0 + 0.1 * i) +
+  return (quantity == 0   ? 3.0
+          : quantity == 1 ? 0.4
+                          : 0.05) *
+             (1.0 + 0.1 * i) +
          0.3 * std::sin(2.1 * v + 0.4 * i + quantity) + 0.002 * g * g - 0.01 * g * v +
          0.05 * i * std::cos(0.15 * g);
 }
@@ -46,7 +49,8 @@ struct Grid {
 };
 
 /// One StanceNodeFit per grid point except `absent`; `excluded` ones carry no coefficients.
-std::vector<StanceNodeFit> node_fits(const Grid& grid, const std::vector<std::pair<int, int>>& excluded,
+std::vector<StanceNodeFit> node_fits(const Grid& grid,
+                                     const std::vector<std::pair<int, int>>& excluded,
                                      const std::vector<std::pair<int, int>>& absent = {}) {
   auto in = [](const std::vector<std::pair<int, int>>& list, int a, int b) {
     return std::find(list.begin(), list.end(), std::pair{a, b}) != list.end();
@@ -72,7 +76,8 @@ StanceConstraintTables tables() {
 
 /// Shifted Legendre P̃0..P̃4 written out.
 double legendre_sum(const std::vector<double>& c, double x) {
-  const double p[5] = {1.0, 2 * x - 1, 6 * x * x - 6 * x + 1, 20 * x * x * x - 30 * x * x + 12 * x - 1,
+  const double p[5] = {1.0, 2 * x - 1, 6 * x * x - 6 * x + 1,
+                       20 * x * x * x - 30 * x * x + 12 * x - 1,
                        70 * x * x * x * x - 140 * x * x * x + 90 * x * x - 20 * x + 1};
   double s = 0.0;
   for (int i = 0; i < 5; ++i) s += c[static_cast<std::size_t>(i)] * p[i];
@@ -105,7 +110,8 @@ ImpedanceParams expected_at(const Grid& grid, const std::vector<NodeValues>& nod
   auto bracket = [](const std::vector<double>& axis, double x, int& lo, double& t) {
     x = std::clamp(x, axis.front(), axis.back());
     lo = 0;
-    while (lo + 2 < static_cast<int>(axis.size()) && x > axis[static_cast<std::size_t>(lo + 1)]) ++lo;
+    while (lo + 2 < static_cast<int>(axis.size()) && x > axis[static_cast<std::size_t>(lo + 1)])
+      ++lo;
     if (axis.size() == 1) {
       t = 0.0;
       return;
@@ -145,8 +151,8 @@ void expect_model_matches(const StanceJointModel& m, const Grid& grid,
                           const std::vector<NodeValues>& nodes, std::uint32_t seed) {
   std::mt19937 rng(seed);
   // Beyond the grid on every side too: the task clamps.
-  std::uniform_real_distribution<double> s(0.0, 0.999), v(grid.speeds.front() - 0.2,
-                                                            grid.speeds.back() + 0.2),
+  std::uniform_real_distribution<double> s(0.0, 0.999),
+      v(grid.speeds.front() - 0.2, grid.speeds.back() + 0.2),
       g(grid.inclines.front() - 4.0, grid.inclines.back() + 4.0);
   for (int k = 0; k < 2000; ++k) {
     const double si = s(rng), vi = v(rng), gi = g(rng);
@@ -169,7 +175,8 @@ std::vector<NodeValues> own_nodes(const Grid& grid) {
 
 TEST(ContinuityGrid, FullGridIsBilinearInTaskAtEveryPhaseAndClampsOutside) {
   const Grid grid{{0.6, 0.8, 1.3}, {-10.0, -4.0, 0.0, 7.0, 12.0}};
-  const StanceContinuity c = build_stance_model(Joint::kKnee, node_fits(grid, {}), kOrder, tables());
+  const StanceContinuity c =
+      build_stance_model(Joint::kKnee, node_fits(grid, {}), kOrder, tables());
   EXPECT_EQ(c.model.speeds_mps, grid.speeds);
   EXPECT_EQ(c.model.inclines_deg, grid.inclines);
   for (const NodeSource& n : c.nodes) EXPECT_EQ(n.how, "fitted");
@@ -190,7 +197,8 @@ TEST(ContinuityGrid, ExcludedNodesBridgeAlongInclineOffTheMidpoint) {
   EXPECT_EQ(c.nodes[1 * 5 + 2].how, "bridged along incline");
   EXPECT_EQ(c.nodes[1 * 5 + 3].how, "bridged along incline");
   for (int i = 0; i < kN; ++i) {
-    EXPECT_NEAR(c.model.stiffness[(1 * 5 + 2) * kN + i], nodes[1 * 5 + 2].k[static_cast<std::size_t>(i)], 1e-13);
+    EXPECT_NEAR(c.model.stiffness[(1 * 5 + 2) * kN + i],
+                nodes[1 * 5 + 2].k[static_cast<std::size_t>(i)], 1e-13);
   }
   expect_model_matches(c.model, grid, nodes, 2);
 }
@@ -229,6 +237,27 @@ TEST(ContinuityGrid, NearestNodeUsesRangeNormalizedDistance) {
   nodes[2 * 5 + 4] = mix({{{1.2, 5.0}, 1.0}});
   nodes[2 * 5 + 4].toe_off = toe_off_at(1.2, 10.0);
   expect_model_matches(c.model, grid, nodes, 4);
+}
+
+TEST(ContinuityGrid, ACornerWithoutABracketTakesItsNearestBridgedNeighbour) {
+  // The case study's ankle: −10° excluded at every speed and −5° at 1.0 m/s. (1.0, −5°) is bridged
+  // along speed; the corner (1.0, −10°) has no bracket on either axis, and its nearest node with a
+  // law is that bridged neighbour (0.25 of the incline range), not the level fit (0.5).
+  const Grid grid{{0.8, 1.0, 1.2}, {-10.0, -5.0, 0.0, 5.0, 10.0}};
+  const StanceContinuity c = build_stance_model(
+      Joint::kAnkle, node_fits(grid, {{0, 0}, {1, 0}, {2, 0}, {1, 1}}), kOrder, tables());
+  EXPECT_EQ(c.nodes[1 * 5 + 1].how, "bridged along speed");
+  EXPECT_EQ(c.nodes[1 * 5 + 0].how, "nearest");
+  std::vector<NodeValues> nodes = own_nodes(grid);
+  nodes[1 * 5 + 1] = mix({{{0.8, -5.0}, 0.5}, {{1.2, -5.0}, 0.5}});
+  nodes[1 * 5 + 1].toe_off = toe_off_at(1.0, -5.0);
+  nodes[1 * 5 + 0] = mix({{{0.8, -5.0}, 0.5}, {{1.2, -5.0}, 0.5}});
+  nodes[1 * 5 + 0].toe_off = toe_off_at(1.0, -10.0);
+  nodes[0 * 5 + 0] = mix({{{0.8, -5.0}, 1.0}});  // nearest: its own speed's −5° fit
+  nodes[0 * 5 + 0].toe_off = toe_off_at(0.8, -10.0);
+  nodes[2 * 5 + 0] = mix({{{1.2, -5.0}, 1.0}});
+  nodes[2 * 5 + 0].toe_off = toe_off_at(1.2, -10.0);
+  expect_model_matches(c.model, grid, nodes, 5);
 }
 
 TEST(ContinuityGrid, EveryNodeIsAConvexCombinationOfAcceptedFits) {

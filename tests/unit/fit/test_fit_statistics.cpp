@@ -40,7 +40,8 @@ TEST(FitStatistics, TrajectorySumsEqualTheStatisticsOfCopiedStrides) {
     const StanceStatistics pooled =
         combine_trajectories(stance_trajectories(population(), task, joint, {}), {}, false);
     // Independent path: copied blocks, velocities from data::joint_velocity.
-    const StanceStatistics copied = stance_statistics(training_strides(population(), task, joint, {}));
+    const StanceStatistics copied =
+        stance_statistics(training_strides(population(), task, joint, {}));
     // Products are kept on the stance samples (what any fit of the task reads); θ everywhere.
     const int ns = copied.stance_points;
     ASSERT_GT(ns, 60);

@@ -253,8 +253,8 @@ TEST(StanceFit, InvalidSettingsAndBoundsAreErrors) {
 }
 
 // The held-still band is what keeps a strongly tuned fit from pushing a stopped joint far from the
-// data: a sharp push-off offset the 4th-order fit cannot follow breaks the default 0.3 N·m/kg band without
-// it, and meets it at every stance sample with it (checked from the coefficients by hand).
+// data: a sharp push-off offset the 4th-order fit cannot follow breaks the default 0.3 N·m/kg band
+// without it, and meets it at every stance sample with it (checked from the coefficients by hand).
 TEST(StanceFit, HeldStillTorqueStaysInItsBand) {
   const TrainingStrides strides =
       training_strides(population(), walking_task(1.0, 0.0), Joint::kAnkle, {});
@@ -276,6 +276,39 @@ TEST(StanceFit, HeldStillTorqueStaysInItsBand) {
               without, with);
   EXPECT_GT(without, 0.33);
   EXPECT_LE(with, 0.3 + 1e-7);
+}
+
+// The stiffness ceiling over the heel-strike window: with floor and ceiling at one heel-strike
+// value, K(0) is that value; K ≤ ceiling / taper wherever the taper is above the release (checked
+// by hand from the coefficients), and the knee gets softer over loading response than without it.
+TEST(StanceFit, StiffnessCeilingSoftensTheWindowAndLetsGoAfterIt) {
+  const TrainingStrides strides =
+      training_strides(population(), walking_task(1.0, 0.0), Joint::kKnee, {});
+  StanceFitCache free_fit(Joint::kKnee, stance_statistics(strides), {});
+  const StanceFitResult base = free_fit.solve(false);
+  StanceJointBounds b = free_fit.bounds();
+  const double k_hs = 0.5 * legendre(base.coefficients.stiffness, 0.0);
+  b.stiffness_min_heel_strike_Nm_per_rad_kg = k_hs;
+  b.stiffness_max_heel_strike_Nm_per_rad_kg = k_hs;
+  StanceFitCache soft(Joint::kKnee, stance_statistics(strides), {});
+  soft.set_bounds(b);
+  const StanceFitResult r = soft.solve(false);
+  ASSERT_EQ(r.qp_status, qp::QpStatus::kSolved);
+  EXPECT_NEAR(legendre(r.coefficients.stiffness, 0.0), k_hs, 1e-7);
+  int checked = 0;
+  for (int k = 0; k < soft.statistics().stance_points; ++k) {
+    const double x = phase_at(static_cast<std::size_t>(k)) / soft.toe_off_phase();
+    const double w = heel_strike_taper(b, x);
+    if (w <= kStiffnessCeilingReleaseTaper) continue;
+    ++checked;
+    EXPECT_LE(legendre(r.coefficients.stiffness, x), k_hs / w + 1e-7) << x;
+  }
+  EXPECT_EQ(static_cast<std::size_t>(checked), soft.stiffness_ceiling_samples().size());
+  EXPECT_GT(checked, 10);
+  EXPECT_LT(legendre(r.coefficients.stiffness, 0.1), legendre(base.coefficients.stiffness, 0.1));
+  // A ceiling below the heel-strike floor is refused, naming the field.
+  b.stiffness_max_heel_strike_Nm_per_rad_kg = 0.5 * k_hs;
+  EXPECT_THROW(soft.set_bounds(b), Error);
 }
 
 TEST(StanceFit, BoundsHoldBetweenGridPoints) {

@@ -1,3 +1,5 @@
+#include "legtune/tuning/adjustments.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -9,7 +11,6 @@
 #include "legtune/core/units.hpp"
 #include "legtune/data/synthetic.hpp"
 #include "legtune/fit/sit_stand_fit.hpp"
-#include "legtune/tuning/adjustments.hpp"
 
 namespace legtune::tuning {
 
@@ -28,7 +29,9 @@ const Dataset& population() {
   return d;
 }
 
-Curve level(Channel c) { return population_mean(population(), walking_task(1.0, 0.0), c); }
+Curve level(Channel c) {
+  return population_mean(population(), walking_task(1.0, 0.0), c);
+}
 
 TEST(CompactBump, PeakSupportAndSmoothness) {
   EXPECT_DOUBLE_EQ(compact_bump(0.0), 1.0);
@@ -62,7 +65,8 @@ TEST(SwingFlexion, SurvivesTheKinematicModelsFourierBasis) {
   const Curve knee = level(Channel::kKneeAngle);
   const Curve psi = swing_flexion_offset(knee, 0.61, 30.0);
   Eigen::Matrix<double, kN, kFourierFunctions, Eigen::RowMajor> basis;
-  for (int k = 0; k < kN; ++k) fourier_basis(phase_at(static_cast<std::size_t>(k)), basis.row(k).data());
+  for (int k = 0; k < kN; ++k)
+    fourier_basis(phase_at(static_cast<std::size_t>(k)), basis.row(k).data());
   const Eigen::VectorXd coeffs = basis.colPivHouseholderQr().solve(psi);
   const Curve fitted = basis * coeffs;
   EXPECT_NEAR(rad_to_deg(fitted.maxCoeff()), 30.0, 1.0);

@@ -345,6 +345,41 @@ TEST(Realized, StanceFlexionResistanceActsOverWeightAcceptance) {
   session.apply(ClinicalParameters{});
 }
 
+// Symmetric for a softer knee: −50 % lowers K by 50 % at heel strike and by at least 25 % at 10 %
+// and 20 % of stance (a floor alone stopped at the data's own optimum, −21 %), brute force as
+// above.
+TEST(Realized, NegativeStanceFlexionResistanceSoftensWeightAcceptance) {
+  TuningSession& session = shared_session();
+  ClinicalParameters p;
+  p.stance_flexion_resistance_pct = -50;
+  session.apply(p);
+  const Task task = session.realized_reference().walking[session.realized().level_task].task;
+  const double toe_off =
+      evaluate_toe_off(session.model().stance[0], task.speed_mps, task.incline_deg);
+  double change[4];
+  for (int i = 0; i < 4; ++i) {
+    const double s = 0.1 * i * toe_off;
+    const double k0 =
+        evaluate_stance(session.baseline_model().stance[0], s, task.speed_mps, task.incline_deg)
+            .stiffness;
+    const double k1 =
+        evaluate_stance(session.model().stance[0], s, task.speed_mps, task.incline_deg).stiffness;
+    change[i] = 100.0 * (k1 / k0 - 1.0);
+  }
+  std::printf(
+      "stance flexion resistance -50 %%: K change at 0/10/20/30 %% of stance "
+      "%+.1f/%+.1f/%+.1f/%+.1f %% (applied %+.1f %%)\n",
+      change[0], change[1], change[2], change[3], session.stance_flexion_applied_pct());
+  EXPECT_NEAR(change[0], -50.0, 1.0);
+  EXPECT_LE(change[1], -25.0);
+  EXPECT_LE(change[2], -25.0);
+  for (const auto& row : session.fitter().report().stance) {
+    if (row.excluded()) continue;
+    EXPECT_LE(row.result.normalized_error_pct, row.joint == Joint::kAnkle ? 5.0 : 15.0);
+  }
+  session.apply(ClinicalParameters{});
+}
+
 // At most 30 % of a task's subjects are left out; a task that would need more is bridged and
 // reported as excluded. The case study keeps at least 7 of 10 everywhere.
 TEST(Realized, NoTaskLeavesOutMoreThanThirtyPercentOfItsSubjects) {

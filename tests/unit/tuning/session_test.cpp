@@ -13,8 +13,9 @@
 #include "legtune/data/synthetic.hpp"
 #include "legtune/tuning/presets.hpp"
 
-// The tuning requirements on the synthetic population: what each clinical parameter does to the model,
-// carried from level ground to every slope, and that incremental regeneration equals a refit.
+// The tuning requirements on the synthetic population: what each clinical parameter does to the
+// model, carried from level ground to every slope, and that incremental regeneration equals a
+// refit.
 
 namespace legtune::tuning {
 
@@ -40,7 +41,8 @@ TuningSession& shared_session() {
 }
 
 assess::Assessment compare_models(const GaitModel& a, const GaitModel& b) {
-  return assess::compare(assess::run_open_loop(a, reference()), assess::run_open_loop(b, reference()));
+  return assess::compare(assess::run_open_loop(a, reference()),
+                         assess::run_open_loop(b, reference()));
 }
 
 const Preset& preset(std::string_view name) {
@@ -60,20 +62,20 @@ void expect_same_coefficients(const std::vector<double>& a, const std::vector<do
 void expect_same_model(const GaitModel& a, const GaitModel& b) {
   for (std::size_t j = 0; j < 2; ++j) {
     expect_same_coefficients(a.stance[j].stiffness, b.stance[j].stiffness, "stance K");
-    expect_same_coefficients(a.stance[j].equilibrium_torque, b.stance[j].equilibrium_torque, "stance P");
+    expect_same_coefficients(a.stance[j].equilibrium_torque, b.stance[j].equilibrium_torque,
+                             "stance P");
     expect_same_coefficients(a.stance[j].damping, b.stance[j].damping, "stance B");
     expect_same_coefficients(a.swing[j].weights, b.swing[j].weights, "swing W");
     expect_same_coefficients(a.sit_stand[j].stiffness, b.sit_stand[j].stiffness, "sit-stand K");
-    expect_same_coefficients(a.sit_stand[j].equilibrium_torque_1, b.sit_stand[j].equilibrium_torque_1,
-                             "sit-stand P1");
-    expect_same_coefficients(a.sit_stand[j].equilibrium_torque_2, b.sit_stand[j].equilibrium_torque_2,
-                             "sit-stand P2");
+    expect_same_coefficients(a.sit_stand[j].equilibrium_torque_1,
+                             b.sit_stand[j].equilibrium_torque_1, "sit-stand P1");
+    expect_same_coefficients(a.sit_stand[j].equilibrium_torque_2,
+                             b.sit_stand[j].equilibrium_torque_2, "sit-stand P2");
   }
 }
 
 constexpr double kLevelPushOffTolerancePct = 2.0;
 constexpr double kMinCarriedPushOffPct = 20.0;
-constexpr double kMinNearestNodePushOffPct = 15.0;
 
 /// How the ankle's stance model fills the node at (speed, incline): "fitted", "bridged …", or
 /// "nearest".
@@ -97,8 +99,9 @@ TEST(TuningSession, StanceFlexionResistanceScalesTheHeelStrikeBoundByThePercenta
                 1e-12 * base)
         << pct;
     // Only the knee's heel-strike bound moves (the ankle and the rest of the knee table stay).
-    EXPECT_EQ(session.model().stance[1].stiffness_min[0],
-              session.fitter().stance(0, Joint::kAnkle).bounds().stiffness_min_heel_strike_Nm_per_rad_kg);
+    EXPECT_EQ(
+        session.model().stance[1].stiffness_min[0],
+        session.fitter().stance(0, Joint::kAnkle).bounds().stiffness_min_heel_strike_Nm_per_rad_kg);
   }
   session.apply(ClinicalParameters{});
 }
@@ -118,18 +121,14 @@ TEST(TuningSession, CaseStudyTF01AgainstBaseline) {
     // to every task. The controller's replay along the reference kinematics must show 50 ± 2 %
     // at 1.0 m/s level; every task ≥ 20 % (printed per task).
     std::printf("push-off change at %.1f m/s %+.0f deg: %.1f %% (peak %.3f -> %.3f N·m/kg)\n",
-                w.speed_mps, w.incline_deg, w.ankle_peak_torque_change_pct(),
-                w.ankle_peak_torque_a, w.ankle_peak_torque_b);
+                w.speed_mps, w.incline_deg, w.ankle_peak_torque_change_pct(), w.ankle_peak_torque_a,
+                w.ankle_peak_torque_b);
     if (w.speed_mps == 1.0 && w.incline_deg == 0.0) {
       EXPECT_NEAR(w.ankle_peak_torque_change_pct(), 50.0, kLevelPushOffTolerancePct);
     }
-    // A node with no accepted fit on either side (the 1.0 m/s −10° corner) takes its nearest
-    // accepted node's law, the level task's, along its own kinematics: it realizes less (18.9 %
-    // measured) and is held to the paper's weakest decline figure less 5 points only (Reznick et
-    // al.: +20 % at decline for the +50 % request).
-    const bool nearest = ankle_node_source(session, w.speed_mps, w.incline_deg) == "nearest";
-    EXPECT_GE(w.ankle_peak_torque_change_pct(),
-              nearest ? kMinNearestNodePushOffPct : kMinCarriedPushOffPct)
+    std::printf("  ankle node: %s\n",
+                ankle_node_source(session, w.speed_mps, w.incline_deg).c_str());
+    EXPECT_GE(w.ankle_peak_torque_change_pct(), kMinCarriedPushOffPct)
         << w.speed_mps << " " << w.incline_deg;
     EXPECT_NEAR(w.swing_knee_flexion_peak_change_deg(), 0.0, 1e-9);
     // The floor's scale is calibrated on the level task's heel-strike stiffness.
@@ -165,8 +164,9 @@ TEST(TuningSession, CaseStudyLeavesOutAtMostThreeOfTenAndBridgesTheRest) {
       EXPECT_EQ(row.result.excluded_trajectories.size(), 3u) << describe(row.task);
     }
     EXPECT_GE(row.result.trajectories_kept, 7) << describe(row.task);
-    EXPECT_EQ(row.result.trajectories_kept + static_cast<int>(row.result.excluded_trajectories.size()),
-              row.result.trajectories_total);
+    EXPECT_EQ(
+        row.result.trajectories_kept + static_cast<int>(row.result.excluded_trajectories.size()),
+        row.result.trajectories_total);
     left_out += row.result.excluded_trajectories.size();
     for (const auto& e : row.result.excluded_trajectories) {
       EXPECT_GT(e.task_normalized_error_pct, limit);  // left out only while the task missed
@@ -212,11 +212,16 @@ double effect(const GaitModel& baseline, const GaitModel& m, ParameterId id) {
   const assess::Assessment s = compare_models(baseline, m);
   const assess::WalkingComparison& level = s.walking[7];
   switch (id) {
-    case ParameterId::kStanceFlexionResistance: return level.knee_heel_strike_stiffness_b;
-    case ParameterId::kSwingKneeFlexion: return level.swing_knee_flexion_peak_b;
-    case ParameterId::kPushOff: return level.ankle_peak_torque_b;
-    case ParameterId::kSitToStand: return s.sit_stand.sit_to_stand_peak_b;
-    case ParameterId::kStandToSit: return s.sit_stand.stand_to_sit_peak_b;
+    case ParameterId::kStanceFlexionResistance:
+      return level.knee_heel_strike_stiffness_b;
+    case ParameterId::kSwingKneeFlexion:
+      return level.swing_knee_flexion_peak_b;
+    case ParameterId::kPushOff:
+      return level.ankle_peak_torque_b;
+    case ParameterId::kSitToStand:
+      return s.sit_stand.sit_to_stand_peak_b;
+    case ParameterId::kStandToSit:
+      return s.sit_stand.stand_to_sit_peak_b;
   }
   return 0.0;
 }
@@ -260,7 +265,8 @@ TEST(TuningSession, IncrementalRegenerationEqualsAFitFromScratch) {
   second.sit_to_stand_pct = 20;
   const Regeneration r = incremental.apply(second);
   const auto regenerated = r.regenerated();
-  EXPECT_EQ(regenerated, (std::vector<std::string>{"ankle stance", "knee stance", "knee sit-stand"}));
+  EXPECT_EQ(regenerated,
+            (std::vector<std::string>{"ankle stance", "knee stance", "knee sit-stand"}));
   EXPECT_EQ(r.reused(), (std::vector<std::string>{"knee swing", "ankle swing", "ankle sit-stand"}));
 
   TuningSession scratch(population());
@@ -361,7 +367,8 @@ TEST(TuningSession, EachParameterRowNamesExactlyThePiecesItChanges) {
 
 TEST(TuningSession, StanceFlexionResistanceSetsTheFittersBounds) {
   TuningSession& session = shared_session();
-  const double base = session.fitter().settings().stance.bounds[0].stiffness_min_heel_strike_Nm_per_rad_kg;
+  const double base =
+      session.fitter().settings().stance.bounds[0].stiffness_min_heel_strike_Nm_per_rad_kg;
   ClinicalParameters p;
   p.stance_flexion_resistance_pct = 40.0;
   session.apply(p);
@@ -371,8 +378,9 @@ TEST(TuningSession, StanceFlexionResistanceSetsTheFittersBounds) {
   EXPECT_GT(session.stance_flexion_applied_pct(), 40.0);
   EXPECT_NEAR(tuned.stiffness_min_heel_strike_Nm_per_rad_kg,
               base * (1.0 + session.stance_flexion_applied_pct() / 100.0), 1e-12);
-  EXPECT_EQ(session.fitter().stance(0, Joint::kKnee).bounds().stiffness_min_heel_strike_Nm_per_rad_kg,
-            tuned.stiffness_min_heel_strike_Nm_per_rad_kg);
+  EXPECT_EQ(
+      session.fitter().stance(0, Joint::kKnee).bounds().stiffness_min_heel_strike_Nm_per_rad_kg,
+      tuned.stiffness_min_heel_strike_Nm_per_rad_kg);
   session.apply(ClinicalParameters{});
   EXPECT_EQ(session.fitter().settings().stance.bounds[0].stiffness_min_heel_strike_Nm_per_rad_kg,
             base);
