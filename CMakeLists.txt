@@ -79,7 +79,15 @@ file(GLOB_RECURSE LEGTUNE_SOURCES CONFIGURE_DEPENDS
   src/data/*.cpp src/plot/*.cpp src/analysis/*.cpp src/qp/*.cpp src/fit/*.cpp src/tuning/*.cpp src/io/*.cpp src/assess/*.cpp)
 list(TRANSFORM LEGTUNE_PACKAGE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 list(REMOVE_ITEM LEGTUNE_SOURCES ${LEGTUNE_PACKAGE_SOURCES})
-add_library(legtune STATIC ${LEGTUNE_SOURCES})
+# The Open-Source Leg's device settings (devices/open_source_leg.json), built into the library:
+# io/builtin_device_settings.hpp.
+set(LEGTUNE_OSL_SETTINGS_FILE ${CMAKE_CURRENT_SOURCE_DIR}/devices/open_source_leg.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${LEGTUNE_OSL_SETTINGS_FILE})
+file(READ ${LEGTUNE_OSL_SETTINGS_FILE} LEGTUNE_OSL_SETTINGS_JSON)
+configure_file(cmake/builtin_device_settings.cpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_device_settings.cpp @ONLY)
+add_library(legtune STATIC ${LEGTUNE_SOURCES}
+            ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_device_settings.cpp)
 add_library(legtune::legtune ALIAS legtune)
 target_link_libraries(legtune
   PUBLIC legtune_core legtune_control legtune_package Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Boost::headers

@@ -15,6 +15,7 @@
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/units.hpp"
 #include "legtune/data/load.hpp"
+#include "legtune/io/builtin_device_settings.hpp"
 #include "legtune/io/controller_package.hpp"
 #include "legtune/io/model_file.hpp"
 #include "legtune/io/profile_file.hpp"
@@ -36,8 +37,9 @@ void save_and_export(const tuning::TuningSession& session, const tuning::Profile
   io::save_model_file(dir / (std::string(name) + ".json"), file);  // validated, written atomically
 
   // Compiling validates again with the user's mass and the device settings (limits, thresholds):
-  // the leg never receives a model that failed validation. Set DeviceSettings to your hardware.
-  const control::DeviceSettings device;
+  // the leg never receives a model that failed validation. These are the Open-Source Leg's
+  // (devices/open_source_leg.json); for other hardware, io::load_device_settings(your file).
+  const control::DeviceSettings& device = io::open_source_leg_device_settings();
   auto compiled = std::make_unique<control::ControllerModel>(
       control::compile_controller_model(file.model, mass_kg, device));
   io::PackageInfo info;

@@ -6,6 +6,7 @@
 #include "legtune/assess/plot_data.hpp"
 #include "legtune/data/load.hpp"
 #include "legtune/data/synthetic.hpp"
+#include "legtune/io/builtin_device_settings.hpp"
 #include "legtune/io/model_file.hpp"
 
 namespace legtune::server {
@@ -28,6 +29,12 @@ std::string_view to_string(Baseline::State state) {
       return "failed";
   }
   return "failed";
+}
+
+assess::AssessSettings plot_settings() {
+  assess::AssessSettings s;
+  s.device = io::open_source_leg_device_settings();
+  return s;
 }
 
 Baseline::~Baseline() {
@@ -61,7 +68,9 @@ void Baseline::prepare(const std::string& data_spec) {
   const auto start = std::chrono::steady_clock::now();
   session_ = std::make_unique<tuning::TuningSession>(*data_);
   reference_ = assess::reference_kinematics(*data_, std::nullopt);
-  plots_text_ = assess::plot_data_json(assess::run_open_loop(session_->model(), reference_)).dump();
+  plots_text_ =
+      assess::plot_data_json(assess::run_open_loop(session_->model(), reference_, plot_settings()))
+          .dump();
   plots_etag_ = "\"baseline-" + std::to_string(io::fnv1a64(plots_text_)) + "\"";
   {
     std::lock_guard lock(mutex_);

@@ -69,4 +69,8 @@ class Baseline {
 
 std::string_view to_string(Baseline::State state);
 
+/// The open-loop plots run the controller's law with the device settings the interface exports
+/// packages with: the Open-Source Leg's (io/builtin_device_settings.hpp).
+assess::AssessSettings plot_settings();
+
 }  // namespace legtune::server

@@ -1,5 +1,6 @@
 #include "http_error.hpp"
 #include "legtune/control/controller_model.hpp"
+#include "legtune/io/builtin_device_settings.hpp"
 #include "legtune/io/controller_package.hpp"
 #include "legtune/io/model_file.hpp"
 #include "request_json.hpp"
@@ -18,8 +19,9 @@ ExportRecord write_patient_package(ApiContext& ctx, const PatientRecord& patient
                                    std::optional<Id> assessment_id) {
   // The directory name comes from the patient's id only, never from user text.
   const std::filesystem::path dir = ctx.export_dir / ("patient-" + std::to_string(patient.id));
-  const auto compiled = std::make_unique<control::ControllerModel>(
-      control::compile_controller_model(session.model(), patient.mass_kg));
+  const auto compiled =
+      std::make_unique<control::ControllerModel>(control::compile_controller_model(
+          session.model(), patient.mass_kg, io::open_source_leg_device_settings()));
   io::PackageInfo info;
   info.profile = profile_name;
   info.created_utc = io::utc_now_iso8601();

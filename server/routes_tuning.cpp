@@ -18,7 +18,8 @@ namespace {
 constexpr std::size_t kMaxProfileNameChars = 100;
 
 json plots_json(ApiContext& ctx, const tuning::TuningSession& session) {
-  return assess::plot_data_json(assess::run_open_loop(session.model(), ctx.baseline.reference()));
+  return assess::plot_data_json(
+      assess::run_open_loop(session.model(), ctx.baseline.reference(), plot_settings()));
 }
 
 /// 409 unless the client's revision (when it sent one) is the current one, with what changed

@@ -6,6 +6,7 @@
 
 #include "http_error.hpp"
 #include "legtune/control/controller_model.hpp"
+#include "legtune/io/builtin_device_settings.hpp"
 #include "legtune/io/controller_package.hpp"
 #include "legtune/sim/simulation.hpp"
 #include "request_json.hpp"
@@ -37,8 +38,8 @@ std::vector<sim::TaskStride> panel_strides(const data::Dataset& data, bool all_t
 std::filesystem::path write_scratch_package(const std::filesystem::path& dir,
                                             const GaitModel& model, double mass_kg,
                                             const std::string& name) {
-  const auto compiled =
-      std::make_unique<control::ControllerModel>(control::compile_controller_model(model, mass_kg));
+  const auto compiled = std::make_unique<control::ControllerModel>(
+      control::compile_controller_model(model, mass_kg, io::open_source_leg_device_settings()));
   io::PackageInfo info;
   info.profile = name;
   io::write_controller_package(dir / name, *compiled, info, /*with_c_source=*/false);

@@ -11,6 +11,7 @@
 #include "legtune/core/error.hpp"
 #include "legtune/data/load.hpp"
 #include "legtune/data/synthetic.hpp"
+#include "legtune/io/builtin_device_settings.hpp"
 #include "legtune/io/controller_package.hpp"
 #include "legtune/io/device_settings_file.hpp"
 #include "legtune/io/model_file.hpp"
@@ -92,11 +93,13 @@ void register_export(CLI::App& app) {
   cmd->add_flag("--c-source", o->c_source, "also write legtune_model.c with the model baked in");
   cmd->add_option("--device", o->device,
                   "device settings JSON (limits, timing, thresholds; units in the keys; keys not "
-                  "given keep their defaults, see docs/controller.md)");
+                  "given keep the Open-Source Leg's, devices/open_source_leg.json; see "
+                  "docs/controller.md)");
   cmd->callback([o] {
     const io::ModelFile file = io::load_model_file(o->model);
+    const control::DeviceSettings& osl = io::open_source_leg_device_settings();
     const control::DeviceSettings device =
-        o->device.empty() ? control::DeviceSettings{} : io::load_device_settings(o->device);
+        o->device.empty() ? osl : io::load_device_settings(o->device, osl);
     // Validates: sizes within the controller's fixed maxima, values, device settings, mass.
     const auto compiled = std::make_unique<control::ControllerModel>(
         control::compile_controller_model(file.model, o->mass_kg, device));

@@ -3,14 +3,7 @@
 namespace legtune::control {
 
 JointLimits default_knee_limits() {
-  JointLimits k;
-  // Swing damping chosen with the virtual leg (docs/simulation.md): on the Open-Source Leg's knee
-  // (≈ 0.51 kg·m² with the reflected rotor) 3 N·m·s/rad (damping ratio ≈ 0.19) overshoots the
-  // swing reference by 4–9° and strikes the extension stop at up to 10 rad/s; 25 (ratio ≈ 1.4)
-  // tracks the peak within 4.4° at all 15 trained tasks and reaches full extension, if at all,
-  // at under 1 rad/s.
-  k.swing_damping_Nms_per_rad = 25.0;
-  return k;
+  return JointLimits{};
 }
 
 JointLimits default_ankle_limits() {

@@ -91,8 +91,9 @@ DeviceSettings device_settings_from_json(const nlohmann::json& j, std::string_vi
   return d;
 }
 
-DeviceSettings load_device_settings(const std::filesystem::path& path) {
-  return device_settings_from_json(load_json_file(path, kDeviceSettingsFileKind), path.string());
+DeviceSettings load_device_settings(const std::filesystem::path& path, const DeviceSettings& base) {
+  return device_settings_from_json(load_json_file(path, kDeviceSettingsFileKind), path.string(),
+                                   base);
 }
 
 }  // namespace legtune::io

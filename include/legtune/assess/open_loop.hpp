@@ -15,8 +15,9 @@
 namespace legtune::assess {
 
 /// What the assessment runs the model on: the leg's device settings and a user mass. The torque is
-/// the controller's own law (control/joint_law.hpp) at that mass, reported per kg; the defaults are
-/// the package's (`legtune export` without --device and --mass).
+/// the controller's own law (control/joint_law.hpp) at that mass, reported per kg. The device
+/// defaults to control::DeviceSettings{}' generic values; `legtune assess` and the interface pass
+/// the Open-Source Leg's (io/builtin_device_settings.hpp), as `legtune export` does.
 struct AssessSettings {
   control::DeviceSettings device;
   double user_mass_kg = 75.0;

@@ -7,7 +7,10 @@
 // The device settings of the leg: limits, timing and thresholds of the real-time controller, all in
 // ABSOLUTE units (N·m, N·m/rad, N·m·s/rad, rad, s, N), unlike the per-kg model. They travel inside
 // the exported package so the leg runs with exactly the limits the package was validated against.
-// The defaults are conservative starting points, not actuator ratings: set them to your hardware.
+// The defaults are generic starting points, not a device's: a device's settings are a file
+// (io/device_settings_file.hpp). The Open-Source Leg's, devices/open_source_leg.json, is what the
+// program exports with (io/builtin_device_settings.hpp); its knee swing damping (25, chosen with
+// the virtual leg, docs/simulation.md) differs from the generic 3 below.
 
 namespace legtune::control {
 
@@ -30,7 +33,6 @@ struct JointLimits {
   // the torque limit is what bounds it.
   /// Swing tracking: θ_d is followed as a stiff impedance (K_swing, B_swing), not a position loop,
   /// so every mode commands the same (K, B, θ_eq) triple the leg's impedance driver accepts.
-  /// (The knee's default damping is set in default_knee_limits(): chosen with the virtual leg.)
   double swing_stiffness_Nm_per_rad = 150.0;
   double swing_damping_Nms_per_rad = 3.0;
   /// Safe mode is damping only: τ = −B_safe θ̇, a passive resistance that can never inject energy.

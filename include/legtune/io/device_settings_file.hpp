@@ -24,6 +24,9 @@ nlohmann::json device_settings_json(const control::DeviceSettings& settings);
 control::DeviceSettings device_settings_from_json(const nlohmann::json& j, std::string_view where,
                                                   const control::DeviceSettings& base = {});
 
-control::DeviceSettings load_device_settings(const std::filesystem::path& path);
+/// A device settings file: the keys it sets over `base` (the program passes the Open-Source Leg's,
+/// io/builtin_device_settings.hpp).
+control::DeviceSettings load_device_settings(const std::filesystem::path& path,
+                                             const control::DeviceSettings& base = {});
 
 }  // namespace legtune::io

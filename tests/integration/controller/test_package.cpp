@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
+#include "legtune/io/builtin_device_settings.hpp"
 #include "legtune/io/controller_package.hpp"
 #include "legtune/io/device_settings_file.hpp"
 #include "legtune/io/model_file.hpp"
@@ -227,6 +229,65 @@ TEST(DeviceSettingsFile, UnknownKeysAndNonNumbersAreErrorsNamingThem) {
   EXPECT_NE(message({{"load_on", 60}}).find("load_on"), std::string::npos);
   EXPECT_NE(message({{"load_on_N", "many"}}).find("load_on_N: expected a number"),
             std::string::npos);
+}
+
+/// Every key of `j` (nested), as "joint.key" or "key".
+std::vector<std::string> keys_of(const nlohmann::json& j, const std::string& prefix = "") {
+  std::vector<std::string> out;
+  for (const auto& [key, value] : j.items()) {
+    if (value.is_object()) {
+      for (const std::string& k : keys_of(value, prefix + key + ".")) out.push_back(k);
+    } else {
+      out.push_back(prefix + key);
+    }
+  }
+  return out;
+}
+
+const fs::path kOslSettingsFile = fs::path(LEGTUNE_SOURCE_DIR) / "devices/open_source_leg.json";
+
+TEST(DeviceSettingsFile, TheOpenSourceLegsFileSetsEveryKeyAndIsTheBuiltInOne) {
+  // Every setting of the default leg comes from its file, none from the generic defaults in code.
+  const nlohmann::json file = nlohmann::json::parse(read_file(kOslSettingsFile));
+  EXPECT_EQ(keys_of(file), keys_of(device_settings_json(control::DeviceSettings{})));
+  // The program's built-in copy is that file, as read from disk now.
+  EXPECT_EQ(device_settings_json(open_source_leg_device_settings()),
+            device_settings_json(load_device_settings(kOslSettingsFile)));
+}
+
+TEST(ExportCli, WithoutADeviceFileThePackageCarriesTheOpenSourceLegsSettings) {
+  const fs::path dir = fresh_dir("export_osl");
+  fs::create_directories(dir);
+  ModelFile file;
+  file.model = test::make_gait_model();
+  file.created_utc = utc_now_iso8601();
+  save_model_file(dir / "model.json", file);
+  write_file_atomically(dir / "device.json", R"({"knee": {"torque_limit_Nm": 90}})");
+  const std::string base =
+      std::string(LEGTUNE_CLI_PATH) + " export --model " + (dir / "model.json").string();
+  ASSERT_EQ(run(base + " --out " + (dir / "pkg").string() + " > /dev/null"), 0);
+  ASSERT_EQ(run(base + " --out " + (dir / "partial").string() + " --device " +
+                (dir / "device.json").string() + " > /dev/null"),
+            0);
+  // The manifest's device_limits are the file's numbers (degrees round-trip within 1e-12).
+  const nlohmann::json osl = nlohmann::json::parse(read_file(kOslSettingsFile));
+  const nlohmann::json written =
+      read_controller_package(dir / "pkg").summary.manifest["device_limits"];
+  for (const std::string& key : keys_of(osl)) {
+    std::string pointer = "/" + key;
+    std::replace(pointer.begin(), pointer.end(), '.', '/');
+    const nlohmann::json::json_pointer at(pointer);
+    EXPECT_NEAR(written[at].get<double>(), osl[at].get<double>(), 1e-12) << key;
+  }
+  // A partial file is read over the Open-Source Leg's settings: the knee's swing damping stays
+  // the file's, not the generic default's.
+  const LoadedPackage partial = read_controller_package(dir / "partial");
+  EXPECT_EQ(partial.model->device.joints[0].torque_limit_Nm, 90.0);
+  EXPECT_EQ(partial.model->device.joints[0].swing_damping_Nms_per_rad,
+            osl["knee"]["swing_damping_Nms_per_rad"].get<double>());
+  EXPECT_NE(osl["knee"]["swing_damping_Nms_per_rad"].get<double>(),
+            control::DeviceSettings{}.joints[0].swing_damping_Nms_per_rad);
+  fs::remove_all(dir);
 }
 
 TEST(ExportCli, DeviceSettingsFileSetsTheLimitsAndIsValidated) {

@@ -1,7 +1,8 @@
 #pragma once
 // Packages for the virtual leg's tests and benchmark: the synthetic population fitted, tuned and
 // exported the way `legtune export` does it (compile with the device settings and a mass, write
-// the package), into a fresh temporary directory.
+// the package; the device settings are the Open-Source Leg's file unless given), into a fresh
+// temporary directory.
 #include <unistd.h>
 
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include "legtune/control/controller_model.hpp"
+#include "legtune/io/builtin_device_settings.hpp"
 #include "legtune/io/controller_package.hpp"
 #include "legtune/tuning/session.hpp"
 
@@ -22,11 +24,10 @@ inline std::filesystem::path fresh_sim_dir(const std::string& name) {
   return dir;
 }
 
-inline std::filesystem::path export_sim_package(const GaitModel& model,
-                                                const std::filesystem::path& dir,
-                                                const std::string& name,
-                                                const control::DeviceSettings& device = {},
-                                                double mass_kg = 75.0) {
+inline std::filesystem::path export_sim_package(
+    const GaitModel& model, const std::filesystem::path& dir, const std::string& name,
+    const control::DeviceSettings& device = io::open_source_leg_device_settings(),
+    double mass_kg = 75.0) {
   const auto compiled = std::make_unique<control::ControllerModel>(
       control::compile_controller_model(model, mass_kg, device));
   io::PackageInfo info;

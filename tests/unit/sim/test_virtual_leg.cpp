@@ -31,7 +31,8 @@ struct World {
     tuning::TuningSession session(data);
     baseline_model = session.model();
     packages["baseline"] = test::export_sim_package(session.model(), dir, "baseline");
-    control::DeviceSettings former;  // the swing gains the leg shipped with before the simulator
+    // The swing gains the leg shipped with before the simulator (the generic default's damping).
+    control::DeviceSettings former = io::open_source_leg_device_settings();
     former.joints[0].swing_damping_Nms_per_rad = 3.0;
     packages["former_gains"] =
         test::export_sim_package(session.model(), dir, "former_gains", former);
@@ -68,7 +69,9 @@ const World& world() {
   return w;
 }
 
-TEST(VirtualLegSwing, DefaultDeviceSettingsTrackThePeakWithin5DegWithoutTerminalImpact) {
+// The Open-Source Leg's device settings file (devices/open_source_leg.json, what every export uses
+// by default): its swing gains meet the simulator's criteria at every trained task.
+TEST(VirtualLegSwing, TheOpenSourceLegsSettingsFileTracksThePeakWithin5DegWithoutTerminalImpact) {
   const SimulationReport r = simulate(world().leg("baseline"), world().strides, Bench::kSwing);
   ASSERT_EQ(r.tasks.size(), 15u);
   for (const TaskSimulation& t : r.tasks) {
