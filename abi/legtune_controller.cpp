@@ -53,6 +53,9 @@ struct Library {
   std::mutex load_mutex;  // serializes loads (never taken by legtune_step)
   std::string last_error;
   std::atomic<int32_t> activities{0};  // LEGTUNE_ACTIVITY_* of the last model loaded
+  // legtune_save_state's checkpoint (under load_mutex); a load or terminate discards it.
+  Controller::TickState saved_state;
+  bool has_saved_state = false;
 };
 
 int32_t activity_bits(const ControllerModel& m) {
@@ -66,6 +69,7 @@ Library& library() {
 }
 
 int32_t load_locked(Library& lib, const char* path) {
+  lib.has_saved_state = false;
   if (path == nullptr || *path == '\0') {
     lib.last_error = "no model path (set LEGTUNE_MODEL to a package directory)";
     return LEGTUNE_ERROR_NO_MODEL_PATH;
@@ -197,6 +201,7 @@ void legtune_terminate(void) {
   std::lock_guard<std::mutex> lock(lib.load_mutex);
   delete lib.controller.exchange(nullptr, std::memory_order_acq_rel);
   lib.activities.store(0);
+  lib.has_saved_state = false;
 }
 
 void legtune_reset(void) {
@@ -204,6 +209,25 @@ void legtune_reset(void) {
   std::lock_guard<std::mutex> lock(lib.load_mutex);
   Controller* c = lib.controller.load(std::memory_order_acquire);
   if (c != nullptr) c->reset();
+}
+
+int32_t legtune_save_state(void) {
+  Library& lib = library();
+  std::lock_guard<std::mutex> lock(lib.load_mutex);
+  const Controller* c = lib.controller.load(std::memory_order_acquire);
+  if (c == nullptr) return LEGTUNE_ERROR_NO_MODEL;
+  lib.saved_state = c->tick_state();
+  lib.has_saved_state = true;
+  return LEGTUNE_OK;
+}
+
+int32_t legtune_restore_state(void) {
+  Library& lib = library();
+  std::lock_guard<std::mutex> lock(lib.load_mutex);
+  Controller* c = lib.controller.load(std::memory_order_acquire);
+  if (c == nullptr || !lib.has_saved_state) return LEGTUNE_ERROR_NO_STATE;
+  c->restore_tick_state(lib.saved_state);
+  return LEGTUNE_OK;
 }
 
 int32_t legtune_model_activities(void) {

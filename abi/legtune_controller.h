@@ -96,7 +96,9 @@ enum {
   LEGTUNE_ERROR_CORRUPT = 3,       /* header, size or CRC-32 check failed, or the package's
                                       manifest.json disagrees with its model.bin */
   LEGTUNE_ERROR_INVALID = 4,       /* the model decoded but failed validation */
-  LEGTUNE_ERROR_BUSY = 5           /* another load is being handed over right now: retry */
+  LEGTUNE_ERROR_BUSY = 5,          /* another load is being handed over right now: retry */
+  LEGTUNE_ERROR_NO_MODEL = 6,      /* legtune_save_state: no model is loaded */
+  LEGTUNE_ERROR_NO_STATE = 7       /* legtune_restore_state: no checkpoint since the last load */
 };
 
 /* Loads the package named by the environment variable LEGTUNE_MODEL (a package directory or its
@@ -113,6 +115,15 @@ LEGTUNE_API void legtune_terminate(void);
  * ramp in; phase estimate and fault timers cleared), keeping the model; legtune_step must not be
  * running. A restart without re-reading and re-validating the package. No-op without a model. */
 LEGTUNE_API void legtune_reset(void);
+/* A checkpoint of the running controller's tick state (phase estimate, modes, blends, fault
+ * timers; not the model), one at a time: legtune_restore_state puts it back, and the controller
+ * then continues bit for bit as it did from the checkpoint. For simulations that run several
+ * closed loops from one warm-up (legtune's virtual leg); legtune_step must not be running. A load
+ * or legtune_terminate discards the checkpoint. legtune_save_state returns LEGTUNE_OK, or
+ * LEGTUNE_ERROR_NO_MODEL without a model; legtune_restore_state LEGTUNE_OK, or
+ * LEGTUNE_ERROR_NO_STATE without a checkpoint (the controller is then unchanged). */
+LEGTUNE_API int32_t legtune_save_state(void);
+LEGTUNE_API int32_t legtune_restore_state(void);
 /* The activities of the last model loaded (an OR of LEGTUNE_ACTIVITY_* bits; 0 without a model):
  * a model fitted from walking data alone has no sit-stand, and a sit-stand request then sets
  * LEGTUNE_STATUS_ACTIVITY_UNAVAILABLE instead of switching. */

@@ -54,7 +54,7 @@ bool Controller::ConsistencyCheck::update(double angle, double velocity, double 
 Controller::Controller(const ControllerModel& model) {
   require_valid(validate(model), "Controller");
   slots_[0] = model;
-  activity_ = first_activity(model);
+  tick_.activity = first_activity(model);
 }
 
 OfferStatus Controller::offer_model(const ControllerModel& model) noexcept {
@@ -74,7 +74,7 @@ OfferStatus Controller::offer_model(const ControllerModel& model) noexcept {
 
 void Controller::take_pending_model() noexcept {
   // Never in the middle of a blend: the new model's ramp starts from settled parameters.
-  for (const PerJoint& j : joints_) {
+  for (const PerJoint& j : tick_.joints) {
     if (j.law.blend.active()) return;
   }
   int expected = kSlotReady;
@@ -86,26 +86,26 @@ void Controller::take_pending_model() noexcept {
   const ControllerModel& m = slots_[static_cast<std::size_t>(active_)];
   // A model without the activity the leg is in: the leg goes to the one it holds, blended in by
   // the model ramp below (an exported model normally holds what the user was doing).
-  if (!holds(m, activity_)) {
-    activity_ = first_activity(m);
-    phase_estimator_.reset();
-    in_swing_ = false;
+  if (!holds(m, tick_.activity)) {
+    tick_.activity = first_activity(m);
+    tick_.phase_estimator.reset();
+    tick_.in_swing = false;
   }
   const double ramp = m.device.model_ramp_time_s;
-  for (PerJoint& j : joints_) {
+  for (PerJoint& j : tick_.joints) {
     if (j.law.mode != JointMode::kSafe) j.law.start_blend(BlendKind::kModelRamp, ramp);
   }
 }
 
 void Controller::reset() noexcept {
-  joints_ = {};
-  thigh_consistency_ = {};
-  phase_estimator_.reset();
-  activity_ = first_activity(active_model());
-  loaded_ = false;
-  in_swing_ = false;
-  phase_ = 0.0;
-  quiet_for_s_ = 0.0;
+  tick_.joints = {};
+  tick_.thigh_consistency = {};
+  tick_.phase_estimator.reset();
+  tick_.activity = first_activity(active_model());
+  tick_.loaded = false;
+  tick_.in_swing = false;
+  tick_.phase = 0.0;
+  tick_.quiet_for_s = 0.0;
 }
 
 Controller::CheckedInputs Controller::validate_inputs(const ControllerInputs& in,
@@ -130,11 +130,11 @@ Controller::CheckedInputs Controller::validate_inputs(const ControllerInputs& in
   if (!c.shared_values_ok) flags |= bit(StatusFlag::kSharedInputInvalid);
   c.shared_ok = c.shared_values_ok && dt_valid && !stale;
   if (c.shared_ok &&
-      thigh_consistency_.update(in.thigh_angle_rad, in.thigh_velocity_rad_s, c.dt, d)) {
+      tick_.thigh_consistency.update(in.thigh_angle_rad, in.thigh_velocity_rad_s, c.dt, d)) {
     flags |= bit(StatusFlag::kSensorInconsistent);
     c.shared_ok = false;
   }
-  if (!c.shared_ok) thigh_consistency_.started = false;
+  if (!c.shared_ok) tick_.thigh_consistency.started = false;
 
   // Per-joint inputs.
   const double angle[2] = {in.knee_angle_rad, in.ankle_angle_rad};
@@ -147,11 +147,11 @@ Controller::CheckedInputs Controller::validate_inputs(const ControllerInputs& in
     bool ok = x.angle_usable && x.velocity_usable;
     if (!ok) {
       flags |= bit(j == 0 ? StatusFlag::kKneeInputInvalid : StatusFlag::kAnkleInputInvalid);
-    } else if (c.dt > 0.0 && joints_[j].consistency.update(angle[j], velocity[j], c.dt, d)) {
+    } else if (c.dt > 0.0 && tick_.joints[j].consistency.update(angle[j], velocity[j], c.dt, d)) {
       flags |= bit(StatusFlag::kSensorInconsistent);
       ok = false;
     }
-    if (!ok || c.dt <= 0.0) joints_[j].consistency.started = false;
+    if (!ok || c.dt <= 0.0) tick_.joints[j].consistency.started = false;
     c.joint_ok[j] = ok && c.shared_ok;
   }
 
@@ -168,14 +168,14 @@ Controller::CheckedInputs Controller::validate_inputs(const ControllerInputs& in
   }
 
   // Load with hysteresis.
-  if (c.shared_ok) loaded_ = loaded_ ? in.load_N > d.load_off_N : in.load_N > d.load_on_N;
+  if (c.shared_ok) tick_.loaded = tick_.loaded ? in.load_N > d.load_off_N : in.load_N > d.load_on_N;
   return c;
 }
 
 void Controller::select_activity(const ControllerInputs& in, const ControllerModel& m,
                                  const CheckedInputs& c, std::uint32_t& flags) noexcept {
   const DeviceSettings& d = m.device;
-  ActivityMode requested = activity_;
+  ActivityMode requested = tick_.activity;
   if (in.mode_request == ModeRequest::kWalk) {
     requested = ActivityMode::kWalk;
   } else if (in.mode_request == ModeRequest::kSitStand) {
@@ -186,24 +186,24 @@ void Controller::select_activity(const ControllerInputs& in, const ControllerMod
   if (!holds(m, requested)) {
     // Refused safely: the leg stays where it is and says so every tick the request stands.
     flags |= bit(StatusFlag::kActivityUnavailable);
-    requested = activity_;
+    requested = tick_.activity;
   }
-  if (requested == activity_) {
-    quiet_for_s_ = 0.0;
+  if (requested == tick_.activity) {
+    tick_.quiet_for_s = 0.0;
     return;
   }
   // Walk ↔ sit-stand only when quiet and standing on the leg.
   const bool quiet = c.shared_ok && c.joint_ok[0] &&
                      std::abs(in.thigh_velocity_rad_s) < d.quiet_velocity_rad_s &&
-                     std::abs(in.knee_velocity_rad_s) < d.quiet_velocity_rad_s && loaded_;
-  const bool standing = activity_ == ActivityMode::kWalk ||
+                     std::abs(in.knee_velocity_rad_s) < d.quiet_velocity_rad_s && tick_.loaded;
+  const bool standing = tick_.activity == ActivityMode::kWalk ||
                         m.sit_stand_phase.phase(in.thigh_angle_rad) >= kStandingSitStandPhase;
-  quiet_for_s_ = quiet && standing ? quiet_for_s_ + c.dt : 0.0;
-  if (quiet && standing && quiet_for_s_ >= d.quiet_time_s) {
-    activity_ = requested;
-    quiet_for_s_ = 0.0;
-    phase_estimator_.reset();
-    in_swing_ = false;
+  tick_.quiet_for_s = quiet && standing ? tick_.quiet_for_s + c.dt : 0.0;
+  if (quiet && standing && tick_.quiet_for_s >= d.quiet_time_s) {
+    tick_.activity = requested;
+    tick_.quiet_for_s = 0.0;
+    tick_.phase_estimator.reset();
+    tick_.in_swing = false;
   } else {
     flags |= bit(StatusFlag::kModeChangePending);
   }
@@ -212,22 +212,22 @@ void Controller::select_activity(const ControllerInputs& in, const ControllerMod
 void Controller::estimate_phase(const ControllerInputs& in, const ControllerModel& m,
                                 const CheckedInputs& c, std::uint32_t& flags) noexcept {
   if (!c.shared_ok) return;  // hold the last phase
-  if (activity_ == ActivityMode::kSitStand) {
-    phase_ = m.sit_stand_phase.phase(in.thigh_angle_rad);
+  if (tick_.activity == ActivityMode::kSitStand) {
+    tick_.phase = m.sit_stand_phase.phase(in.thigh_angle_rad);
     return;
   }
   const DeviceSettings& d = m.device;
-  const bool heel_strike = in_swing_ && loaded_;
-  if (heel_strike) in_swing_ = false;
-  const PhaseEstimate e = phase_estimator_.update(in.thigh_angle_rad, c.dt, heel_strike, d);
-  phase_ = e.phase;
+  const bool heel_strike = tick_.in_swing && tick_.loaded;
+  if (heel_strike) tick_.in_swing = false;
+  const PhaseEstimate e = tick_.phase_estimator.update(in.thigh_angle_rad, c.dt, heel_strike, d);
+  tick_.phase = e.phase;
   if (e.fallback) flags |= bit(StatusFlag::kPhaseFallback);
   // Swing needs the stride to be far enough along, by phase or, should the estimate stall, by
   // time (so a stuck phase can never hold the leg in stance forever).
-  const bool far_enough =
-      phase_ >= d.min_swing_phase ||
-      phase_estimator_.stride_time_s() >= d.min_swing_phase * phase_estimator_.stride_period_s(d);
-  if (!in_swing_ && !loaded_ && far_enough) in_swing_ = true;
+  const bool far_enough = tick_.phase >= d.min_swing_phase ||
+                          tick_.phase_estimator.stride_time_s() >=
+                              d.min_swing_phase * tick_.phase_estimator.stride_period_s(d);
+  if (!tick_.in_swing && !tick_.loaded && far_enough) tick_.in_swing = true;
 }
 
 JointMode Controller::joint_mode(PerJoint& j, bool inputs_ok, double dt,
@@ -242,8 +242,8 @@ JointMode Controller::joint_mode(PerJoint& j, bool inputs_ok, double dt,
     if (j.valid_for_s >= d.fault_recovery_hold_s) j.faulted = false;
   }
   if (j.faulted) return JointMode::kSafe;
-  if (activity_ == ActivityMode::kSitStand) return JointMode::kSitStand;
-  return in_swing_ ? JointMode::kSwing : JointMode::kStance;
+  if (tick_.activity == ActivityMode::kSitStand) return JointMode::kSitStand;
+  return tick_.in_swing ? JointMode::kSwing : JointMode::kStance;
 }
 
 void Controller::step(const ControllerInputs& in, ControllerOutputs& out) noexcept {
@@ -253,16 +253,16 @@ void Controller::step(const ControllerInputs& in, ControllerOutputs& out) noexce
   const CheckedInputs c = validate_inputs(in, m, flags);
   select_activity(in, m, c, flags);
   estimate_phase(in, m, c, flags);
-  const GaitState gait{phase_, c.speed_mps, c.incline_deg,
-                       phase_estimator_.stride_period_s(m.device)};
+  const GaitState gait{tick_.phase, c.speed_mps, c.incline_deg,
+                       tick_.phase_estimator.stride_period_s(m.device)};
   for (int j = 0; j < 2; ++j) {
     const auto i = static_cast<std::size_t>(j);
-    const JointMode mode = joint_mode(joints_[i], c.joint_ok[i], c.dt, m.device);
+    const JointMode mode = joint_mode(tick_.joints[i], c.joint_ok[i], c.dt, m.device);
     out.joints[i] = joint_command(joint_view(m, j), m.user_mass_kg, m.device, j, mode, gait,
-                                  c.joints[i], c.dt, joints_[i].law, flags);
+                                  c.joints[i], c.dt, tick_.joints[i].law, flags);
   }
-  out.phase = phase_;
-  out.activity = activity_;
+  out.phase = tick_.phase;
+  out.activity = tick_.activity;
   out.status_flags = flags;
 }
 

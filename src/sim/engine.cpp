@@ -266,9 +266,30 @@ LegtuneInputs recorded_inputs(const TaskStride& st, double s, double mass_kg, do
   return in;
 }
 
+namespace {
+
+/// The control ticks at t = k · period before t_s (the warm-up's loop condition).
+long ticks_before(double t_s) {
+  long n = 0;
+  while (static_cast<double>(n) * kControlPeriodS < t_s - 1e-9) ++n;
+  return n;
+}
+
+}  // namespace
+
 void warm_up(LegLibrarySession& leg, const TaskStride& st, double mass_kg, double gravity,
-             double t_end_s) {
-  for (long k = 0; static_cast<double>(k) * kControlPeriodS < t_end_s - 1e-9; ++k) {
+             double checkpoint_s, double t_end_s) {
+  const long end = ticks_before(t_end_s);
+  LegLibrarySession::Checkpoint checkpoint{&st, mass_kg, gravity, ticks_before(checkpoint_s)};
+  long k = 0;
+  if (checkpoint.ticks <= end && leg.restore(checkpoint)) {
+    k = checkpoint.ticks;
+  } else {
+    leg.restart();
+  }
+  for (;; ++k) {
+    if (k == checkpoint.ticks && !leg.holds(checkpoint)) leg.save(checkpoint);
+    if (k >= end) break;
     const double t = static_cast<double>(k) * kControlPeriodS;
     leg.step(recorded_inputs(st, t / st.period_s, mass_kg, 1.0, gravity));
   }

@@ -84,8 +84,12 @@ class Engine {
 LegtuneInputs recorded_inputs(const TaskStride& stride, double s, double mass_kg, double load_scale,
                               double gravity);
 
-/// Ticks the leg's library open loop through the recorded stride from t = 0 to t_end_s.
+/// A fresh controller (legtune_reset) ticked open loop through the recorded stride from t = 0 to
+/// t_end_s. On the way, at checkpoint_s (≤ t_end_s), its state is saved in the session
+/// (legtune_save_state); a later warm-up of the same stride and mass in the session starts from
+/// there instead (legtune_restore_state). The warm-up's inputs are the recording's, never the
+/// run's, so that state is bit for bit the one a warm-up from t = 0 reaches.
 void warm_up(LegLibrarySession& leg, const TaskStride& stride, double mass_kg, double gravity,
-             double t_end_s);
+             double checkpoint_s, double t_end_s);
 
 }  // namespace legtune::sim

@@ -31,6 +31,16 @@ void LegLibrarySession::restart() {
   legtune_reset();
 }
 
+void LegLibrarySession::save(const Checkpoint& what) {
+  if (legtune_save_state() != LEGTUNE_OK)
+    throw Error("virtual leg: the leg's library has no model");
+  saved_ = what;
+}
+
+bool LegLibrarySession::restore(const Checkpoint& what) {
+  return saved_ == what && legtune_restore_state() == LEGTUNE_OK;
+}
+
 LegtuneOutputs LegLibrarySession::step(const LegtuneInputs& inputs) {
   LegtuneOutputs out;
   legtune_step(&inputs, &out);

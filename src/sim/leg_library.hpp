@@ -26,9 +26,23 @@ class LegLibrarySession {
   void restart();
   LegtuneOutputs step(const LegtuneInputs& inputs);
 
+  /// What a checkpoint is of: a warm-up (its stride, mass and gravity) and the ticks done.
+  struct Checkpoint {
+    const void* stride = nullptr;
+    double mass_kg = 0.0, gravity = 0.0;
+    long ticks = -1;
+    bool operator==(const Checkpoint&) const = default;
+  };
+  /// Saves the controller's tick state as `what` (legtune_save_state; one at a time).
+  void save(const Checkpoint& what);
+  /// Puts the controller back to the saved state if it is `what`'s (legtune_restore_state).
+  bool restore(const Checkpoint& what);
+  bool holds(const Checkpoint& what) const { return saved_ == what; }
+
  private:
   std::unique_lock<std::mutex> lock_;
   std::string package_;
+  Checkpoint saved_;
 };
 
 }  // namespace legtune::sim

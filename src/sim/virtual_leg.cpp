@@ -253,8 +253,7 @@ SwingResult VirtualLeg::swing(const TaskStride& st, LegLibrarySession& leg,
   torque_limits(*model_, plant_.figures(), spec);
   spec.hip = swing_hip_path(engine, st, (spec.t_start_s - stride_start) / T,
                             plant_.figures().hip_height_excursion_m);
-  leg.restart();
-  warm_up(leg, st, spec.mass_kg, engine.gravity(), spec.t_start_s);
+  warm_up(leg, st, spec.mass_kg, engine.gravity(), tick_start(stride_start), spec.t_start_s);
   const std::vector<StepSample> samples = engine.run(leg, st, spec);
   return swing_metrics(samples, st, *model_, plant_.figures(), trace);
 }
@@ -306,8 +305,7 @@ StanceResult VirtualLeg::stance(const TaskStride& st, LegLibrarySession& leg,
     spec.hip.z0 = spec.hip.z1 = -heel / engine.ground_normal_z();
     // At +20 % only the loading response is read: the run stops at mid-stance.
     if (scale != 1.0) spec.t_end_s = stride_start + 0.5 * st.toe_off_phase * T;
-    leg.restart();
-    warm_up(leg, st, spec.mass_kg, engine.gravity(), spec.t_start_s);
+    warm_up(leg, st, spec.mass_kg, engine.gravity(), spec.t_start_s, spec.t_start_s);
     samples = engine.run(leg, st, spec);
     const LoadingResponse lr = loading_response(samples, st.toe_off_phase);
     if (scale == 1.0) {

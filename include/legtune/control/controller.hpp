@@ -38,7 +38,35 @@ namespace legtune::control {
 enum class OfferStatus { kAccepted, kInvalid, kBusy };
 
 class Controller {
+ private:
+  struct ConsistencyCheck {
+    bool started = false;
+    double elapsed_s = 0.0, start_angle = 0.0, integral = 0.0, last_velocity = 0.0;
+    /// true when, at a window's end, the angle's change disagrees with ∫ velocity.
+    bool update(double angle, double velocity, double dt, const DeviceSettings& d) noexcept;
+  };
+  struct PerJoint {
+    JointLawState law;
+    double valid_for_s = 0.0;  // time with valid inputs since the last fault
+    bool faulted = true;       // start passive: ramp in once inputs have been valid for a while
+    ConsistencyCheck consistency;
+  };
+
  public:
+  /// Everything step() changes and nothing of the models: a copy taken with tick_state() and put
+  /// back with restore_tick_state() makes the controller continue bit for bit as it did from
+  /// there (the virtual leg's warm-up checkpoint, legtune_save_state). reset() gives a fresh one.
+  struct TickState {
+    std::array<PerJoint, 2> joints{};
+    ConsistencyCheck thigh_consistency{};
+    PhaseEstimator phase_estimator{};
+    ActivityMode activity = ActivityMode::kWalk;
+    bool loaded = false;
+    bool in_swing = false;
+    double phase = 0.0;
+    double quiet_for_s = 0.0;
+  };
+
   /// Validates the model (throws legtune::Error naming field, value and bound).
   explicit Controller(const ControllerModel& model);
   Controller(const Controller&) = delete;
@@ -55,21 +83,12 @@ class Controller {
 
   /// Back to the state after construction (safe mode, then ramp in), keeping the active model.
   void reset() noexcept;
+  const TickState& tick_state() const noexcept { return tick_; }
+  /// Only between ticks, under the model the state was taken with.
+  void restore_tick_state(const TickState& state) noexcept { tick_ = state; }
   const ControllerModel& active_model() const noexcept { return slots_[active_]; }
 
  private:
-  struct ConsistencyCheck {
-    bool started = false;
-    double elapsed_s = 0.0, start_angle = 0.0, integral = 0.0, last_velocity = 0.0;
-    /// true when, at a window's end, the angle's change disagrees with ∫ velocity.
-    bool update(double angle, double velocity, double dt, const DeviceSettings& d) noexcept;
-  };
-  struct PerJoint {
-    JointLawState law;
-    double valid_for_s = 0.0;  // time with valid inputs since the last fault
-    bool faulted = true;       // start passive: ramp in once inputs have been valid for a while
-    ConsistencyCheck consistency;
-  };
   /// What the input stage found this tick.
   struct CheckedInputs {
     double dt = 0.0;          ///< s, 0 when invalid, at most the stale timeout
@@ -94,15 +113,7 @@ class Controller {
   std::atomic<int> offer_state_{0};
   ValidationIssue offer_issue_;
 
-  // Tick state.
-  std::array<PerJoint, 2> joints_;
-  ConsistencyCheck thigh_consistency_;
-  PhaseEstimator phase_estimator_;
-  ActivityMode activity_ = ActivityMode::kWalk;
-  bool loaded_ = false;
-  bool in_swing_ = false;
-  double phase_ = 0.0;
-  double quiet_for_s_ = 0.0;
+  TickState tick_;
 };
 
 }  // namespace legtune::control

@@ -294,6 +294,49 @@ TEST(AbiFaults, CorruptPackagesOfferedForHotReloadAreRefusedAndTheModelKeepsRunn
   EXPECT_TRUE(has(leg.walk(), StatusFlag::kModelRamping));
 }
 
+bool same_outputs(const LegtuneOutputs& a, const LegtuneOutputs& b) {
+  return a.knee_stiffness_Nm_per_rad == b.knee_stiffness_Nm_per_rad &&
+         a.knee_damping_Nms_per_rad == b.knee_damping_Nms_per_rad &&
+         a.knee_equilibrium_deg == b.knee_equilibrium_deg && a.knee_torque_Nm == b.knee_torque_Nm &&
+         a.ankle_stiffness_Nm_per_rad == b.ankle_stiffness_Nm_per_rad &&
+         a.ankle_damping_Nms_per_rad == b.ankle_damping_Nms_per_rad &&
+         a.ankle_equilibrium_deg == b.ankle_equilibrium_deg &&
+         a.ankle_torque_Nm == b.ankle_torque_Nm && a.phase == b.phase &&
+         a.knee_mode == b.knee_mode && a.ankle_mode == b.ankle_mode &&
+         a.status_flags == b.status_flags;
+}
+
+TEST(AbiFaults, RestoredStateContinuesAsTheControllerDidFromTheCheckpointBitForBit) {
+  // The answer: the controller's own continuation from the checkpoint, recorded the first time.
+  Leg leg;
+  EXPECT_EQ(legtune_restore_state(), LEGTUNE_ERROR_NO_STATE);  // nothing saved since the load
+  leg.walk_for(2.3);  // mid-stride, past the ramp in, the phase portrait learned
+  ASSERT_EQ(legtune_save_state(), LEGTUNE_OK);
+  const double t0 = leg.t;
+  const auto walk_record = [&] {
+    std::vector<LegtuneOutputs> out;
+    leg.t = t0;
+    while (leg.t < t0 + 2.0) out.push_back(leg.walk());
+    return out;
+  };
+  const std::vector<LegtuneOutputs> first = walk_record();
+  leg.walk_for(leg.t + 1.3);  // the controller moves on (another phase, other timers)
+  ASSERT_EQ(legtune_restore_state(), LEGTUNE_OK);
+  const std::vector<LegtuneOutputs> again = walk_record();
+  ASSERT_EQ(first.size(), again.size());
+  bool swung = false;
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    EXPECT_TRUE(same_outputs(first[i], again[i])) << "tick " << i;
+    swung = swung || first[i].knee_mode == LEGTUNE_MODE_SWING;
+  }
+  EXPECT_TRUE(swung);
+  // A load discards the checkpoint; without a model there is nothing to save.
+  ASSERT_EQ(legtune_load_model(leg.pkg.c_str()), LEGTUNE_OK) << legtune_last_error();
+  EXPECT_EQ(legtune_restore_state(), LEGTUNE_ERROR_NO_STATE);
+  legtune_terminate();
+  EXPECT_EQ(legtune_save_state(), LEGTUNE_ERROR_NO_MODEL);
+}
+
 TEST(AbiFaults, ResetRepeatsAFreshlyLoadedControllerBitForBit) {
   // The answer to compare with is a fresh load of the same package (terminate, load), walked
   // through the same inputs; legtune_reset after 3 s of walking must give the same outputs.
@@ -303,18 +346,6 @@ TEST(AbiFaults, ResetRepeatsAFreshlyLoadedControllerBitForBit) {
     leg.t = 0.0;
     while (leg.t < seconds) out.push_back(leg.walk());
     return out;
-  };
-  const auto same = [](const LegtuneOutputs& a, const LegtuneOutputs& b) {
-    return a.knee_stiffness_Nm_per_rad == b.knee_stiffness_Nm_per_rad &&
-           a.knee_damping_Nms_per_rad == b.knee_damping_Nms_per_rad &&
-           a.knee_equilibrium_deg == b.knee_equilibrium_deg &&
-           a.knee_torque_Nm == b.knee_torque_Nm &&
-           a.ankle_stiffness_Nm_per_rad == b.ankle_stiffness_Nm_per_rad &&
-           a.ankle_damping_Nms_per_rad == b.ankle_damping_Nms_per_rad &&
-           a.ankle_equilibrium_deg == b.ankle_equilibrium_deg &&
-           a.ankle_torque_Nm == b.ankle_torque_Nm && a.phase == b.phase &&
-           a.knee_mode == b.knee_mode && a.ankle_mode == b.ankle_mode &&
-           a.status_flags == b.status_flags;
   };
   const std::vector<LegtuneOutputs> fresh = walk_record(3.0);
   legtune_terminate();
@@ -326,8 +357,8 @@ TEST(AbiFaults, ResetRepeatsAFreshlyLoadedControllerBitForBit) {
   ASSERT_GT(fresh.size(), 500u);
   bool swung = false;
   for (std::size_t i = 0; i < fresh.size(); ++i) {
-    EXPECT_TRUE(same(fresh[i], reloaded[i])) << "tick " << i;
-    EXPECT_TRUE(same(fresh[i], reset[i])) << "tick " << i;
+    EXPECT_TRUE(same_outputs(fresh[i], reloaded[i])) << "tick " << i;
+    EXPECT_TRUE(same_outputs(fresh[i], reset[i])) << "tick " << i;
     swung = swung || fresh[i].knee_mode == LEGTUNE_MODE_SWING;
   }
   EXPECT_TRUE(swung);  // the walk reached swing: the reset cleared a controller in use

@@ -171,6 +171,23 @@ TEST(VirtualLeg, TheSimulationFollowsThePackageItIsGiven) {
   EXPECT_EQ(again.min_toe_clearance_m, a.min_toe_clearance_m);
 }
 
+TEST(VirtualLeg, TheSharedWarmUpGivesWhatAWarmUpOfItsOwnGives) {
+  // Both benches of a task share one open-loop warm-up (saved in the leg's library at the stance
+  // bench's start on the way to the swing's, restored after the swing's closed loop). The answer
+  // to compare with: each bench simulated on its own, warmed up from rest. Bit for bit.
+  const VirtualLeg leg = world().leg("baseline");
+  const std::vector<TaskStride> three = {world().strides[0], world().strides[7],
+                                         world().strides[14]};
+  const nlohmann::json both = to_json(simulate(leg, three, Bench::kBoth), leg)["tasks"];
+  for (std::size_t i = 0; i < three.size(); ++i) {
+    const std::vector<TaskStride> one = {three[i]};
+    const nlohmann::json swing = to_json(simulate(leg, one, Bench::kSwing), leg)["tasks"][0];
+    const nlohmann::json stance = to_json(simulate(leg, one, Bench::kStance), leg)["tasks"][0];
+    EXPECT_EQ(both[i]["swing"], swing["swing"]) << describe(three[i].task);
+    EXPECT_EQ(both[i]["stance"], stance["stance"]) << describe(three[i].task);
+  }
+}
+
 TEST(VirtualLeg, ABrokenPackageIsRefusedByTheLegsLibrary) {
   const std::filesystem::path bad = world().dir / "broken";
   std::filesystem::remove_all(bad);
