@@ -31,7 +31,8 @@ struct World {
     tuning::TuningSession session(data);
     baseline_model = session.model();
     packages["baseline"] = test::export_sim_package(session.model(), dir, "baseline");
-    control::DeviceSettings former;  // the swing gains the leg shipped with before the simulator
+    // The swing gains the leg shipped with before the simulator (the generic default's damping).
+    control::DeviceSettings former = io::open_source_leg_device_settings();
     former.joints[0].swing_damping_Nms_per_rad = 3.0;
     packages["former_gains"] =
         test::export_sim_package(session.model(), dir, "former_gains", former);
@@ -68,7 +69,9 @@ const World& world() {
   return w;
 }
 
-TEST(VirtualLegSwing, DefaultDeviceSettingsTrackThePeakWithin5DegWithoutTerminalImpact) {
+// The Open-Source Leg's device settings file (devices/open_source_leg.json, what every export uses
+// by default): its swing gains meet the simulator's criteria at every trained task.
+TEST(VirtualLegSwing, TheOpenSourceLegsSettingsFileTracksThePeakWithin5DegWithoutTerminalImpact) {
   const SimulationReport r = simulate(world().leg("baseline"), world().strides, Bench::kSwing);
   ASSERT_EQ(r.tasks.size(), 15u);
   for (const TaskSimulation& t : r.tasks) {
@@ -166,6 +169,23 @@ TEST(VirtualLeg, TheSimulationFollowsThePackageItIsGiven) {
   const SwingResult again = *simulate(world().leg("baseline"), one, Bench::kSwing).tasks[0].swing;
   EXPECT_EQ(again.knee_peak_flexion_deg, a.knee_peak_flexion_deg);
   EXPECT_EQ(again.min_toe_clearance_m, a.min_toe_clearance_m);
+}
+
+TEST(VirtualLeg, TheSharedWarmUpGivesWhatAWarmUpOfItsOwnGives) {
+  // Both benches of a task share one open-loop warm-up (saved in the leg's library at the stance
+  // bench's start on the way to the swing's, restored after the swing's closed loop). The answer
+  // to compare with: each bench simulated on its own, warmed up from rest. Bit for bit.
+  const VirtualLeg leg = world().leg("baseline");
+  const std::vector<TaskStride> three = {world().strides[0], world().strides[7],
+                                         world().strides[14]};
+  const nlohmann::json both = to_json(simulate(leg, three, Bench::kBoth), leg)["tasks"];
+  for (std::size_t i = 0; i < three.size(); ++i) {
+    const std::vector<TaskStride> one = {three[i]};
+    const nlohmann::json swing = to_json(simulate(leg, one, Bench::kSwing), leg)["tasks"][0];
+    const nlohmann::json stance = to_json(simulate(leg, one, Bench::kStance), leg)["tasks"][0];
+    EXPECT_EQ(both[i]["swing"], swing["swing"]) << describe(three[i].task);
+    EXPECT_EQ(both[i]["stance"], stance["stance"]) << describe(three[i].task);
+  }
 }
 
 TEST(VirtualLeg, ABrokenPackageIsRefusedByTheLegsLibrary) {
