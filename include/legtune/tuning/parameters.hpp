@@ -57,7 +57,8 @@ struct ParameterInfo {
 inline constexpr std::array<ParameterInfo, 5> kParameters{{
     {ParameterId::kStanceFlexionResistance, "stance_flexion_resistance_pct",
      "Stance flexion resistance", "%", -50.0, 60.0, 0.0,
-     "scales K_min,hs, the knee's minimum stiffness at heel strike, in the knee stance fits",
+     "scales K_min,hs, the knee's minimum stiffness over weight acceptance, in the knee stance "
+     "fits; a negative setting also caps K there at the same heel-strike value",
      "How firmly the knee resists bending just after heel strike. Raise it if the knee feels "
      "like it gives way at loading; lower it if early stance feels stiff or jarring.",
      "stance-flexion-resistance", &ClinicalParameters::stance_flexion_resistance_pct,
