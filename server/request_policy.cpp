@@ -32,10 +32,6 @@ std::optional<int> parse_port(std::string_view text) {
   return port;
 }
 
-bool is_wildcard(std::string_view host) {
-  return host.empty() || host == "0.0.0.0" || host == "::" || host == "*";
-}
-
 bool changes_state(const std::string& method) {
   return method != "GET" && method != "HEAD" && method != "OPTIONS";
 }
@@ -108,6 +104,19 @@ bool is_loopback_address(std::string_view host) {
   return false;
 }
 
+std::string unbracketed(std::string_view host) {
+  const bool bracketed = host.size() >= 2 && host.front() == '[' && host.back() == ']';
+  return lowercase(bracketed ? host.substr(1, host.size() - 2) : host);
+}
+
+bool is_wildcard_address(std::string_view host) {
+  const std::string name = unbracketed(host);
+  in_addr v4{};
+  if (inet_pton(AF_INET, name.c_str(), &v4) == 1) return v4.s_addr == htonl(INADDR_ANY);
+  in6_addr v6{};
+  return inet_pton(AF_INET6, name.c_str(), &v6) == 1 && IN6_IS_ADDR_UNSPECIFIED(&v6);
+}
+
 bool same_secret(std::string_view presented, std::string_view secret) {
   // No early exit, so the time taken does not tell how much of a guess was right.
   unsigned char diff = presented.size() == secret.size() && !secret.empty() ? 0 : 1;
@@ -117,12 +126,9 @@ bool same_secret(std::string_view presented, std::string_view secret) {
 }
 
 RequestPolicy::RequestPolicy(std::string bound_host, std::string token)
-    : bound_host_(lowercase(bound_host)),
+    : bound_host_(unbracketed(bound_host)),
       token_(std::move(token)),
-      wildcard_(is_wildcard(bound_host_)) {
-  if (!bound_host_.empty() && bound_host_.front() == '[' && bound_host_.back() == ']')
-    bound_host_ = bound_host_.substr(1, bound_host_.size() - 2);
-}
+      wildcard_(is_wildcard_address(bound_host_)) {}
 
 bool RequestPolicy::host_allowed(const Authority& host) const {
   if (host.port != port_) return false;

@@ -33,6 +33,14 @@ std::optional<Authority> parse_authority(std::string_view text, int default_port
 /// (RFC 6761 reserves it for loopback). Decided by parsing the address, never by a name's prefix.
 bool is_loopback_address(std::string_view host);
 
+/// The unspecified address, 0.0.0.0 or :: in any of its spellings ([::], ::0, 0:0:0:0:0:0:0:0),
+/// bracketed or not: a service bound to it listens on every interface, so it is never loopback
+/// (a token is in force) and any Host naming its port is its own. Decided by parsing the address.
+bool is_wildcard_address(std::string_view host);
+
+/// `host` without the brackets of an IPv6 literal ("[::1]" → "::1"), lower-cased.
+std::string unbracketed(std::string_view host);
+
 /// Constant-time comparison of a presented token with the real one (false for an empty one).
 bool same_secret(std::string_view presented, std::string_view secret);
 

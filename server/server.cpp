@@ -51,8 +51,7 @@ std::string default_error_text(int status) {
 }  // namespace
 
 bool is_loopback_host(const std::string& host) {
-  const bool bracketed = host.size() > 2 && host.front() == '[' && host.back() == ']';
-  return is_loopback_address(bracketed ? host.substr(1, host.size() - 2) : host);
+  return is_loopback_address(unbracketed(host));
 }
 
 std::string generate_token() {
@@ -127,9 +126,9 @@ Server::~Server() {
 int Server::bind() {
   const auto& o = impl_->options;
   if (o.port == 0) {
-    port_ = impl_->http.bind_to_any_port(o.host);
+    port_ = impl_->http.bind_to_any_port(unbracketed(o.host));
   } else {
-    port_ = impl_->http.bind_to_port(o.host, o.port) ? o.port : -1;
+    port_ = impl_->http.bind_to_port(unbracketed(o.host), o.port) ? o.port : -1;
   }
   impl_->policy.set_port(port_);
   if (port_ <= 0) {
@@ -183,8 +182,10 @@ std::size_t Server::patient_sessions_in_memory() const {
 }
 
 std::string Server::url() const {
-  const std::string& host = impl_->options.host;
-  const std::string shown = host == "0.0.0.0" || host == "::" ? "127.0.0.1" : host;
+  const std::string host = unbracketed(impl_->options.host);
+  const std::string shown = is_wildcard_address(host)             ? "127.0.0.1"
+                            : host.find(':') != std::string::npos ? "[" + host + "]"
+                                                                  : host;
   std::string url = "http://" + shown + ":" + std::to_string(port_) + "/";
   if (!token().empty()) url += "#token=" + token();
   return url;

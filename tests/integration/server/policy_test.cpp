@@ -102,6 +102,53 @@ TEST(RequestPolicy, AuthoritiesParseStrictly) {
     EXPECT_FALSE(parse_authority(bad, 80)) << bad;
 }
 
+/// A request as the policy sees it before any route: Host, and Authorization when `token` is set.
+httplib::Request addressed(const std::string& host, const std::string& token = "") {
+  httplib::Request req;
+  req.method = "GET";
+  req.path = "/api/patients";
+  req.headers.emplace("Host", host);
+  if (!token.empty()) req.headers.emplace("Authorization", "Bearer " + token);
+  return req;
+}
+
+TEST(RequestPolicy, WildcardIsDecidedByTheAddress) {
+  for (const char* any : {"0.0.0.0", "::", "[::]", "::0", "0:0:0:0:0:0:0:0", "[0::0]"}) {
+    EXPECT_TRUE(is_wildcard_address(any)) << any;
+    EXPECT_FALSE(is_loopback_host(any)) << any;
+  }
+  for (const char* one : {"", "*", "0", "0.0.0.1", "0.0.0.0.example", "::1", "[::1]", "127.0.0.1",
+                          "localhost", "[::"})
+    EXPECT_FALSE(is_wildcard_address(one)) << one;
+}
+
+// Bound to every interface, the service is reached by whatever name or address the network
+// gives it, so Host cannot be checked against one: the token is what keeps others out. Every
+// spelling of the unspecified address gets a token, any Host naming the port is accepted with
+// it, and nothing is accepted without it, not even from a loopback Host.
+TEST(RequestPolicy, AWildcardHostNeedsTheTokenFromEveryAddress) {
+  for (const char* any : {"[::]", "::", "0.0.0.0"}) {
+    const auto dir = fresh_dir("policy-wildcard");
+    ServerOptions o = options_in(dir);
+    o.host = any;
+    Server server(o);  // not bound: listening on every interface is not for a test
+    ASSERT_EQ(server.token().size(), 32u) << any;
+    EXPECT_EQ(server.url().rfind("http://127.0.0.1:", 0), 0u) << server.url();
+    RequestPolicy policy(any, server.token());
+    policy.set_port(8080);
+    for (const char* host :
+         {"127.0.0.1:8080", "[::1]:8080", "192.168.1.5:8080", "clinic-pc:8080", "[fe80::1]:8080"}) {
+      const auto without = policy.check(addressed(host));
+      ASSERT_TRUE(without) << any << " " << host;
+      EXPECT_EQ(without->status, 401) << any << " " << host;
+      EXPECT_FALSE(policy.check(addressed(host, server.token()))) << any << " " << host;
+      EXPECT_EQ(policy.check(addressed(host, server.token().substr(1)))->status, 401);
+    }
+    EXPECT_EQ(policy.check(addressed("127.0.0.1:8081", server.token()))->status, 403);
+    std::filesystem::remove_all(dir);
+  }
+}
+
 TEST(RequestPolicy, TokenComparisonRefusesEmptyPrefixAndLongerTokens) {
   EXPECT_TRUE(same_secret("s3cret-token", "s3cret-token"));
   EXPECT_FALSE(same_secret("", "s3cret-token"));
