@@ -64,16 +64,30 @@ void require_known_keys(const json& object, std::initializer_list<std::string_vi
   }
 }
 
-std::optional<std::string> text_field(const json& object, std::string_view key, bool required,
+std::optional<std::string> text_field(const json& object, const TextRule& rule, bool required,
+                                      std::string_view prefix, std::string_view key) {
+  const std::string_view k = key.empty() ? rule.field : key;
+  const json* v = member(object, k, required, prefix);
+  if (v == nullptr) return std::nullopt;
+  if (!v->is_string())
+    throw_bad_request(name_of(prefix, k), name_of(prefix, k) + " must be a string");
+  std::string text = v->get<std::string>();
+  if (const auto bad = find_text_violation(rule, text, name_of(prefix, k))) {
+    if (!bad->length) throw_bad_request(bad->field, bad->message);
+    throw_out_of_range(bad->field, static_cast<double>(bad->count), static_cast<double>(bad->lower),
+                       static_cast<double>(bad->upper), bad->message);
+  }
+  return text;
+}
+
+std::optional<std::string> word_field(const json& object, std::string_view key, bool required,
                                       std::size_t max_chars, std::string_view prefix) {
   const json* v = member(object, key, required, prefix);
   if (v == nullptr) return std::nullopt;
   if (!v->is_string())
     throw_bad_request(name_of(prefix, key), name_of(prefix, key) + " must be a string");
   std::string text = v->get<std::string>();
-  // Characters, not bytes: count the UTF-8 lead bytes.
-  const auto chars = static_cast<double>(
-      std::count_if(text.begin(), text.end(), [](char c) { return (c & 0xC0) != 0x80; }));
+  const auto chars = static_cast<double>(character_count(text));
   const double lower = required ? 1.0 : 0.0;
   if (chars < lower || chars > static_cast<double>(max_chars)) {
     throw_out_of_range(name_of(prefix, key), chars, lower, static_cast<double>(max_chars),

@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include "legtune/core/text_rules.hpp"
+
 // Reading request bodies: every failure is an HttpError naming the field (400 for malformed or
 // unknown, 422 for out of bounds), so handlers read fields without checking types themselves.
 
@@ -19,9 +21,17 @@ void require_known_keys(const nlohmann::json& object,
                         std::initializer_list<std::string_view> allowed,
                         std::string_view prefix = "");
 
-/// A string field of 1..max_chars characters (400 when missing and required, or not a string;
-/// 422 when too long or empty, with the length as the value).
-std::optional<std::string> text_field(const nlohmann::json& object, std::string_view key,
+/// A text field under its library rule (legtune/core/text_rules.hpp), read by the rule's field
+/// name or `key`: 400 when missing and required, not a string, not UTF-8 or holding a control
+/// character the rule refuses; 422 when its length in characters is outside the rule, with the
+/// count as the value and the rule's bounds. Each message names the field, the value and the bound.
+std::optional<std::string> text_field(const nlohmann::json& object, const TextRule& rule,
+                                      bool required, std::string_view prefix = "",
+                                      std::string_view key = {});
+/// One of a few fixed words (not free text: the caller compares it with its choices), up to
+/// max_chars characters (400 when missing and required, or not a string; 422 when too long or
+/// empty, with the length as the value).
+std::optional<std::string> word_field(const nlohmann::json& object, std::string_view key,
                                       bool required, std::size_t max_chars,
                                       std::string_view prefix = "");
 /// A finite number (400 when missing and required, or not a finite number).

@@ -166,7 +166,7 @@ void require_open(const AssessmentRecord& a) {
 }
 
 std::size_t presentation_field(const json& body) {
-  const std::string p = *text_field(body, "presentation", true, 10);
+  const std::string p = *word_field(body, "presentation", true, 10);
   for (std::size_t i = 0; i < 2; ++i)
     if (p == kPresentations[i]) return i;
   throw_bad_request("presentation", "presentation must be first or second");
@@ -178,8 +178,8 @@ json create(ApiContext& ctx, const httplib::Request& req, httplib::Response& res
   require_known_keys(body, {"profile_a", "profile_b", "trials"});
   AssessmentRecord a;
   a.patient_id = patient.id;
-  a.profile_a = *text_field(body, "profile_a", true, 100);
-  a.profile_b = *text_field(body, "profile_b", true, 100);
+  a.profile_a = *text_field(body, kProfileNameRule, true, "", "profile_a");
+  a.profile_b = *text_field(body, kProfileNameRule, true, "", "profile_b");
   const long long trials = *integer_field(body, "trials", true);
   require_in_range("trials", static_cast<double>(trials), 1, kMaxTrials);
   a.a = resolve_profile(ctx, patient.id, a.profile_a, "profile_a");
@@ -235,7 +235,7 @@ json measures_from(const json& body, std::string_view key) {
       m[field] = *v;
     }
   }
-  m["observations"] = text_field(*it, "observations", false, 2000, prefix).value_or("");
+  m["observations"] = text_field(*it, kObservationsRule, false, prefix).value_or("");
   return m;
 }
 
@@ -280,16 +280,18 @@ json record_trial(ApiContext& ctx, const httplib::Request& req) {
   require_open(a);
   const json body = parse_body(req.body);
   require_known_keys(body, {"preference", "first", "second", "replace"});
-  const std::string preference = *text_field(body, "preference", true, 10);
+  const std::string preference = *word_field(body, "preference", true, 10);
   if (preference != "first" && preference != "second" && preference != "none")
     throw_bad_request("preference", "preference must be first, second or none");
+  // The whole body is read and checked before the trial's state is.
+  const json measures{{"first", measures_from(body, "first")},
+                      {"second", measures_from(body, "second")}};
+  const bool replace = bool_field(body, "replace").value_or(false);
   const auto exports = ctx.db.exports(patient.id);
   require_both_presented(exports, a, trial);
-  keep_correction(trial, bool_field(body, "replace").value_or(false));
+  keep_correction(trial, replace);
   trial.preference = preference;
-  trial.measures_json =
-      json{{"first", measures_from(body, "first")}, {"second", measures_from(body, "second")}}
-          .dump();
+  trial.measures_json = measures.dump();
   trial.recorded_utc = io::utc_now_iso8601();
   ctx.db.record_trial(a.id, trial);
   ctx.hub.publish(patient_topic(patient.id), "assessment",

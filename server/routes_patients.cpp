@@ -15,9 +15,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr std::size_t kMaxNameChars = 200;
-constexpr std::size_t kMaxNotesChars = 10000;
-
 json last_export_json(ApiContext& ctx, Id patient_id) {
   const auto exports = ctx.db.exports(patient_id);
   for (auto it = exports.rbegin(); it != exports.rend(); ++it)
@@ -34,17 +31,17 @@ json patient_summary(ApiContext& ctx, const PatientRecord& p) {
 /// requires name and mass.
 void read_patient_fields(const json& body, PatientRecord& p, bool creating) {
   require_known_keys(body, {"name", "mass_kg", "side", "notes"});
-  if (const auto name = text_field(body, "name", creating, kMaxNameChars)) p.name = *name;
+  if (const auto name = text_field(body, kPatientNameRule, creating)) p.name = *name;
   if (const auto mass = number_field(body, "mass_kg", creating)) {
     require_in_range("mass_kg", *mass, control::kMinUserMassKg, control::kMaxUserMassKg);
     p.mass_kg = *mass;
   }
-  if (const auto side = text_field(body, "side", false, 20)) {
+  if (const auto side = word_field(body, "side", false, 20)) {
     if (*side != "left" && *side != "right" && *side != "unspecified")
       throw_bad_request("side", "side must be left, right or unspecified");
     p.side = *side;
   }
-  if (const auto notes = text_field(body, "notes", false, kMaxNotesChars)) p.notes = *notes;
+  if (const auto notes = text_field(body, kPatientNotesRule, false)) p.notes = *notes;
 }
 
 PatientRecord patient_from_body(const json& body) {
@@ -101,9 +98,9 @@ SessionRecord session_from_body(const json& body, Id patient_id) {
   require_known_keys(body, {"date", "clinician", "notes"});
   SessionRecord s;
   s.patient_id = patient_id;
-  s.date = text_field(body, "date", false, 40).value_or(io::utc_now_iso8601().substr(0, 10));
-  s.clinician = *text_field(body, "clinician", true, kMaxNameChars);
-  s.notes = text_field(body, "notes", false, kMaxNotesChars).value_or("");
+  s.date = text_field(body, kSessionDateRule, false).value_or(io::utc_now_iso8601().substr(0, 10));
+  s.clinician = *text_field(body, kClinicianRule, true);
+  s.notes = text_field(body, kSessionNotesRule, false).value_or("");
   return s;
 }
 

@@ -1,5 +1,6 @@
 #include "embedded_files.hpp"
 #include "http_error.hpp"
+#include "legtune/core/text_rules.hpp"
 #include "legtune/tuning/presets.hpp"
 #include "routes.hpp"
 
@@ -10,6 +11,19 @@ namespace legtune::server {
 using nlohmann::json;
 
 namespace {
+
+/// The library's text rules by id, for the page's inputs (core/text_rules.hpp).
+json text_rules_json() {
+  json rules = json::object();
+  for (const TextRule& r : kTextRules) {
+    rules[std::string(r.id)] = {{"field", r.field},
+                                {"min_chars", r.min_chars},
+                                {"max_chars", r.max_chars},
+                                {"max_bytes", r.max_bytes()},
+                                {"free_text", r.free_text}};
+  }
+  return rules;
+}
 
 json parameters_table() {
   json parameters = json::array();
@@ -41,7 +55,8 @@ json parameters_table() {
   }
   return {{"parameters", parameters},
           {"presets", presets},
-          {"max_sit_stand_separation_pct", tuning::kMaxSitStandSeparationPct}};
+          {"max_sit_stand_separation_pct", tuning::kMaxSitStandSeparationPct},
+          {"text_rules", text_rules_json()}};
 }
 
 }  // namespace

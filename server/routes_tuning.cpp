@@ -15,8 +15,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr std::size_t kMaxProfileNameChars = 100;
-
 json plots_json(ApiContext& ctx, const tuning::TuningSession& session) {
   return assess::plot_data_json(assess::run_open_loop(session.model(), ctx.baseline.reference()));
 }
@@ -192,10 +190,9 @@ json save_profile(ApiContext& ctx, const httplib::Request& req, httplib::Respons
   }
   if (body.contains("parameters") || body.contains("split_sit_stand"))
     profile = candidate_profile(profile, body);
-  profile.name = *text_field(body, "name", true, kMaxProfileNameChars);
-  profile.notes = text_field(body, "notes", false, 10000).value_or("");
-  // The library's rule (bytes, control characters), before anything is recorded.
-  if (const auto bad = tuning::find_text_violation(profile)) throw_bad_request(bad->field, bad->message);
+  // The library's rules (characters, control characters), before anything is recorded.
+  profile.name = *text_field(body, kProfileNameRule, true);
+  profile.notes = text_field(body, kProfileNotesRule, false).value_or("");
   if (!ctx.db.save_profile(patient.id, profile, bool_field(body, "replace").value_or(false))) {
     throw_conflict({{"error", "a profile named '" + profile.name + "' exists (send replace: true)"},
                     {"field", "name"}});
@@ -214,7 +211,7 @@ void register_tuning_routes(httplib::Server& http, ApiContext& ctx) {
                           Change change{candidate_profile(tuning.recorded, body),
                                         IterationKind::kGenerate, std::nullopt};
                           if (const auto preset =
-                                  text_field(body, "preset", false, kMaxProfileNameChars))
+                                  text_field(body, kProfileNameRule, false, "", "preset"))
                             mark_preset(tuning.session, *preset, change);
                           return change;
                         });
@@ -243,7 +240,7 @@ void register_tuning_routes(httplib::Server& http, ApiContext& ctx) {
     const Id patient = path_integer(req, 1, "patient_id");
     return change_route(
         ctx, req, {"name", "revision"}, [&ctx, patient](const json& body, const PatientTuning&) {
-          const std::string name = *text_field(body, "name", true, kMaxProfileNameChars);
+          const std::string name = *text_field(body, kProfileNameRule, true);
           return Change{find_profile(ctx, patient, name, "name"), IterationKind::kProfile, std::nullopt};
         });
   });

@@ -18,23 +18,6 @@ const ParameterInfo& known_parameter(std::string_view key) {
   return *info;
 }
 
-std::optional<TextViolation> text_violation(std::string_view field, const std::string& text,
-                                            std::size_t min_bytes, std::size_t max_bytes,
-                                            bool allow_newlines) {
-  if (text.size() < min_bytes || text.size() > max_bytes) {
-    return TextViolation{std::string(field),
-                         std::string(field) + " = " + quoted_text(text) + " has " +
-                             std::to_string(text.size()) + " bytes, outside [" +
-                             std::to_string(min_bytes) + ", " + std::to_string(max_bytes) + "]"};
-  }
-  if (const std::string problem = text_problem(text, allow_newlines); !problem.empty()) {
-    return TextViolation{std::string(field), std::string(field) + " = " + quoted_text(text) +
-                                                 ": " + problem +
-                                                 " (expected UTF-8 text without control characters)"};
-  }
-  return std::nullopt;
-}
-
 }  // namespace
 
 std::optional<ParameterViolation> find_violation(const Profile& profile) {
@@ -59,8 +42,8 @@ void validate(const Profile& profile, std::string_view where) {
 }
 
 std::optional<TextViolation> find_text_violation(const Profile& profile) {
-  if (auto bad = text_violation("name", profile.name, 1, kMaxProfileNameBytes, false)) return bad;
-  return text_violation("notes", profile.notes, 0, kMaxProfileNotesBytes, true);
+  if (auto bad = legtune::find_text_violation(kProfileNameRule, profile.name)) return bad;
+  return legtune::find_text_violation(kProfileNotesRule, profile.notes);
 }
 
 SetEffect set_value(Profile& profile, std::string_view key, double value) {

@@ -12,6 +12,7 @@ import { h, fill, field, statusLine, showError, showOk } from './sessions-util.j
 import { link } from './sessions-nav.js';
 import { stopwatch } from './stopwatch.js';
 import { summaryTable, orderTable } from './assessment-summary.js';
+import { limitText } from './text-rules.js';
 
 registerView({
   path: '/patients/:id/assessment',
@@ -53,7 +54,7 @@ async function showSetup(state, earlier) {
   const a = pick('baseline');
   const b = pick(tuned === 'baseline' && names[1] ? names[1].name : tuned);
   const trials = h('input', { type: 'number', min: '1', max: '20', step: '1', value: '3', inputmode: 'numeric', required: true });
-  const saveName = h('input', { type: 'text', value: 'tuned', maxlength: 100 });
+  const saveName = limitText(h('input', { type: 'text', value: 'tuned' }), 'profile.name');
   const saveForm = h('form', { class: 'st-inline-form', id: 'save-current' },
     field('save-current-name', 'Save the current tuning as the profile', saveName),
     h('button', { type: 'submit' }, 'Save profile'));
@@ -240,7 +241,7 @@ function presentationBlock(state, aid, trial, word, onLeg, changed) {
   const context = `trial ${n}, ${word} condition`;
   const sts = stopwatch({ id: `${prefix}-sts`, label: 'Five-times sit-to-stand', context });
   const walk = stopwatch({ id: `${prefix}-walk`, label: 'Timed walk', context });
-  const notes = h('textarea', { rows: 2, maxlength: 2000 });
+  const notes = limitText(h('textarea', { rows: 2 }), 'trial.observations');
   const element = h('section', { class: 'st-condition', 'aria-labelledby': `${prefix}-title`, dataset: { presentation: word } },
     h('h3', { id: `${prefix}-title` }, capital(word)),
     h('div', { class: 'st-export-row' }, exportButton, info),

@@ -6,6 +6,7 @@ import { when } from './ui.js';
 import { h, fill, field, statusLine, showError, showOk, todayIso } from './sessions-util.js';
 import { link } from './sessions-nav.js';
 import { registerView } from './router.js';
+import { limitText } from './text-rules.js';
 
 registerView({
   path: '/patients',
@@ -68,10 +69,10 @@ function sideText(side) {
 /// The record's controls (name, body mass, side, notes), empty for a new patient or holding
 /// `patient`'s values; the new-patient and the correction forms share them.
 function patientControls(patient = null) {
-  const name = h('input', { type: 'text', name: 'name', required: true, maxlength: 80, autocomplete: 'off', value: patient?.name ?? '' });
+  const name = limitText(h('input', { type: 'text', name: 'name', required: true, autocomplete: 'off', value: patient?.name ?? '' }), 'patient.name');
   const mass = h('input', { type: 'number', name: 'mass_kg', required: true, step: '0.1', inputmode: 'decimal', value: patient ? String(patient.mass_kg) : '' });
   const side = h('select', { name: 'side' }, SIDES.map(([v, t]) => h('option', { value: v, selected: v === patient?.side }, t)));
-  const notes = h('textarea', { name: 'notes', rows: 3, maxlength: 2000 }, patient?.notes || '');
+  const notes = limitText(h('textarea', { name: 'notes', rows: 3 }, patient?.notes || ''), 'patient.notes');
   return { name, mass, side, notes };
 }
 
@@ -190,7 +191,7 @@ function sessionTable(sessions) {
 
 function newSessionForm(id, slot, status) {
   const date = h('input', { type: 'date', name: 'date', required: true, value: todayIso() });
-  const clinician = h('input', { type: 'text', name: 'clinician', required: true, maxlength: 80 });
+  const clinician = limitText(h('input', { type: 'text', name: 'clinician', required: true }), 'session.clinician');
   const form = h('form', { class: 'st-card st-form', id: 'new-session', 'aria-labelledby': 'new-session-title' },
     h('h2', { id: 'new-session-title' }, 'Start a session'),
     field('session-date', 'Date', date),

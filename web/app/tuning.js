@@ -10,6 +10,7 @@ import { legStateView, crcText } from './leg-state.js';
 import { openPresetPicker, presetLabel } from './preset-picker.js';
 import { renderRealized, renderRealizedBesideControls } from './realized.js';
 import { createVirtualLegPanel } from './virtual-leg.js';
+import { limitText } from './text-rules.js';
 
 // At most one preview request in flight, the next at least this long after: a refit takes about a
 // millisecond and the round trip a few, so a dragged slider updates the screen ~15 times a second.
@@ -644,8 +645,8 @@ function mountTuning(section, patientId) {
   }
 
   function openSave() {
-    const name = h('input', { type: 'text', id: 'profile-name', required: true, maxlength: 80, autocomplete: 'off' });
-    const notes = h('textarea', { id: 'profile-notes', rows: 3, maxlength: 2000 });
+    const name = limitText(h('input', { type: 'text', id: 'profile-name', required: true, autocomplete: 'off' }), 'profile.name');
+    const notes = limitText(h('textarea', { id: 'profile-notes', rows: 3 }), 'profile.notes');
     const dialog = modal('Save profile', [
       h('p', { class: 'small muted' }, 'Saves the values on the controls now under a name, for this patient.'),
       h('div', { class: 'form-grid' },

@@ -4,6 +4,7 @@
 #include <string>
 #include <string_view>
 
+#include "legtune/core/text_rules.hpp"
 #include "legtune/tuning/parameters.hpp"
 
 // A tuning profile: what a clinician saves for one user. On disk it is versioned JSON
@@ -29,28 +30,19 @@ struct Profile {
   bool operator==(const Profile&) const = default;
 };
 
-/// A profile name is shown in the interface, the terminal and the package manifest: 1 to 200
-/// bytes of UTF-8 without control characters. Notes are free text up to 64 KiB (newlines and tabs
-/// allowed, other control characters not).
-inline constexpr std::size_t kMaxProfileNameBytes = 200;
-inline constexpr std::size_t kMaxProfileNotesBytes = std::size_t{64} << 10;
-
-
-/// The first break of the name or notes rule above, naming the field ("name" or "notes") and
-/// what is wrong (byte count and bound, or the offending byte); nullopt when both hold. The one
-/// check of those rules: validate() and the tuning interface (before anything is recorded) use it.
-struct TextViolation {
-  std::string field;
-  std::string message;
-};
+/// The first break of the name or notes rule (core/text_rules.hpp: kProfileNameRule, a name shown
+/// in the interface, the terminal and the package manifest; kProfileNotesRule, free text), naming
+/// the field ("name" or "notes"), the value and the bound; nullopt when both hold. The one check of
+/// those rules: validate() and the tuning interface (before anything is recorded) use it.
 std::optional<TextViolation> find_text_violation(const Profile& profile);
 
 /// find_violation(parameters) plus the split rule: with split_sit_stand off, a stand_to_sit_pct
 /// that differs from sit_to_stand_pct is a violation whose interval is that one value.
 std::optional<ParameterViolation> find_violation(const Profile& profile);
 
-/// validate(parameters), the split rule, then the name and notes rules above: with split_sit_stand off, stand_to_sit_pct must equal
-/// sit_to_stand_pct. Throws legtune::Error naming `where`, the key, the value and the bound.
+/// validate(parameters), the split rule, then the name and notes rules above: with split_sit_stand
+/// off, stand_to_sit_pct must equal sit_to_stand_pct. Throws legtune::Error naming `where`, the
+/// key, the value and the bound.
 void validate(const Profile& profile, std::string_view where);
 
 /// What set_value did besides setting the value (for the command line to report).

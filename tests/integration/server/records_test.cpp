@@ -2,7 +2,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
+#include <map>
 #include <thread>
 
 #include "api_client.hpp"
@@ -42,14 +44,24 @@ std::string sit_stand_preset() {
   return "";
 }
 
+// The probe's case: 67 CJK characters (201 bytes) passed the server's 100 characters, broke the
+// library's 200 bytes after the row was committed, and the profile list answered 500 from then on.
+// One rule now, in characters: 100 such characters (300 bytes) are a name, 101 are not, and a
+// refused name leaves the list readable and empty.
 TEST(ServerRecords, AProfileNameTheLibraryRefusesIsRefusedBeforeItIsRecorded) {
   const auto dir = fresh_dir("records-names");
   RunningServer server(options_in(dir));
   Client c = server.client();
   const Id id = new_patient(c);
   std::string cjk;
-  for (int i = 0; i < 67; ++i) cjk += "\xe5\x90\x8d";  // 名: 67 characters, 201 bytes
-  const std::string cases[] = {cjk, std::string("a\0b", 3), "a\x1b[31mred", "two\nlines", "tab\there"};
+  for (int i = 0; i < 101; ++i) cjk += "\xe5\x90\x8d";  // 名: 101 characters, 303 bytes
+  const Reply over = c.post(patient_path(id, "/profiles"), {{"name", cjk}});
+  EXPECT_EQ(over.status, 422) << over.body.dump();
+  EXPECT_EQ(over.body["field"], "name");
+  EXPECT_EQ(over.body["value"], 101);
+  EXPECT_EQ(over.body["upper"], 100);
+  const std::string cases[] = {std::string("a\0b", 3), "a\x1b[31mred", "two\nlines", "tab\there",
+                               "c1\xc2\x9b"};
   for (const std::string& name : cases) {
     const Reply r = c.post(patient_path(id, "/profiles"), {{"name", name}});
     EXPECT_EQ(r.status, 400) << r.body.dump();
@@ -58,12 +70,113 @@ TEST(ServerRecords, AProfileNameTheLibraryRefusesIsRefusedBeforeItIsRecorded) {
     ASSERT_EQ(list.status, 200) << list.body.dump();  // the list still reads
     EXPECT_TRUE(list.body["profiles"].empty());
   }
-  // At the limit: 66 such characters (198 bytes) are recorded and read back.
-  const std::string fits = cjk.substr(0, 198);
+  // At the limit: 100 such characters (300 bytes) are recorded and read back.
+  const std::string fits = cjk.substr(0, 300);
   EXPECT_EQ(c.post(patient_path(id, "/profiles"), {{"name", fits}}).status, 201);
   const Reply list = c.get(patient_path(id, "/profiles"));
   ASSERT_EQ(list.status, 200);
   EXPECT_EQ(list.body["profiles"][0]["name"], fits);
+  std::filesystem::remove_all(dir);
+}
+
+// Every free-text field of the records has one rule, published by GET /api/parameters (the
+// numbers below are docs/api.md's). For each field: one character over its limit is answered 422
+// naming the field, the count and the bound; a terminal escape (and, in a name, a newline) 400
+// naming the field and the character; in neither case is anything recorded. The limit itself and,
+// in free text, newlines and tabs are accepted.
+TEST(ServerRecords, EveryTextFieldHasOneRuleCheckedBeforeAnythingIsRecorded) {
+  const auto dir = fresh_dir("records-text");
+  RunningServer server(options_in(dir));
+  Client c = server.client();
+  const json rules = c.get("/api/parameters").body["text_rules"];
+  const std::map<std::string, std::pair<int, bool>> documented = {
+      {"patient.name", {200, false}},   {"patient.notes", {10000, true}},
+      {"session.date", {40, false}},    {"session.clinician", {200, false}},
+      {"session.notes", {10000, true}}, {"profile.name", {100, false}},
+      {"profile.notes", {10000, true}}, {"trial.observations", {2000, true}}};
+  ASSERT_EQ(rules.size(), documented.size()) << rules.dump();
+  for (const auto& [rule, limit] : documented) {
+    EXPECT_EQ(rules[rule]["max_chars"], limit.first) << rule;
+    EXPECT_EQ(rules[rule]["free_text"], limit.second) << rule;
+  }
+  const Id id = new_patient(c);
+  const Reply assessment =
+      c.post(patient_path(id, "/assessments"),
+             {{"profile_a", "baseline"}, {"profile_b", "baseline"}, {"trials", 1}});
+  ASSERT_EQ(assessment.status, 201) << assessment.body.dump();
+  const std::string trial = patient_path(
+      id, "/assessments/" + std::to_string(assessment.body["id"].get<Id>()) + "/trials/1");
+  // What each field's request is, and what the records hold afterwards (must not change).
+  struct Probe {
+    std::string rule, path, field;
+    std::function<json(const std::string&)> body;
+  };
+  const std::vector<Probe> probes = {
+      {"patient.name", "/api/patients", "name",
+       [](const std::string& t) {
+         return json{{"name", t}, {"mass_kg", 70}};
+       }},
+      {"patient.notes", "/api/patients", "notes",
+       [](const std::string& t) {
+         return json{{"name", "N.T."}, {"mass_kg", 70}, {"notes", t}};
+       }},
+      {"session.date", patient_path(id, "/sessions"), "date",
+       [](const std::string& t) {
+         return json{{"clinician", "C.L."}, {"date", t}};
+       }},
+      {"session.clinician", patient_path(id, "/sessions"), "clinician",
+       [](const std::string& t) {
+         return json{{"clinician", t}};
+       }},
+      {"session.notes", patient_path(id, "/sessions"), "notes",
+       [](const std::string& t) {
+         return json{{"clinician", "C.L."}, {"notes", t}};
+       }},
+      {"profile.name", patient_path(id, "/profiles"), "name",
+       [](const std::string& t) {
+         return json{{"name", t}};
+       }},
+      {"profile.notes", patient_path(id, "/profiles"), "notes",
+       [](const std::string& t) {
+         return json{{"name", "p"}, {"notes", t}};
+       }},
+      {"trial.observations", trial, "first.observations",
+       [](const std::string& t) {
+         return json{{"preference", "first"}, {"first", {{"observations", t}}}};
+       }},
+  };
+  const auto records = [&] {
+    return json{c.get("/api/patients").body, c.get(patient_path(id, "/sessions")).body,
+                c.get(patient_path(id, "/profiles")).body,
+                c.get(trial.substr(0, trial.find("/trials"))).body["trials"]};
+  };
+  const json before = records();
+  for (const Probe& p : probes) {
+    const std::size_t limit = documented.at(p.rule).first;
+    const Reply over = c.post(p.path, p.body(std::string(limit + 1, 'x')));
+    EXPECT_EQ(over.status, 422) << p.rule << " " << over.body.dump();
+    EXPECT_EQ(over.body["field"], p.field) << p.rule;
+    EXPECT_EQ(over.body["value"], limit + 1) << p.rule;
+    EXPECT_EQ(over.body["upper"], limit) << p.rule;
+    EXPECT_NE(over.body["error"].get<std::string>().find(p.field), std::string::npos) << p.rule;
+    std::vector<std::string> refused = {"ok\x1b[2Jgone"};
+    if (!documented.at(p.rule).second) refused.push_back("two\nlines");
+    for (const std::string& text : refused) {
+      const Reply r = c.post(p.path, p.body(text));
+      EXPECT_EQ(r.status, 400) << p.rule << " " << r.body.dump();
+      EXPECT_EQ(r.body["field"], p.field) << p.rule;
+      const std::string error = r.body["error"];
+      EXPECT_NE(error.find("control character"), std::string::npos) << error;
+      EXPECT_EQ(error.find('\x1b'), std::string::npos) << error;  // quoted escaped, never raw
+    }
+    EXPECT_EQ(records(), before) << p.rule;
+  }
+  // At the limit, and free text with newlines and tabs: recorded.
+  EXPECT_EQ(c.post("/api/patients", probes[0].body(std::string(200, 'x'))).status, 201);
+  EXPECT_EQ(c.post(patient_path(id, "/sessions"), probes[4].body("line one\n\tline two")).status,
+            201);
+  EXPECT_EQ(c.post(patient_path(id, "/profiles"), probes[5].body(std::string(100, 'x'))).status,
+            201);
   std::filesystem::remove_all(dir);
 }
 

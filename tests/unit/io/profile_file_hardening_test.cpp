@@ -67,11 +67,11 @@ TEST(ProfileFileHardening, NamesMustBeShortPrintableText) {
   const std::string before = read_file(file);
   const auto empty = test::run_cli("profile set " + f + " name=", true);
   EXPECT_EQ(empty.exit_code, 1);
-  EXPECT_NE(empty.output.find("name = '' has 0 bytes, outside [1, 200]"), std::string::npos)
+  EXPECT_NE(empty.output.find("name = '' has 0 characters, outside [1, 100]"), std::string::npos)
       << empty.output;
   const auto huge = test::run_cli("profile set " + f + " name=" + std::string(100000, 'x'), true);
   EXPECT_EQ(huge.exit_code, 1);
-  EXPECT_NE(huge.output.find("has 100000 bytes, outside [1, 200]"), std::string::npos);
+  EXPECT_NE(huge.output.find("has 100000 characters, outside [1, 100]"), std::string::npos);
   EXPECT_LT(huge.output.size(), 1000u);  // the message quotes a short excerpt only
   const auto escape = test::run_cli("profile set " + f + " \"name=$(printf 'ok\\033[31mred')\"", true);
   EXPECT_EQ(escape.exit_code, 1);
