@@ -55,7 +55,7 @@ TEST(ServerRecords, AProfileNameTheLibraryRefusesIsRefusedBeforeItIsRecorded) {
   const Id id = new_patient(c);
   std::string cjk;
   for (int i = 0; i < 101; ++i) cjk += "\xe5\x90\x8d";  // 名: 101 characters, 303 bytes
-  const Reply over = c.post(patient_path(id, "/profiles"), {{"name", cjk}});
+  Reply over = c.post(patient_path(id, "/profiles"), {{"name", cjk}});
   EXPECT_EQ(over.status, 422) << over.body.dump();
   EXPECT_EQ(over.body["field"], "name");
   EXPECT_EQ(over.body["value"], 101);
@@ -63,18 +63,19 @@ TEST(ServerRecords, AProfileNameTheLibraryRefusesIsRefusedBeforeItIsRecorded) {
   const std::string cases[] = {std::string("a\0b", 3), "a\x1b[31mred", "two\nlines", "tab\there",
                                "c1\xc2\x9b"};
   for (const std::string& name : cases) {
-    const Reply r = c.post(patient_path(id, "/profiles"), {{"name", name}});
+    Reply r = c.post(patient_path(id, "/profiles"), {{"name", name}});
     EXPECT_EQ(r.status, 400) << r.body.dump();
     EXPECT_EQ(r.body["field"], "name") << r.body.dump();
-    const Reply list = c.get(patient_path(id, "/profiles"));
+    Reply list = c.get(patient_path(id, "/profiles"));
     ASSERT_EQ(list.status, 200) << list.body.dump();  // the list still reads
     EXPECT_TRUE(list.body["profiles"].empty());
   }
   // At the limit: 100 such characters (300 bytes) are recorded and read back.
   const std::string fits = cjk.substr(0, 300);
   EXPECT_EQ(c.post(patient_path(id, "/profiles"), {{"name", fits}}).status, 201);
-  const Reply list = c.get(patient_path(id, "/profiles"));
+  Reply list = c.get(patient_path(id, "/profiles"));
   ASSERT_EQ(list.status, 200);
+  ASSERT_EQ(list.body["profiles"].size(), 1u) << list.body.dump();
   EXPECT_EQ(list.body["profiles"][0]["name"], fits);
   std::filesystem::remove_all(dir);
 }
@@ -88,7 +89,7 @@ TEST(ServerRecords, EveryTextFieldHasOneRuleCheckedBeforeAnythingIsRecorded) {
   const auto dir = fresh_dir("records-text");
   RunningServer server(options_in(dir));
   Client c = server.client();
-  const json rules = c.get("/api/parameters").body["text_rules"];
+  json rules = c.get("/api/parameters").body["text_rules"];
   const std::map<std::string, std::pair<int, bool>> documented = {
       {"patient.name", {200, false}},   {"patient.notes", {10000, true}},
       {"session.date", {40, false}},    {"session.clinician", {200, false}},
@@ -100,13 +101,13 @@ TEST(ServerRecords, EveryTextFieldHasOneRuleCheckedBeforeAnythingIsRecorded) {
     EXPECT_EQ(rules[rule]["free_text"], limit.second) << rule;
   }
   const Id id = new_patient(c);
-  const Reply assessment =
-      c.post(patient_path(id, "/assessments"),
-             {{"profile_a", "baseline"}, {"profile_b", "baseline"}, {"trials", 1}});
+  Reply assessment = c.post(patient_path(id, "/assessments"),
+                            {{"profile_a", "baseline"}, {"profile_b", "baseline"}, {"trials", 1}});
   ASSERT_EQ(assessment.status, 201) << assessment.body.dump();
   const std::string trial = patient_path(
       id, "/assessments/" + std::to_string(assessment.body["id"].get<Id>()) + "/trials/1");
-  // What each field's request is, and what the records hold afterwards (must not change).
+  // What each field's request is (non-const replies throughout: a key missing from an unexpected
+  // answer then reads as null, where a const json's operator[] is undefined behaviour).
   struct Probe {
     std::string rule, path, field;
     std::function<json(const std::string&)> body;
@@ -153,7 +154,7 @@ TEST(ServerRecords, EveryTextFieldHasOneRuleCheckedBeforeAnythingIsRecorded) {
   const json before = records();
   for (const Probe& p : probes) {
     const std::size_t limit = documented.at(p.rule).first;
-    const Reply over = c.post(p.path, p.body(std::string(limit + 1, 'x')));
+    Reply over = c.post(p.path, p.body(std::string(limit + 1, 'x')));
     EXPECT_EQ(over.status, 422) << p.rule << " " << over.body.dump();
     EXPECT_EQ(over.body["field"], p.field) << p.rule;
     EXPECT_EQ(over.body["value"], limit + 1) << p.rule;
@@ -162,7 +163,7 @@ TEST(ServerRecords, EveryTextFieldHasOneRuleCheckedBeforeAnythingIsRecorded) {
     std::vector<std::string> refused = {"ok\x1b[2Jgone"};
     if (!documented.at(p.rule).second) refused.push_back("two\nlines");
     for (const std::string& text : refused) {
-      const Reply r = c.post(p.path, p.body(text));
+      Reply r = c.post(p.path, p.body(text));
       EXPECT_EQ(r.status, 400) << p.rule << " " << r.body.dump();
       EXPECT_EQ(r.body["field"], p.field) << p.rule;
       const std::string error = r.body["error"];
