@@ -23,6 +23,8 @@ using Clock = std::chrono::steady_clock;
 constexpr double kPushOffAppliedMinPct = -90.0, kPushOffAppliedMaxPct = 150.0;
 /// And to the knee's heel-strike stiffness floor (%): it stays above the stance minimum.
 constexpr double kStanceFlexionAppliedMinPct = -85.0, kStanceFlexionAppliedMaxPct = 150.0;
+/// A softer knee's floor stays at least this fraction below its ceiling over the window.
+constexpr double kSofterFloorGap = 0.10;
 
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -83,6 +85,9 @@ TuningSession::TuningSession(const Dataset& data, const fit::ModelFitSettings& s
   fitter_.solve_all(false);
   model_ = fitter_.model();
   baseline_model_ = model_;
+  if (fitter_.activities().walking)
+    level_heel_strike_stiffness_untuned_ =
+        stance_stiffness_at(baseline_model_.stance[0], tasks[baseline_task_], 0.0);
   reference_ =
       tuning::realized_reference(data, fitter_.activities().walking ? tasks : std::vector<Task>{},
                                  fitter_.activities().sit_stand, settings.training);
@@ -167,10 +172,22 @@ void TuningSession::set_stance_flexion_resistance(double applied_pct) {
   bounds.stiffness_min_heel_strike_Nm_per_rad_kg *= percent_to_scale(applied_pct);
   bounds.stiffness_min_heel_strike_Nm_per_rad_kg =
       std::max(bounds.stiffness_min_heel_strike_Nm_per_rad_kg, bounds.stiffness_min_Nm_per_rad_kg);
-  // Softer: the fit's own heel-strike K sits above the untuned floor, which a lower floor cannot
-  // pull down; a ceiling of the same value over the window does (symmetric with the floor).
-  bounds.stiffness_max_heel_strike_Nm_per_rad_kg =
-      applied_pct < 0.0 ? bounds.stiffness_min_heel_strike_Nm_per_rad_kg : 0.0;
+  bounds.stiffness_max_heel_strike_Nm_per_rad_kg = 0.0;
+  if (applied_pct < 0.0) {
+    // Softer: the level fit's K at heel strike sits above the floor, which a lower floor cannot
+    // pull down. A ceiling over the window does: the untuned level K(0) scaled by the request.
+    // The floor stays the untuned one until it would come within kSofterFloorGap of the ceiling
+    // (equal over the window's flat part they would pin the polynomial K to a constant), so the
+    // setting is continuous at 0.
+    const double ceiling =
+        std::max(level_heel_strike_stiffness_untuned_ * percent_to_scale(applied_pct),
+                 base_knee_bounds_.stiffness_min_Nm_per_rad_kg);
+    bounds.stiffness_max_heel_strike_Nm_per_rad_kg = ceiling;
+    bounds.stiffness_min_heel_strike_Nm_per_rad_kg =
+        std::max(std::min(base_knee_bounds_.stiffness_min_heel_strike_Nm_per_rad_kg,
+                          (1.0 - kSofterFloorGap) * ceiling),
+                 base_knee_bounds_.stiffness_min_Nm_per_rad_kg);
+  }
   fitter_.set_stance_bounds(Joint::kKnee, bounds);
 }
 

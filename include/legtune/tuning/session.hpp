@@ -22,13 +22,13 @@ namespace legtune::tuning {
 struct PieceUpdate {
   fit::ModelPiece piece = fit::ModelPiece::kKneeStance;
   bool regenerated = false;
-  double ms = 0.0;  ///< solve time when regenerated
+  double ms = 0.0;                                                  ///< solve time when regenerated
   std::string_view name() const { return fit::piece_name(piece); }  ///< "knee swing", ...
 };
 
 struct Regeneration {
   std::vector<PieceUpdate> pieces;  ///< every piece the model holds, in kModelPieces order
-  double total_ms = 0.0;  ///< applying the parameters, re-solving, assembling the model
+  double total_ms = 0.0;            ///< applying the parameters, re-solving, assembling the model
   std::vector<std::string> regenerated() const;  ///< names of the re-solved pieces
   std::vector<std::string> reused() const;       ///< names of the pieces kept as they were
 };
@@ -95,12 +95,13 @@ class TuningSession {
   RealizedReference reference_;
   double push_off_applied_pct_ = 0.0;
   double stance_flexion_applied_pct_ = 0.0;
+  double level_heel_strike_stiffness_untuned_ = 0.0;  ///< the untuned level fit's K(0)
   std::size_t baseline_task_ = 0;
   data::Curve level_ankle_torque_ = data::Curve::Zero();  ///< τ_ref,χB over stance, 0 after toe-off
   double level_toe_off_ = 0.6;
   std::vector<data::Curve> knee_trajectories_;  ///< untuned knee training trajectories per task
-  std::vector<double> knee_toe_off_;      ///< per task
-  fit::StanceJointBounds base_knee_bounds_;  ///< untuned: what stance flexion resistance scales
+  std::vector<double> knee_toe_off_;            ///< per task
+  fit::StanceJointBounds base_knee_bounds_;     ///< untuned: what stance flexion resistance scales
 };
 
 }  // namespace legtune::tuning

@@ -278,17 +278,27 @@ TEST(StanceFit, HeldStillTorqueStaysInItsBand) {
   EXPECT_LE(with, 0.3 + 1e-7);
 }
 
-// The stiffness ceiling over the heel-strike window: with floor and ceiling at one heel-strike
-// value, K(0) is that value; K ≤ ceiling / taper wherever the taper is above the release (checked
-// by hand from the coefficients), and the knee gets softer over loading response than without it.
+// The stiffness ceiling over the heel-strike window: the fit's K(0) sits on it; K ≤ ceiling / taper
+// wherever the taper is above the release (checked by hand from the coefficients); it lets go over
+// the taper, and K follows the data after the window.
 TEST(StanceFit, StiffnessCeilingSoftensTheWindowAndLetsGoAfterIt) {
   const TrainingStrides strides =
       training_strides(population(), walking_task(1.0, 0.0), Joint::kKnee, {});
   StanceFitCache free_fit(Joint::kKnee, stance_statistics(strides), {});
   const StanceFitResult base = free_fit.solve(false);
   StanceJointBounds b = free_fit.bounds();
-  const double k_hs = 0.5 * legendre(base.coefficients.stiffness, 0.0);
-  b.stiffness_min_heel_strike_Nm_per_rad_kg = k_hs;
+  // x_mid: where the taper is down to about one half. A ceiling of 0.8 × the free K there binds at
+  // heel strike; at x_mid it is 1.6 × the free K, so the fit's K there may stay above the
+  // heel-strike value (a ceiling that never let go would hold it below).
+  double x_mid = 0.0;
+  for (int k = 0; k < free_fit.statistics().stance_points && x_mid == 0.0; ++k) {
+    const double x = phase_at(static_cast<std::size_t>(k)) / free_fit.toe_off_phase();
+    if (heel_strike_taper(b, x) < 0.5) x_mid = x;
+  }
+  const double k_hs = 0.8 * legendre(base.coefficients.stiffness, x_mid);
+  ASSERT_LT(k_hs, legendre(base.coefficients.stiffness, 0.0));  // a softening at heel strike
+  // As the session sets a softer knee: the ceiling, and the floor 10 % below it.
+  b.stiffness_min_heel_strike_Nm_per_rad_kg = 0.9 * k_hs;
   b.stiffness_max_heel_strike_Nm_per_rad_kg = k_hs;
   StanceFitCache soft(Joint::kKnee, stance_statistics(strides), {});
   soft.set_bounds(b);
@@ -305,7 +315,17 @@ TEST(StanceFit, StiffnessCeilingSoftensTheWindowAndLetsGoAfterIt) {
   }
   EXPECT_EQ(static_cast<std::size_t>(checked), soft.stiffness_ceiling_samples().size());
   EXPECT_GT(checked, 10);
-  EXPECT_LT(legendre(r.coefficients.stiffness, 0.1), legendre(base.coefficients.stiffness, 0.1));
+  std::printf("ceiling %.3f at heel strike: K at x = %.2f %.3f (free %.3f)\n", k_hs, x_mid,
+              legendre(r.coefficients.stiffness, x_mid),
+              legendre(base.coefficients.stiffness, x_mid));
+  EXPECT_GT(legendre(r.coefficients.stiffness, x_mid), 1.02 * k_hs);  // it lets go
+  // The knee still follows the data after the window (a floor equal to the ceiling over the
+  // window's flat part pins the polynomial K to one constant everywhere: checked below).
+  EXPECT_LT(legendre(r.coefficients.stiffness, 0.9), 0.8 * k_hs);
+  b.stiffness_min_heel_strike_Nm_per_rad_kg = k_hs;
+  soft.set_bounds(b);
+  const StanceFitResult pinned = soft.solve(false);
+  EXPECT_NEAR(legendre(pinned.coefficients.stiffness, 0.9), k_hs, 1e-6);
   // A ceiling below the heel-strike floor is refused, naming the field.
   b.stiffness_max_heel_strike_Nm_per_rad_kg = 0.5 * k_hs;
   EXPECT_THROW(soft.set_bounds(b), Error);

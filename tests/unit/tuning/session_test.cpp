@@ -93,10 +93,13 @@ TEST(TuningSession, StanceFlexionResistanceScalesTheHeelStrikeBoundByThePercenta
     ClinicalParameters p;
     p.stance_flexion_resistance_pct = pct;
     session.apply(p);
+    // Softer: the floor is the untuned one, or 10 % below the ceiling (the untuned level K(0)
+    // scaled by the applied percentage) when that is lower.
+    const double scale = 1.0 + session.stance_flexion_applied_pct() / 100.0;
+    const double k0 = evaluate_stance(session.baseline_model().stance[0], 0.0, 1.0, 0.0).stiffness;
+    const double floor = pct > 0.0 ? base * scale : std::min(base, 0.9 * k0 * scale);
     EXPECT_NEAR(session.model().stance[0].stiffness_min[0],
-                std::max(base * (1.0 + session.stance_flexion_applied_pct() / 100.0),
-                         session.model().stance[0].stiffness_min.back()),
-                1e-12 * base)
+                std::max(floor, session.model().stance[0].stiffness_min.back()), 1e-12 * base)
         << pct;
     // Only the knee's heel-strike bound moves (the ankle and the rest of the knee table stay).
     EXPECT_EQ(
