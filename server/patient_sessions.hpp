@@ -10,7 +10,7 @@
 #include "legtune/tuning/session.hpp"
 
 // One TuningSession per patient, in memory, for at most `capacity` patients (each is a copy of
-// the baseline session, about 9 MB with the synthetic data set). A patient's session starts as a
+// the baseline session, about 11 MB with the synthetic data set). A patient's session starts as a
 // copy of the baseline session and is brought to the patient's latest recorded parameters, so it
 // is rebuilt from the clinic records on first use, after a restart or after eviction: the least
 // recently used session nobody is using is dropped when a new one would exceed the capacity.

@@ -24,7 +24,8 @@ struct ServerOptions {
   std::size_t max_connections = 256;
   /// Event streams open at once (the page opens two per tab); the next one is answered 503.
   std::size_t max_event_streams = 64;
-  /// Patients' tuning sessions kept in memory (about 9 MB each; evicted least recently used first
+  /// Patients' tuning sessions kept in memory (about 11 MB each, so RSS stays under 500 MB at the
+  /// default 32 whatever the number of patients; evicted least recently used first
   /// and rebuilt from the clinic records on demand).
   std::size_t max_patient_sessions = 32;
   /// A request's line and headers must arrive within this (slow clients are closed), its body
