@@ -105,6 +105,9 @@ void BM_PreviewRoundTrip(benchmark::State& state) {
   round_trip(state, "/preview");
 }
 
+/// The resident memory the server stays under with the default patient-session cap (MB).
+constexpr long long kPatientMemoryBoundMB = 500;
+
 long long rss_kB() {
   std::ifstream status("/proc/self/status");
   std::string line;
@@ -150,6 +153,9 @@ void BM_ThousandPatientsTouched(benchmark::State& state) {
   state.counters["rss_after_MB"] = static_cast<double>(rss_kB()) / 1024.0;
   state.counters["rss_peak_MB"] = static_cast<double>(peak) / 1024.0;
   state.counters["sessions"] = static_cast<double>(server.patient_sessions_in_memory());
+  // The bound docs/safety.md states for the default session cap.
+  if (peak > kPatientMemoryBoundMB * 1024)
+    state.SkipWithError("resident memory past the stated 500 MB bound");
   server.stop();
   std::filesystem::remove_all(dir);
 }
