@@ -20,7 +20,7 @@ void read_body(const std::string& text) {
   namespace server = legtune::server;
   const nlohmann::json body = server::parse_body(text);
   // The patient and profile endpoints' fields, then the tuning endpoints' candidate.
-  (void)server::text_field(body, "name", false, 100);
+  (void)server::text_field(body, legtune::kPatientNameRule, false);
   (void)server::number_field(body, "mass_kg", false);
   (void)server::integer_field(body, "revision", false);
   (void)server::bool_field(body, "replace");
