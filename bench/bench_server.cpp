@@ -1,5 +1,4 @@
 #include <benchmark/benchmark.h>
-#include "http.hpp"
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "http.hpp"
 #include "server.hpp"
 
 // The tuning interface's round trips over loopback, from request to parsed response (gauges and
@@ -142,7 +142,8 @@ void BM_ThousandPatientsTouched(benchmark::State& state) {
   long long peak = before;
   for (auto _ : state) {
     for (int i = 0; i < 1000; ++i) {
-      auto created = c.Post("/api/patients", R"({"name":"memory","mass_kg":75})", "application/json");
+      auto created =
+          c.Post("/api/patients", R"({"name":"memory","mass_kg":75})", "application/json");
       const auto id = json::parse(created->body)["id"].get<long long>();
       auto r = c.Get(("/api/patients/" + std::to_string(id)).c_str());
       if (!r || r->status != 200) state.SkipWithError("request failed");
@@ -154,8 +155,12 @@ void BM_ThousandPatientsTouched(benchmark::State& state) {
   state.counters["rss_peak_MB"] = static_cast<double>(peak) / 1024.0;
   state.counters["sessions"] = static_cast<double>(server.patient_sessions_in_memory());
   // The bound docs/safety.md states for the default session cap.
-  if (peak > kPatientMemoryBoundMB * 1024)
-    state.SkipWithError("resident memory past the stated 500 MB bound");
+  if (peak > kPatientMemoryBoundMB * 1024) {
+    const std::string why = "resident memory peaked at " + std::to_string(peak / 1024) +
+                            " MB, past the stated " + std::to_string(kPatientMemoryBoundMB) +
+                            " MB bound";
+    state.SkipWithError(why.c_str());
+  }
   server.stop();
   std::filesystem::remove_all(dir);
 }

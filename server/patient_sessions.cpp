@@ -1,5 +1,7 @@
 #include "patient_sessions.hpp"
 
+#include <malloc.h>
+
 namespace legtune::server {
 
 tuning::Regeneration PatientTuning::apply_recorded() {
@@ -35,13 +37,19 @@ std::shared_ptr<PatientTuning> PatientSessions::get(Id patient_id) {
 void PatientSessions::evict_unused() {
   // From the least recently used; an entry only the map holds is in nobody's use (every use
   // goes through get(), under this lock).
+  bool evicted = false;
   for (auto it = recency_.end(); sessions_.size() > capacity_ && it != recency_.begin();) {
     --it;
     const auto entry = sessions_.find(*it);
     if (entry->second.tuning.use_count() > 1) continue;
     sessions_.erase(entry);
     it = recency_.erase(it);
+    evicted = true;
   }
+  // glibc keeps freed memory in the arena of the thread that freed it (a thread per connection:
+  // many arenas), so without a trim the resident size follows the sessions ever built, not the
+  // sessions held (measured 667-764 MB after 1,000 patients, 415 MB once).
+  if (evicted) malloc_trim(0);
 }
 
 std::size_t PatientSessions::size() const {
