@@ -557,7 +557,6 @@ StanceFitCache::StanceFitCache(Joint joint, std::vector<StanceTrajectory> trajec
     basis_.row(k) = Eigen::Map<const Eigen::RowVectorXd>(phi, n);
   }
   sample_count_ = stats_.count.head(stats_.stance_points).sum();
-  solver_.reserve(kKinds * n, 0, constraint_rows() + static_torque_rows());
   // The column scaling is that of every trajectory; leaving some out keeps it (a diagonal
   // preconditioner need not be exact) so the constraint rows never change with the data.
   normal_ = assemble_normal(stats_, basis_);
@@ -661,14 +660,20 @@ void StanceFitCache::rebuild_constraints(std::shared_ptr<const StanceConstraintR
   solver_.reserve(nu, 0, static_cast<int>(problem_.inequality_matrix.rows()));
 }
 
-void StanceFitCache::add_stiffness_ceiling() {
-  const std::vector<int> samples = stiffness_ceiling_samples();
-  if (samples.empty()) return;
-  const int n = settings_.order + 1, first = static_cast<int>(problem_.inequality_matrix.rows());
-  const int rows = static_cast<int>(samples.size());
+int StanceFitCache::append_inequality_rows(int rows) {
+  const auto first = problem_.inequality_matrix.rows();
   problem_.inequality_matrix.conservativeResize(first + rows, Eigen::NoChange);
   problem_.inequality_matrix.bottomRows(rows).setZero();
   problem_.inequality_rhs.conservativeResize(first + rows);
+  problem_.inequality_rhs.tail(rows).setZero();
+  return static_cast<int>(first);
+}
+
+void StanceFitCache::add_stiffness_ceiling() {
+  const std::vector<int> samples = stiffness_ceiling_samples();
+  if (samples.empty()) return;
+  const int n = settings_.order + 1, rows = static_cast<int>(samples.size());
+  const int first = append_inequality_rows(rows);
   // −K(x) ≥ −ceiling / taper(x), in the scaled variables.
   for (int r = 0; r < rows; ++r) {
     const int k = samples[static_cast<std::size_t>(r)];
@@ -683,13 +688,11 @@ void StanceFitCache::add_stiffness_ceiling() {
 void StanceFitCache::add_static_torque_band() {
   const int rows = static_torque_rows();
   if (rows == 0) return;
-  const int n = settings_.order + 1, first = constraint_rows();
-  problem_.inequality_matrix.conservativeResize(first + rows, Eigen::NoChange);
-  problem_.inequality_matrix.bottomRows(rows).setZero();
-  problem_.inequality_rhs.conservativeResize(first + rows);
-  // Over every trajectory (full_stats_), so the rows never change when some are left out. The
-  // held-still torque −K·θ̄ + P, bounded above and below: (Kθ̄ − P) ≥ −τ̄ − band and
-  // (−Kθ̄ + P) ≥ τ̄ − band, in the scaled variables.
+  const int n = settings_.order + 1, first = append_inequality_rows(rows);
+  // Right after the shared rows (set_static_torque_band_rhs relies on it). Over every trajectory
+  // (full_stats_), so the rows never change when some are left out. The held-still torque −K·θ̄ + P,
+  // bounded above and below: (Kθ̄ − P) ≥ −τ̄ − band and (−Kθ̄ + P) ≥ τ̄ − band, in the scaled
+  // variables.
   for (int k = 0; k < full_stats_.stance_points; ++k) {
     if (!(full_stats_.count[k] > 0.0)) continue;  // a zero row, always met
     const double theta = full_stats_.theta[k] / full_stats_.count[k];

@@ -85,9 +85,6 @@ TuningSession::TuningSession(const Dataset& data, const fit::ModelFitSettings& s
   fitter_.solve_all(false);
   model_ = fitter_.model();
   baseline_model_ = model_;
-  if (fitter_.activities().walking)
-    level_heel_strike_stiffness_untuned_ =
-        stance_stiffness_at(baseline_model_.stance[0], tasks[baseline_task_], 0.0);
   reference_ =
       tuning::realized_reference(data, fitter_.activities().walking ? tasks : std::vector<Task>{},
                                  fitter_.activities().sit_stand, settings.training);
@@ -179,9 +176,9 @@ void TuningSession::set_stance_flexion_resistance(double applied_pct) {
     // The floor stays the untuned one until it would come within kSofterFloorGap of the ceiling
     // (equal over the window's flat part they would pin the polynomial K to a constant), so the
     // setting is continuous at 0.
-    const double ceiling =
-        std::max(level_heel_strike_stiffness_untuned_ * percent_to_scale(applied_pct),
-                 base_knee_bounds_.stiffness_min_Nm_per_rad_kg);
+    const double ceiling = std::max(
+        level_heel_strike_stiffness(baseline_model_.stance[0]) * percent_to_scale(applied_pct),
+        base_knee_bounds_.stiffness_min_Nm_per_rad_kg);
     bounds.stiffness_max_heel_strike_Nm_per_rad_kg = ceiling;
     bounds.stiffness_min_heel_strike_Nm_per_rad_kg =
         std::max(std::min(base_knee_bounds_.stiffness_min_heel_strike_Nm_per_rad_kg,
@@ -191,11 +188,14 @@ void TuningSession::set_stance_flexion_resistance(double applied_pct) {
   fitter_.set_stance_bounds(Joint::kKnee, bounds);
 }
 
+double TuningSession::level_heel_strike_stiffness(const StanceJointModel& knee) const {
+  return stance_stiffness_at(knee, reference_.walking[baseline_task_].task, 0.0);
+}
+
 double TuningSession::level_heel_strike_stiffness_realized_pct() {
-  const StanceJointModel knee = fitter_.stance_continuity(Joint::kKnee).model;
-  const Task task = reference_.walking[baseline_task_].task;
-  const double base = stance_stiffness_at(baseline_model_.stance[0], task, 0.0);
-  return base != 0.0 ? 100.0 * (stance_stiffness_at(knee, task, 0.0) / base - 1.0) : 0.0;
+  const double base = level_heel_strike_stiffness(baseline_model_.stance[0]);
+  const double tuned = level_heel_strike_stiffness(fitter_.stance_continuity(Joint::kKnee).model);
+  return base != 0.0 ? 100.0 * (tuned / base - 1.0) : 0.0;
 }
 
 void TuningSession::calibrate_stance_flexion_resistance(double requested_pct) {

@@ -232,6 +232,8 @@ class StanceFitCache {
   void set_static_torque_band_rhs();
   /// Appends K(x) ≤ ceiling / taper(x) at stiffness_ceiling_samples().
   void add_stiffness_ceiling();
+  /// Appends `rows` zero inequality rows (right-hand side 0); returns the first one's index.
+  int append_inequality_rows(int rows);
   void measure_velocity_peaks();
   void solve_kept(bool warm_start);
   void compute_metrics();

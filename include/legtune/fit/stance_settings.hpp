@@ -31,7 +31,7 @@ struct StanceJointBounds {
   /// A ceiling on K over the same window (0: none): K(x) ≤ this / taper(x) wherever the window's
   /// raised-cosine taper is above kStiffnessCeilingReleaseTaper, so it holds in full over loading
   /// response and lets go over mid-stance. A floor cannot soften a knee whose fit sits above it:
-  /// a negative stance flexion resistance sets floor and ceiling at heel strike to one value.
+  /// a negative stance flexion resistance sets this ceiling and keeps the floor below it.
   double stiffness_max_heel_strike_Nm_per_rad_kg = 0.0;
   bool operator==(const StanceJointBounds&) const = default;
 };

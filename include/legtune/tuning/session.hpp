@@ -83,6 +83,8 @@ class TuningSession {
   double level_push_off_realized_pct();
   void set_stance_flexion_resistance(double applied_pct);
   void calibrate_stance_flexion_resistance(double requested_pct);
+  /// K at heel strike of `knee` at the level task.
+  double level_heel_strike_stiffness(const StanceJointModel& knee) const;
   double level_heel_strike_stiffness_realized_pct();
   /// Solves the level task's stance fit of a joint, and the joint's other tasks only if it is
   /// rejected (calibration steps; the whole piece is solved once afterwards).
@@ -95,7 +97,6 @@ class TuningSession {
   RealizedReference reference_;
   double push_off_applied_pct_ = 0.0;
   double stance_flexion_applied_pct_ = 0.0;
-  double level_heel_strike_stiffness_untuned_ = 0.0;  ///< the untuned level fit's K(0)
   std::size_t baseline_task_ = 0;
   data::Curve level_ankle_torque_ = data::Curve::Zero();  ///< τ_ref,χB over stance, 0 after toe-off
   double level_toe_off_ = 0.6;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string_view>
@@ -303,6 +304,33 @@ TEST(Realized, StaticTorqueStaysNearTheMeanTorqueAndTheKneeEquilibriumInRange) {
   }
 }
 
+namespace {
+
+const Task& level_task(const TuningSession& session) {
+  return session.realized_reference().walking[session.realized().level_task].task;
+}
+
+/// The knee's stiffness change (%) of the session's model against its baseline at 0, 10, 20 and
+/// 30 % of stance at the level task, evaluated on the controller's model (brute force).
+std::array<double, 4> knee_stiffness_change_pct(const TuningSession& session) {
+  const Task task = level_task(session);
+  const double toe_off =
+      evaluate_toe_off(session.model().stance[0], task.speed_mps, task.incline_deg);
+  std::array<double, 4> change{};
+  for (std::size_t i = 0; i < change.size(); ++i) {
+    const double s = 0.1 * static_cast<double>(i) * toe_off;
+    const double k0 =
+        evaluate_stance(session.baseline_model().stance[0], s, task.speed_mps, task.incline_deg)
+            .stiffness;
+    const double k1 =
+        evaluate_stance(session.model().stance[0], s, task.speed_mps, task.incline_deg).stiffness;
+    change[i] = 100.0 * (k1 / k0 - 1.0);
+  }
+  return change;
+}
+
+}  // namespace
+
 // Stance flexion resistance acts over weight acceptance: +50 % raises the knee's stiffness by
 // 50 % at heel strike and by at least 25 % at 10 % and 20 % of stance, at level ground, measured
 // on the controller's model (brute force: the evaluated K at those stance fractions).
@@ -311,21 +339,8 @@ TEST(Realized, StanceFlexionResistanceActsOverWeightAcceptance) {
   ClinicalParameters p;
   p.stance_flexion_resistance_pct = 50;
   session.apply(p);
-  const fit::TaskKinematics& level =
-      session.realized_reference().walking[session.realized().level_task];
-  const Task task = level.task;
-  const double toe_off =
-      evaluate_toe_off(session.model().stance[0], task.speed_mps, task.incline_deg);
-  double change[4];
-  for (int i = 0; i < 4; ++i) {
-    const double s = 0.1 * i * toe_off;
-    const double k0 =
-        evaluate_stance(session.baseline_model().stance[0], s, task.speed_mps, task.incline_deg)
-            .stiffness;
-    const double k1 =
-        evaluate_stance(session.model().stance[0], s, task.speed_mps, task.incline_deg).stiffness;
-    change[i] = 100.0 * (k1 / k0 - 1.0);
-  }
+  const Task task = level_task(session);
+  const std::array<double, 4> change = knee_stiffness_change_pct(session);
   std::printf(
       "stance flexion resistance +50 %%: K change at 0/10/20/30 %% of stance "
       "%+.1f/%+.1f/%+.1f/%+.1f %%\n",
@@ -336,7 +351,7 @@ TEST(Realized, StanceFlexionResistanceActsOverWeightAcceptance) {
   // realized() returns by value: hold it before taking references into it.
   const RealizedChanges rc = session.realized();
   const auto& r = rc.level()->stiffness_change_pct;
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(r[static_cast<std::size_t>(i)], change[i], 1e-9);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(r[i], change[i], 1e-9);
   // The response to a 5° deviation is −K·5° at every stance sample (baseline and tuned).
   ASSERT_FALSE(rc.deviation_Nm_kg.empty());
   const double k_hs =
@@ -353,19 +368,7 @@ TEST(Realized, NegativeStanceFlexionResistanceSoftensWeightAcceptance) {
   ClinicalParameters p;
   p.stance_flexion_resistance_pct = -50;
   session.apply(p);
-  const Task task = session.realized_reference().walking[session.realized().level_task].task;
-  const double toe_off =
-      evaluate_toe_off(session.model().stance[0], task.speed_mps, task.incline_deg);
-  double change[4];
-  for (int i = 0; i < 4; ++i) {
-    const double s = 0.1 * i * toe_off;
-    const double k0 =
-        evaluate_stance(session.baseline_model().stance[0], s, task.speed_mps, task.incline_deg)
-            .stiffness;
-    const double k1 =
-        evaluate_stance(session.model().stance[0], s, task.speed_mps, task.incline_deg).stiffness;
-    change[i] = 100.0 * (k1 / k0 - 1.0);
-  }
+  const std::array<double, 4> change = knee_stiffness_change_pct(session);
   std::printf(
       "stance flexion resistance -50 %%: K change at 0/10/20/30 %% of stance "
       "%+.1f/%+.1f/%+.1f/%+.1f %% (applied %+.1f %%)\n",
