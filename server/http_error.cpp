@@ -25,9 +25,10 @@ void throw_out_of_range(std::string_view field, double value, double lower, doub
       {{"error", message}, {"field", field}, {"value", value}, {"lower", lower}, {"upper", upper}});
 }
 
-void throw_violation(const tuning::ParameterViolation& v, std::string_view prefix) {
-  throw_out_of_range(std::string(prefix) + std::string(v.key), v.value, v.lower, v.upper,
-                     v.message);
+void throw_violation(const Violation& v, std::string_view prefix) {
+  const std::string field = std::string(prefix) + v.field;
+  if (!v.bounded) throw_bad_request(field, v.message);
+  throw_out_of_range(field, v.value, v.lower, v.upper, v.message);
 }
 
 void throw_unavailable(std::string_view state, double progress, const std::string& message) {

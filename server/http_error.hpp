@@ -4,7 +4,7 @@
 #include <string>
 #include <string_view>
 
-#include "legtune/tuning/parameters.hpp"
+#include "legtune/core/error.hpp"
 
 // An API error: the status and the JSON body the client receives (docs/api.md, "Errors"). Route
 // handlers throw it; the server's dispatch turns it into the response.
@@ -28,10 +28,9 @@ struct HttpError : std::exception {
 /// 422 {"error","field","value","lower","upper"}.
 [[noreturn]] void throw_out_of_range(std::string_view field, double value, double lower,
                                      double upper, const std::string& message);
-/// 422 from a parameter-rule violation found by the tuning library; `prefix` is prepended to the
-/// key to name the request field (e.g. "parameters.").
-[[noreturn]] void throw_violation(const tuning::ParameterViolation& violation,
-                                  std::string_view prefix);
+/// A rule's violation found by the library: 422 with its bounds when it is bounded, else 400;
+/// `prefix` is prepended to its field to name the request field (e.g. "parameters.").
+[[noreturn]] void throw_violation(const Violation& violation, std::string_view prefix = "");
 /// 503 {"error","state","progress"}.
 [[noreturn]] void throw_unavailable(std::string_view state, double progress,
                                     const std::string& message);

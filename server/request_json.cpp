@@ -1,8 +1,5 @@
 #include "request_json.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <cstdint>
 #include <limits>
 
 #include "http_error.hpp"
@@ -17,18 +14,18 @@ namespace {
 
 constexpr int kMaxDepth = 16;
 
-std::string name_of(std::string_view prefix, std::string_view key) {
-  return std::string(prefix) + std::string(key);
-}
-
-const json* member(const json& object, std::string_view key, bool required,
-                   std::string_view prefix) {
-  const auto it = object.find(std::string(key));
-  if (it == object.end() || it->is_null()) {
-    if (required) throw_bad_request(name_of(prefix, key), name_of(prefix, key) + " is required");
-    return nullptr;
+/// The library's field reader over a request object: null is absent, the prefix ("parameters.")
+/// is the object's path, and a refusal is the API's error (violation_status: 422 with the bounds
+/// when bounded, else 400), never the library's exception.
+template <class Read>
+auto read(const json& object, std::string_view prefix, Read read_member) {
+  try {
+    std::string_view path = prefix;
+    if (path.ends_with('.')) path.remove_suffix(1);
+    return read_member(io::FieldReader(object, "", std::string(path), true));
+  } catch (const ViolationError& e) {
+    throw_violation(e.violation());
   }
-  return &*it;
 }
 
 }  // namespace
@@ -44,13 +41,16 @@ json parse_body(const std::string& body) {
     throw_bad_request("body", std::string("the body is not valid UTF-8: ") + e.what());
   }
   // The library's one JSON reader: depth limited while parsing, duplicate keys and numbers a
-  // double would round (1e-400 read as 0) refused, each naming the field.
+  // double would round (1e-400 read as 0) refused, each naming the field (the body as a whole
+  // when the text is at fault).
   json j;
   try {
     j = io::parse_json(body, "body", io::JsonLimits{kMaxDepth});
-  } catch (const Error& e) {
+  } catch (const ViolationError& e) {
     // The reader's message may quote the input near the error, possibly cut inside a character.
-    throw_bad_request("body", "the body is not valid JSON: " + quoted_text(e.what(), 400));
+    const std::string& field = e.violation().field;
+    throw_bad_request(field.empty() ? "body" : field,
+                      "the body is not valid JSON: " + quoted_text(e.what(), 400));
   }
   if (!j.is_object()) throw_bad_request("body", "the body must be a JSON object");
   return j;
@@ -58,82 +58,45 @@ json parse_body(const std::string& body) {
 
 void require_known_keys(const json& object, std::initializer_list<std::string_view> allowed,
                         std::string_view prefix) {
-  for (const auto& [key, value] : object.items()) {
-    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-      throw_bad_request(name_of(prefix, key), "unknown field " + name_of(prefix, key));
-  }
+  read(object, prefix, [&](const io::FieldReader& r) { r.known_keys(allowed); });
 }
 
 std::optional<std::string> text_field(const json& object, const TextRule& rule, bool required,
                                       std::string_view prefix, std::string_view key) {
   const std::string_view k = key.empty() ? rule.field : key;
-  const json* v = member(object, k, required, prefix);
-  if (v == nullptr) return std::nullopt;
-  if (!v->is_string())
-    throw_bad_request(name_of(prefix, k), name_of(prefix, k) + " must be a string");
-  std::string text = v->get<std::string>();
-  if (const auto bad = find_text_violation(rule, text, name_of(prefix, k))) {
-    if (!bad->length) throw_bad_request(bad->field, bad->message);
-    throw_out_of_range(bad->field, static_cast<double>(bad->count), static_cast<double>(bad->lower),
-                       static_cast<double>(bad->upper), bad->message);
-  }
-  return text;
+  return read(object, prefix, [&](const io::FieldReader& r) {
+    return required ? r.text(k, rule) : r.optional_text(k, rule);
+  });
 }
 
 std::optional<std::string> word_field(const json& object, std::string_view key, bool required,
                                       std::size_t max_chars, std::string_view prefix) {
-  const json* v = member(object, key, required, prefix);
-  if (v == nullptr) return std::nullopt;
-  if (!v->is_string())
-    throw_bad_request(name_of(prefix, key), name_of(prefix, key) + " must be a string");
-  std::string text = v->get<std::string>();
-  const auto chars = static_cast<double>(character_count(text));
-  const double lower = required ? 1.0 : 0.0;
-  if (chars < lower || chars > static_cast<double>(max_chars)) {
-    throw_out_of_range(name_of(prefix, key), chars, lower, static_cast<double>(max_chars),
-                       name_of(prefix, key) + " must have " + format_number(lower) + " to " +
-                           std::to_string(max_chars) + " characters");
-  }
-  return text;
+  const TextRule rule{"word", key, required ? 1u : 0u, max_chars, false};
+  return text_field(object, rule, required, prefix);
 }
 
 std::optional<double> number_field(const json& object, std::string_view key, bool required,
                                    std::string_view prefix) {
-  const json* v = member(object, key, required, prefix);
-  if (v == nullptr) return std::nullopt;
-  if (!v->is_number() || !std::isfinite(v->get<double>()))
-    throw_bad_request(name_of(prefix, key), name_of(prefix, key) + " must be a finite number");
-  return v->get<double>();
+  return read(object, prefix, [&](const io::FieldReader& r) {
+    return required ? r.number(key) : r.optional_number(key);
+  });
 }
 
 std::optional<long long> integer_field(const json& object, std::string_view key, bool required,
                                        std::string_view prefix) {
-  const json* v = member(object, key, required, prefix);
-  if (v == nullptr) return std::nullopt;
-  if (!v->is_number_integer())
-    throw_bad_request(name_of(prefix, key), name_of(prefix, key) + " must be an integer");
-  // An unsigned value past the signed range would wrap (2^64 - 1 read as -1): refused as written.
-  if (v->is_number_unsigned() &&
-      v->get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<long long>::max()))
-    throw_bad_request(name_of(prefix, key),
-                      name_of(prefix, key) + " = " + v->dump() + " is larger than any allowed value");
-  return v->get<long long>();
+  constexpr long long lo = std::numeric_limits<long long>::min();
+  constexpr long long hi = std::numeric_limits<long long>::max();
+  return read(object, prefix, [&](const io::FieldReader& r) {
+    return required ? r.integer(key, lo, hi) : r.optional_integer(key, lo, hi);
+  });
 }
 
 std::optional<bool> bool_field(const json& object, std::string_view key, std::string_view prefix) {
-  const json* v = member(object, key, false, prefix);
-  if (v == nullptr) return std::nullopt;
-  if (!v->is_boolean())
-    throw_bad_request(name_of(prefix, key), name_of(prefix, key) + " must be true or false");
-  return v->get<bool>();
+  return read(object, prefix, [&](const io::FieldReader& r) { return r.optional_boolean(key); });
 }
 
 void require_in_range(std::string_view field, double value, double lower, double upper) {
-  if (value < lower || value > upper) {
-    throw_out_of_range(field, value, lower, upper,
-                       std::string(field) + " = " + format_number(value) + " is outside [" +
-                           format_number(lower) + ", " + format_number(upper) + "]");
-  }
+  if (value < lower || value > upper) throw_violation(out_of_bounds(field, value, lower, upper));
 }
 
 }  // namespace legtune::server

@@ -7,13 +7,17 @@
 
 #include "legtune/core/text_rules.hpp"
 
-// Reading request bodies: every failure is an HttpError naming the field (400 for malformed or
-// unknown, 422 for out of bounds), so handlers read fields without checking types themselves.
+// Reading request bodies: parse_json and FieldReader (legtune/io/json_input.hpp), the library's one
+// reader, with its refusal mapped to the API's error: an HttpError naming the field, 400 for
+// malformed, missing, unknown or duplicate (an unbounded Violation), 422 for out of bounds (a
+// bounded one, with value, lower and upper), so handlers read fields without checking types
+// themselves.
 
 namespace legtune::server {
 
-/// The body as a JSON object; an empty body is {}. 400 (field "body") for invalid JSON, nesting
-/// deeper than 16, or anything but an object.
+/// The body as a JSON object; an empty body is {}. 400 for invalid JSON, nesting deeper than 16,
+/// or anything but an object (field "body"), or a key given twice in one object (field: its
+/// path, e.g. "parameters.push_off_pct").
 nlohmann::json parse_body(const std::string& body);
 
 /// 400 naming the first key of `object` not in `allowed` (field = prefix + key).
@@ -29,15 +33,15 @@ std::optional<std::string> text_field(const nlohmann::json& object, const TextRu
                                       bool required, std::string_view prefix = "",
                                       std::string_view key = {});
 /// One of a few fixed words (not free text: the caller compares it with its choices), up to
-/// max_chars characters (400 when missing and required, or not a string; 422 when too long or
-/// empty, with the length as the value).
+/// max_chars characters without control characters (400 when missing and required, not a string
+/// or holding a control character; 422 when too long or empty, with the length as the value).
 std::optional<std::string> word_field(const nlohmann::json& object, std::string_view key,
                                       bool required, std::size_t max_chars,
                                       std::string_view prefix = "");
 /// A finite number (400 when missing and required, or not a finite number).
 std::optional<double> number_field(const nlohmann::json& object, std::string_view key,
                                    bool required, std::string_view prefix = "");
-/// An integer (400 when missing and required, or not an integer).
+/// An integer (400 when missing and required, not an integer, or past the signed 64-bit range).
 std::optional<long long> integer_field(const nlohmann::json& object, std::string_view key,
                                        bool required, std::string_view prefix = "");
 std::optional<bool> bool_field(const nlohmann::json& object, std::string_view key,

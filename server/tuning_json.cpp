@@ -2,6 +2,7 @@
 
 #include "http_error.hpp"
 #include "legtune/io/fit_json.hpp"
+#include "legtune/io/json_input.hpp"
 #include "legtune/tuning/presets.hpp"
 #include "request_json.hpp"
 
@@ -44,7 +45,7 @@ json preset_label(const IterationRecord& r) {
 }
 
 json iteration_json(const IterationRecord& r) {
-  json fit = json::parse(r.fit_json);
+  json fit = io::parse_json(r.fit_json, "clinic records");
   return {{"revision", r.revision},
           {"kind", to_string(r.kind)},
           {"created_utc", r.created_utc},
@@ -141,7 +142,7 @@ tuning::Profile candidate_profile(const tuning::Profile& current, const json& bo
     if (it->contains("sit_to_stand_pct") && !it->contains("stand_to_sit_pct") &&
         !candidate.advanced.split_sit_stand) {
       const auto v = find_violation(candidate);
-      if (!v || v->key == "stand_to_sit_pct")
+      if (!v || v->field == "stand_to_sit_pct")
         tuning::set_value(candidate, "sit_to_stand_pct", candidate.parameters.sit_to_stand_pct);
     }
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <string>
+#include <utility>
 
 namespace legtune {
 
@@ -91,10 +92,28 @@ std::string format_number(double value) {
   return std::string(buf, end);
 }
 
+std::string outside_message(std::string_view field, std::string_view value, double lower,
+                            double upper) {
+  return std::string(field) + " = " + std::string(value) + " is outside [" + format_number(lower) +
+         ", " + format_number(upper) + "]";
+}
+
+std::string outside_message(std::string_view field, double value, double lower, double upper) {
+  return outside_message(field, format_number(value), lower, upper);
+}
+
+Violation out_of_bounds(std::string_view field, double value, double lower, double upper) {
+  return Violation{
+      std::string(field), outside_message(field, value, lower, upper), true, value, lower, upper};
+}
+
+ViolationError::ViolationError(std::string_view where, Violation violation)
+    : Error(where.empty() ? violation.message : std::string(where) + ": " + violation.message),
+      violation_(std::move(violation)) {}
+
 void throw_out_of_bounds(std::string_view where, std::string_view field, double value, double lo,
                          double hi) {
-  throw Error(std::string(where) + ": " + std::string(field) + " = " + format_number(value) +
-              " is outside [" + format_number(lo) + ", " + format_number(hi) + "]");
+  throw ViolationError(where, out_of_bounds(field, value, lo, hi));
 }
 
 void throw_unexpected(std::string_view where, std::string_view field, std::string_view expected,

@@ -195,8 +195,7 @@ ValidationIssue validate(const GaitModelView& model) noexcept {
 
 std::string describe(const ValidationIssue& issue) {
   if (issue.ok()) return "";
-  return std::string(issue.field.data()) + " = " + format_number(issue.value) +
-         " is outside [" + format_number(issue.lo) + ", " + format_number(issue.hi) + "]";
+  return outside_message(issue.field.data(), issue.value, issue.lo, issue.hi);
 }
 
 void require_valid(const ValidationIssue& issue, std::string_view where) {

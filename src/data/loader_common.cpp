@@ -85,9 +85,9 @@ void check_plausible(const Dataset& data, const LoadSettings& settings) {
   const PlausibilityLimits& p = settings.plausibility;
   for (const Subject& s : data.subjects()) {
     if (!(s.mass_kg >= p.mass_min_kg && s.mass_kg <= p.mass_max_kg)) {
-      throw Error(data.source() + ": subject " + s.id + ": mass_kg = " + format_number(s.mass_kg) +
-                  " is outside [" + format_number(p.mass_min_kg) + ", " +
-                  format_number(p.mass_max_kg) + "] (plausibility.mass_*_kg)");
+      throw Error(data.source() + ": subject " + s.id + ": " +
+                  outside_message("mass_kg", s.mass_kg, p.mass_min_kg, p.mass_max_kg) +
+                  " (plausibility.mass_*_kg)");
     }
   }
   for (const Trial& t : data.trials()) {

@@ -149,19 +149,12 @@ void require_same(const nlohmann::json& expected, const nlohmann::json& actual,
   }
 }
 
-void require_string_field(const nlohmann::json& m, const char* key, const std::string& where) {
-  const auto it = m.find(key);
-  if (it == m.end()) throw_unexpected(where, key, "a string", "(missing)");
-  if (!it->is_string()) throw_unexpected(where, key, "a string", json_excerpt(*it));
-}
-
 }  // namespace
 
 void verify_package_manifest(const nlohmann::json& manifest, const control::ControllerModel& model,
                              std::uint32_t model_crc32, std::size_t model_bytes,
                              const std::string& where) {
-  if (!manifest.is_object())
-    throw_unexpected(where, "top level", "a JSON object", json_excerpt(manifest));
+  const FieldReader r(manifest, where);
   const bool with_c_source = manifest.contains("files") && manifest["files"].is_object() &&
                              manifest["files"].contains("c_source");
   nlohmann::json expected =
@@ -169,7 +162,7 @@ void verify_package_manifest(const nlohmann::json& manifest, const control::Cont
   // What the model does not determine: checked for type only.
   for (const char* key : {"profile", "source_model", "created_utc"}) {
     expected.erase(key);
-    require_string_field(manifest, key, where);
+    (void)r.string(key);
   }
   // The checksum and size first: a manifest of another model is best described by them.
   for (const char* key : {"format", "model_crc32", "model_bytes"}) {

@@ -1,8 +1,9 @@
 #include "legtune/io/device_settings_file.hpp"
 
-#include <algorithm>
-#include <iterator>
+#include <initializer_list>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
@@ -24,11 +25,6 @@ double from_file(double v, control::FileUnit u) {
   return u == control::FileUnit::kDegrees ? deg_to_rad(v) : v;
 }
 
-double number(const nlohmann::json& j, const std::string& where, const std::string& key) {
-  if (!j.is_number()) throw_unexpected(where, key, "a number", json_excerpt(j));
-  return j.get<double>();
-}
-
 }  // namespace
 
 nlohmann::json device_settings_json(const DeviceSettings& d) {
@@ -48,45 +44,45 @@ nlohmann::json device_settings_json(const DeviceSettings& d) {
 
 namespace {
 
-/// Sets the field of `fields` (a visitor over `target`) whose file key is `key`; false if none is.
+constexpr auto kJointLimitFields = [](auto&& f, auto& l) {
+  control::visit_joint_limit_fields(f, l);
+};
+constexpr auto kDeviceFields = [](auto&& f, auto& d) { control::visit_device_fields(f, d); };
+
+/// The file keys of the fields `visit` walks, then `extra`.
 template <class Visit, class Target>
-bool set_field(Visit visit, Target& target, const std::string& key, const nlohmann::json& value,
-               const std::string& where, const std::string& path) {
-  bool found = false;
-  visit(
-      [&](const control::DeviceFieldInfo& f, double& v) {
-        if (found || f.file_key != key) return;
-        v = from_file(number(value, where, path), f.unit);
-        found = true;
-      },
-      target);
-  return found;
+std::vector<std::string_view> keys_of(Visit visit, Target target,
+                                      std::initializer_list<std::string_view> extra = {}) {
+  std::vector<std::string_view> keys;
+  visit([&](const control::DeviceFieldInfo& f, double&) { keys.push_back(f.file_key); }, target);
+  keys.insert(keys.end(), extra.begin(), extra.end());
+  return keys;
 }
 
-constexpr auto kJointLimitFields = [](auto&& f, auto& l) { control::visit_joint_limit_fields(f, l); };
-constexpr auto kDeviceFields = [](auto&& f, auto& d) { control::visit_device_fields(f, d); };
+/// Every field of `target` that `r` holds, converted from its file unit.
+template <class Visit, class Target>
+void read_fields(const FieldReader& r, Visit visit, Target& target) {
+  visit(
+      [&](const control::DeviceFieldInfo& f, double& v) {
+        if (const auto x = r.optional_number(f.file_key)) v = from_file(*x, f.unit);
+      },
+      target);
+}
 
 }  // namespace
 
-DeviceSettings device_settings_from_json(const nlohmann::json& j, std::string_view where_view,
+DeviceSettings device_settings_from_json(const nlohmann::json& j, std::string_view where,
                                          const DeviceSettings& base) {
-  const std::string where(where_view);
-  if (!j.is_object()) throw_unexpected(where, "device settings", "a JSON object", json_excerpt(j));
+  static const std::vector<std::string_view> device_keys =
+      keys_of(kDeviceFields, DeviceSettings{}, {kJointKeys[0], kJointKeys[1]});
+  static const std::vector<std::string_view> joint_keys = keys_of(kJointLimitFields, JointLimits{});
+  const FieldReader r(j, where);
+  r.known_keys(device_keys);
   DeviceSettings d = base;
-  for (const auto& [key, value] : j.items()) {
-    const auto joint = std::find(std::begin(kJointKeys), std::end(kJointKeys), key);
-    if (joint == std::end(kJointKeys)) {
-      if (!set_field(kDeviceFields, d, key, value, where, key))
-        throw_unexpected(where, key, "a known device settings key", "unknown key");
-      continue;
-    }
-    if (!value.is_object())
-      throw_unexpected(where, key, "an object of joint limits", json_excerpt(value));
-    JointLimits& limits = d.joints[static_cast<std::size_t>(joint - std::begin(kJointKeys))];
-    for (const auto& [jkey, jvalue] : value.items()) {
-      if (!set_field(kJointLimitFields, limits, jkey, jvalue, where, key + "." + jkey))
-        throw_unexpected(where, key + "." + jkey, "a known joint limit key", "unknown key");
-    }
+  read_fields(r, kDeviceFields, d);
+  for (std::size_t i = 0; i < 2; ++i) {
+    if (r.find(kJointKeys[i]) == nullptr) continue;
+    read_fields(r.object(kJointKeys[i]).known_keys(joint_keys), kJointLimitFields, d.joints[i]);
   }
   return d;
 }

@@ -18,68 +18,29 @@ namespace {
 using nlohmann::json;
 constexpr const char* kChecksumKey = "checksum_fnv1a64";
 
-/// A member of an object, or an Error naming the path of the missing field.
-const json& member(const json& j, const std::string& key, const std::string& where) {
-  if (!j.is_object() || !j.contains(key)) throw Error(where + ": missing field '" + key + "'");
-  return j.at(key);
-}
-
-double number(const json& j, const std::string& key, const std::string& where) {
-  const json& v = member(j, key, where);
-  if (!v.is_number()) throw_unexpected(where, key, "a number", json_excerpt(v));
-  const double x = v.get<double>();
-  if (!std::isfinite(x)) throw_unexpected(where, key, "a finite number", json_excerpt(v));
-  return x;
-}
-
-int integer(const json& j, const std::string& key, const std::string& where, int lo, int hi) {
-  const json& v = member(j, key, where);
-  if (!v.is_number_integer()) throw_unexpected(where, key, "an integer", json_excerpt(v));
-  const auto x = v.get<long long>();
-  if (x < lo || x > hi) throw_out_of_bounds(where, key, static_cast<double>(x), lo, hi);
-  return static_cast<int>(x);
-}
-
-void require_basis(const json& j, std::string_view basis, const std::string& where) {
-  const json& b = member(j, "basis", where);
-  if (!b.is_string() || b.get<std::string>() != basis) {
-    throw_unexpected(where, "basis", std::string(basis), json_excerpt(b));
-  }
-}
-
-Joint joint_of(const json& j, const std::string& where, Joint expected) {
-  const json& v = member(j, "joint", where);
-  if (!v.is_string() || parse_joint(v.get<std::string>()) != expected) {
-    throw_unexpected(where, "joint", std::string(to_string(expected)), json_excerpt(v));
-  }
-  return expected;
+/// A string member that must be `expected`.
+void require_word(const FieldReader& r, std::string_view key, std::string_view expected) {
+  const json& v = r.value(key, expected);
+  if (!v.is_string() || v.get<std::string>() != expected) r.refuse(key, expected, v);
 }
 
 /// A model field from its JSON value: type checked here; sizes and ranges are the validator's
 /// (core/model_check.hpp), after the whole model is read.
 struct ReadField {
-  const json& j;
-  const std::string& where;
+  const FieldReader& r;
   void operator()(const FieldInfo& f, int& x) const {
     // Any int: the range is the validator's, so every loader reports it the same way.
-    x = integer(j, std::string(f.key), where, std::numeric_limits<int>::min(),
-                std::numeric_limits<int>::max());
+    x = static_cast<int>(
+        r.integer(f.key, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
   }
-  void operator()(const FieldInfo& f, double& x) const { x = number(j, std::string(f.key), where); }
-  void operator()(const FieldInfo& f, bool& x) const {
-    const json& v = member(j, std::string(f.key), where);
-    if (!v.is_boolean()) throw_unexpected(where, f.key, "true or false", json_excerpt(v));
-    x = v.get<bool>();
-  }
+  void operator()(const FieldInfo& f, double& x) const { x = r.number(f.key); }
+  void operator()(const FieldInfo& f, bool& x) const { x = r.boolean(f.key); }
   void operator()(const FieldInfo& f, std::vector<double>& x) const {
-    const std::string key(f.key);
-    const json& v = member(j, key, where);
-    if (!v.is_array()) throw_unexpected(where, key, "an array of numbers", v.type_name());
+    const json& v = r.value(f.key, "an array of numbers");
+    if (!v.is_array()) r.refuse(f.key, "an array of numbers", v);
     x.clear();
     for (const json& e : v) {
-      if (!e.is_number() || !std::isfinite(e.get<double>())) {
-        throw_unexpected(where, key, "finite numbers", json_excerpt(e));
-      }
+      if (!e.is_number() || !std::isfinite(e.get<double>())) r.refuse(f.key, "finite numbers", e);
       x.push_back(e.get<double>());
     }
   }
@@ -103,12 +64,12 @@ json piece_json(const Piece& m, std::string_view basis, Visit visit) {
 }
 
 template <class Piece, class Visit>
-Piece piece_from(const json& j, const std::string& where, std::string_view basis, Joint joint,
-                 Visit visit) {
-  require_basis(j, basis, where);
+Piece piece_from(const FieldReader& r, std::string_view basis, Joint joint, Visit visit) {
+  require_word(r, "basis", basis);
+  require_word(r, "joint", to_string(joint));
   Piece m;
-  m.joint = joint_of(j, where, joint);
-  visit(ReadField{j, where}, m);
+  m.joint = joint;
+  visit(ReadField{r}, m);
   return m;
 }
 
@@ -155,34 +116,26 @@ json to_json(const GaitModel& m) {
 
 GaitModel gait_model_from_json(const json& j, std::string_view source) {
   GaitModel m;
-  const std::string where = "model file: model";
+  const FieldReader model(j, source, "model");
   // Version 1 files have no "activities": they hold every piece.
-  if (j.is_object() && j.contains("activities")) {
-    visit_activity_fields(ReadField{j.at("activities"), where + ".activities"}, m.activities);
-  }
+  if (model.find("activities") != nullptr)
+    visit_activity_fields(ReadField{model.object("activities")}, m.activities);
   for (Joint joint : kProsthesisJoints) {
     const auto i = static_cast<std::size_t>(prosthesis_index(joint));
     const std::string name(to_string(joint));
-    auto piece = [&](const char* kind) -> const json& {
-      return member(member(j, kind, where), name, where + "." + kind);
-    };
-    const std::string at = "model file: ";
+    auto piece = [&](const char* kind) { return model.object(kind).object(name); };
     if (m.activities.walking) {
-      m.stance[i] = piece_from<StanceJointModel>(piece("stance"), at + "stance." + name,
-                                                 kStanceBasis, joint, kStanceFields);
-      m.swing[i] = piece_from<SwingJointModel>(piece("swing"), at + "swing." + name, kSwingBasis,
-                                               joint, kSwingFields);
+      m.stance[i] =
+          piece_from<StanceJointModel>(piece("stance"), kStanceBasis, joint, kStanceFields);
+      m.swing[i] = piece_from<SwingJointModel>(piece("swing"), kSwingBasis, joint, kSwingFields);
     }
     if (m.activities.sit_stand) {
-      m.sit_stand[i] = piece_from<SitStandJointModel>(
-          piece("sit_stand"), at + "sit_stand." + name, kSitStandBasis, joint, kSitStandFields);
+      m.sit_stand[i] = piece_from<SitStandJointModel>(piece("sit_stand"), kSitStandBasis, joint,
+                                                      kSitStandFields);
     }
   }
-  if (m.activities.sit_stand) {
-    visit_phase_map_fields(
-        ReadField{member(j, "sit_stand_phase", where), where + ".sit_stand_phase"},
-        m.sit_stand_phase);
-  }
+  if (m.activities.sit_stand)
+    visit_phase_map_fields(ReadField{model.object("sit_stand_phase")}, m.sit_stand_phase);
   require_valid(validate(m), source);
   return m;
 }
@@ -200,14 +153,10 @@ std::string model_file_text(const ModelFile& f) {
 ModelFile parse_model_file(std::string_view text, std::string_view where_) {
   const std::string where(where_);
   const json j = parse_json(text, where);
-  if (!j.is_object()) throw_unexpected(where, "top level", "a JSON object", j.type_name());
-  const json& format = member(j, "format", where);
-  if (!format.is_string() || format.get<std::string>() != kModelFormat) {
-    throw_unexpected(where, "format", std::string(kModelFormat), json_excerpt(format));
-  }
-  const json& version = member(j, "version", where);
-  if (!version.is_number_integer())
-    throw_unexpected(where, "version", "an integer", json_excerpt(version));
+  const FieldReader r(j, where);
+  require_word(r, "format", kModelFormat);
+  const json& version = r.value("version", "an integer");
+  if (!version.is_number_integer()) r.refuse("version", "an integer", version);
   const bool huge = version.is_number_unsigned() &&
                     version.get<std::uint64_t>() > std::uint64_t{kModelFormatVersion};
   if (huge || version.get<std::int64_t>() > kModelFormatVersion ||
@@ -216,22 +165,20 @@ ModelFile parse_model_file(std::string_view text, std::string_view where_) {
                 "versions 1 to " + std::to_string(kModelFormatVersion) +
                 "; a newer file needs a newer legtune)");
   }
-  const json& stored = member(j, kChecksumKey, where);
+  const json& stored = r.value(kChecksumKey, "a string");
   const std::string actual = checksum_of(j);
   if (!stored.is_string() || stored.get<std::string>() != actual) {
     throw Error(where + ": checksum mismatch (" + kChecksumKey + " = " + json_excerpt(stored) +
                 ", content hashes to \"" + actual + "\"): the file was altered or is corrupt");
   }
   ModelFile f;
-  f.model = gait_model_from_json(member(j, "model", where), where);
-  f.settings = member(j, "settings", where);
-  f.profile = member(j, "profile", where);
-  f.fit_summary = member(j, "fit_summary", where);
-  const json& created = member(j, "created_utc", where);
-  if (!created.is_string()) throw_unexpected(where, "created_utc", "a string", json_excerpt(created));
-  f.created_utc = created.get<std::string>();
-  if (j.contains("dataset") && j["dataset"].is_string())
-    f.dataset = j["dataset"].get<std::string>();
+  f.model = gait_model_from_json(r.value("model", "an object"), where);
+  f.settings = r.value("settings", "an object");
+  f.profile = r.value("profile", "an object");
+  f.fit_summary = r.value("fit_summary", "an object");
+  f.created_utc = r.string("created_utc");
+  if (const json* dataset = r.find("dataset"); dataset != nullptr && dataset->is_string())
+    f.dataset = dataset->get<std::string>();
   return f;
 }
 

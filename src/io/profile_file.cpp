@@ -1,8 +1,8 @@
 #include "legtune/io/profile_file.hpp"
 
+#include <array>
 #include <cstdint>
 #include <string>
-#include <vector>
 
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
@@ -16,37 +16,6 @@ using nlohmann::json;
 using tuning::kParameters;
 using tuning::Profile;
 
-std::string json_type_and_value(const json& j) {
-  return std::string(j.type_name()) + " " + json_excerpt(j);
-}
-
-void reject_unknown_keys(const json& object, std::string_view where,
-                         std::initializer_list<std::string_view> known) {
-  for (const auto& [key, value] : object.items()) {
-    bool found = false;
-    for (auto k : known) found = found || k == key;
-    if (!found) {
-      std::string list;
-      for (auto k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-      throw Error(std::string(where) + ": unknown key '" + key + "' (expected one of: " + list +
-                  ")");
-    }
-  }
-}
-
-const json& require(const json& object, std::string_view where, const std::string& key,
-                    std::string_view expected) {
-  const auto it = object.find(key);
-  if (it == object.end()) throw_unexpected(where, key, expected, "nothing (missing key)");
-  return *it;
-}
-
-std::string require_string(const json& object, std::string_view where, const std::string& key) {
-  const json& v = require(object, where, key, "a string");
-  if (!v.is_string()) throw_unexpected(where, key, "a string", json_type_and_value(v));
-  return v.get<std::string>();
-}
-
 std::string expected_format() {
   std::string s = "\"";
   s.append(kProfileFormat);
@@ -54,13 +23,12 @@ std::string expected_format() {
   return s;
 }
 
-void check_header(const json& j, std::string_view where) {
-  const json& format = require(j, where, "format", expected_format());
+void check_header(const FieldReader& r, std::string_view where) {
+  const json& format = r.value("format", expected_format());
   if (!format.is_string() || format.get<std::string>() != kProfileFormat)
-    throw_unexpected(where, "format", expected_format(), json_type_and_value(format));
-  const json& version = require(j, where, "version", "the integer 1");
-  if (!version.is_number_integer())
-    throw_unexpected(where, "version", "the integer 1", json_type_and_value(version));
+    r.refuse("format", expected_format(), format);
+  const json& version = r.value("version", "the integer 1");
+  if (!version.is_number_integer()) r.refuse("version", "the integer 1", version);
   // An unsigned value beyond long long (18446744073709551615) must not wrap to a negative one.
   const bool huge = version.is_number_unsigned() &&
                     version.get<std::uint64_t>() > std::uint64_t{kProfileVersion};
@@ -73,36 +41,22 @@ void check_header(const json& j, std::string_view where) {
   if (v < 1) throw_out_of_bounds(where, "version", double(v), 1, kProfileVersion);
 }
 
-tuning::ClinicalParameters read_parameters(const json& object, std::string_view where) {
-  const std::string here = std::string(where) + ": parameters";
-  if (!object.is_object())
-    throw_unexpected(where, "parameters", "an object", json_type_and_value(object));
-  for (const auto& [key, value] : object.items()) {
-    if (tuning::find_parameter(key) == nullptr) {
-      throw Error(here + ": unknown key '" + key +
-                  "' (known: " + std::string(tuning::parameter_keys_text()) + ")");
-    }
-  }
+tuning::ClinicalParameters read_parameters(const FieldReader& r) {
+  static const auto keys = [] {
+    std::array<std::string_view, kParameters.size()> k{};
+    for (std::size_t i = 0; i < k.size(); ++i) k[i] = kParameters[i].key;
+    return k;
+  }();
+  r.known_keys(keys);
   tuning::ClinicalParameters p;
-  for (const auto& info : kParameters) {
-    const json& v = require(object, here, std::string(info.key), "a number");
-    if (!v.is_number()) throw_unexpected(here, info.key, "a number", json_type_and_value(v));
-    tuning::value_of(p, info) = v.get<double>();
-  }
+  for (const auto& info : kParameters) tuning::value_of(p, info) = r.number(info.key);
   return p;
 }
 
-tuning::AdvancedSettings read_advanced(const json& object, std::string_view where) {
-  const std::string here = std::string(where) + ": advanced";
-  if (!object.is_object())
-    throw_unexpected(where, "advanced", "an object", json_type_and_value(object));
-  reject_unknown_keys(object, here, {"split_sit_stand"});
+tuning::AdvancedSettings read_advanced(const FieldReader& r) {
+  r.known_keys({"split_sit_stand"});
   tuning::AdvancedSettings a;
-  if (const auto it = object.find("split_sit_stand"); it != object.end()) {
-    if (!it->is_boolean())
-      throw_unexpected(here, "split_sit_stand", "true or false", json_type_and_value(*it));
-    a.split_sit_stand = it->get<bool>();
-  }
+  if (const auto split = r.optional_boolean("split_sit_stand")) a.split_sit_stand = *split;
   return a;
 }
 
@@ -122,14 +76,14 @@ nlohmann::ordered_json profile_to_json(const Profile& profile) {
 }
 
 Profile profile_from_json(const json& j, std::string_view where) {
-  if (!j.is_object()) throw_unexpected(where, "profile", "a JSON object", json_type_and_value(j));
-  check_header(j, where);  // format and version first: a future file's keys may differ
-  reject_unknown_keys(j, where, {"format", "version", "name", "parameters", "notes", "advanced"});
+  const FieldReader r(j, where);
+  check_header(r, where);  // format and version first: a future file's keys may differ
+  r.known_keys({"format", "version", "name", "parameters", "notes", "advanced"});
   Profile profile;
-  profile.name = require_string(j, where, "name");
-  profile.parameters = read_parameters(require(j, where, "parameters", "an object"), where);
-  if (j.contains("notes")) profile.notes = require_string(j, where, "notes");
-  if (j.contains("advanced")) profile.advanced = read_advanced(j["advanced"], where);
+  profile.name = r.string("name");
+  profile.parameters = read_parameters(r.object("parameters"));
+  if (r.find("notes") != nullptr) profile.notes = r.string("notes");
+  if (r.find("advanced") != nullptr) profile.advanced = read_advanced(r.object("advanced"));
   tuning::validate(profile, where);
   return profile;
 }

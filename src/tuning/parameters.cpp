@@ -35,27 +35,26 @@ std::string_view parameter_keys_text() {
   return text;
 }
 
-std::optional<ParameterViolation> find_violation(const ClinicalParameters& parameters) {
+std::optional<Violation> find_violation(const ClinicalParameters& parameters) {
   for (const auto& info : kParameters) {
     const double v = value_of(parameters, info);
-    if (!std::isfinite(v) || v < info.lower || v > info.upper) {
-      return ParameterViolation{info.key, v, info.lower, info.upper,
-                                std::string(info.key) + " = " + format_number(v) +
-                                    " is outside [" + format_number(info.lower) + ", " +
-                                    format_number(info.upper) + "]"};
-    }
+    if (!std::isfinite(v) || v < info.lower || v > info.upper)
+      return out_of_bounds(info.key, v, info.lower, info.upper);
   }
   const double sit = parameters.sit_to_stand_pct, stand = parameters.stand_to_sit_pct;
   const double separation = std::abs(sit - stand);
   if (separation > kMaxSitStandSeparationPct) {
     const auto& info = parameter_info(ParameterId::kStandToSit);
-    return ParameterViolation{
-        info.key, stand, std::max(info.lower, sit - kMaxSitStandSeparationPct),
-        std::min(info.upper, sit + kMaxSitStandSeparationPct),
-        "stand_to_sit_pct = " + format_number(stand) + " is " + format_number(separation) +
-            " points from sit_to_stand_pct = " + format_number(sit) +
-            ": |sit_to_stand_pct - stand_to_sit_pct| must be at most " +
-            format_number(kMaxSitStandSeparationPct)};
+    return Violation{std::string(info.key),
+                     "stand_to_sit_pct = " + format_number(stand) + " is " +
+                         format_number(separation) +
+                         " points from sit_to_stand_pct = " + format_number(sit) +
+                         ": |sit_to_stand_pct - stand_to_sit_pct| must be at most " +
+                         format_number(kMaxSitStandSeparationPct),
+                     true,
+                     stand,
+                     std::max(info.lower, sit - kMaxSitStandSeparationPct),
+                     std::min(info.upper, sit + kMaxSitStandSeparationPct)};
   }
   return std::nullopt;
 }

@@ -20,16 +20,18 @@ const ParameterInfo& known_parameter(std::string_view key) {
 
 }  // namespace
 
-std::optional<ParameterViolation> find_violation(const Profile& profile) {
+std::optional<Violation> find_violation(const Profile& profile) {
   if (auto violation = find_violation(profile.parameters)) return violation;
   const auto& p = profile.parameters;
   if (!profile.advanced.split_sit_stand && p.stand_to_sit_pct != p.sit_to_stand_pct) {
-    return ParameterViolation{
-        parameter_info(ParameterId::kStandToSit).key, p.stand_to_sit_pct, p.sit_to_stand_pct,
-        p.sit_to_stand_pct,
-        "stand_to_sit_pct = " + format_number(p.stand_to_sit_pct) +
-            " differs from sit_to_stand_pct = " + format_number(p.sit_to_stand_pct) +
-            " while split_sit_stand is off (it must then equal sit_to_stand_pct)"};
+    return Violation{std::string(parameter_info(ParameterId::kStandToSit).key),
+                     "stand_to_sit_pct = " + format_number(p.stand_to_sit_pct) +
+                         " differs from sit_to_stand_pct = " + format_number(p.sit_to_stand_pct) +
+                         " while split_sit_stand is off (it must then equal sit_to_stand_pct)",
+                     true,
+                     p.stand_to_sit_pct,
+                     p.sit_to_stand_pct,
+                     p.sit_to_stand_pct};
   }
   return std::nullopt;
 }
@@ -41,7 +43,7 @@ void validate(const Profile& profile, std::string_view where) {
     throw Error(std::string(where) + ": " + bad->message);
 }
 
-std::optional<TextViolation> find_text_violation(const Profile& profile) {
+std::optional<Violation> find_text_violation(const Profile& profile) {
   if (auto bad = legtune::find_text_violation(kProfileNameRule, profile.name)) return bad;
   return legtune::find_text_violation(kProfileNotesRule, profile.notes);
 }

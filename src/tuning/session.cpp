@@ -245,7 +245,7 @@ void TuningSession::set_training_inputs(ParameterId id, const ClinicalParameters
   }
 }
 
-std::optional<ParameterViolation> TuningSession::find_unfitted(const ClinicalParameters& p) const {
+std::optional<Violation> TuningSession::find_unfitted(const ClinicalParameters& p) const {
   for (const ParameterInfo& info : kParameters) {
     const double value = value_of(p, info);
     if (value == value_of(parameters_, info)) continue;
@@ -256,12 +256,16 @@ std::optional<ParameterViolation> TuningSession::find_unfitted(const ClinicalPar
       for (const std::string& note : fitter_.notes()) {
         if ((note.rfind("sit-stand", 0) == 0) == fit::is_sit_stand_piece(piece)) why = note;
       }
-      return ParameterViolation{
-          info.key, value, info.default_value, info.default_value,
-          std::string(info.key) + " = " + format_number(value) + " " + std::string(info.unit) +
-              " changes the " + std::string(fit::piece_name(piece)) +
-              " model, which this session does not have (" + why + "); leave it at " +
-              format_number(info.default_value) + " " + std::string(info.unit)};
+      return Violation{std::string(info.key),
+                       std::string(info.key) + " = " + format_number(value) + " " +
+                           std::string(info.unit) + " changes the " +
+                           std::string(fit::piece_name(piece)) +
+                           " model, which this session does not have (" + why + "); leave it at " +
+                           format_number(info.default_value) + " " + std::string(info.unit),
+                       true,
+                       value,
+                       info.default_value,
+                       info.default_value};
     }
   }
   return std::nullopt;

@@ -15,7 +15,38 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Throws Error("<where>: <field> = <value> is outside [<lo>, <hi>]").
+/// A value that breaks a rule, as data: the field at fault (a path, e.g.
+/// "parameters.push_off_pct"), the message without the caller's `where`, and, when the rule is an
+/// interval (`bounded`), the value and the interval it must lie in. Parameter, text and JSON field
+/// rules all report one.
+struct Violation {
+  std::string field;
+  std::string message;
+  bool bounded = false;
+  double value = 0.0, lower = 0.0, upper = 0.0;
+};
+
+/// "<field> = <value> is outside [<lower>, <upper>]": the one message for a broken bound. `value`
+/// as written (a request's integer past a double's precision stays as sent).
+std::string outside_message(std::string_view field, std::string_view value, double lower,
+                            double upper);
+std::string outside_message(std::string_view field, double value, double lower, double upper);
+/// The bounded Violation of `field` = `value` outside [lower, upper], with outside_message.
+Violation out_of_bounds(std::string_view field, double value, double lower, double upper);
+
+/// An Error that carries its Violation: "<where>: <message>" (the message alone when `where` is
+/// empty), so a caller can map it (the tuning service: 422 when bounded, else 400) without parsing
+/// text.
+class ViolationError : public Error {
+ public:
+  ViolationError(std::string_view where, Violation violation);
+  const Violation& violation() const noexcept { return violation_; }
+
+ private:
+  Violation violation_;
+};
+
+/// Throws ViolationError(where, out_of_bounds(field, value, lo, hi)).
 [[noreturn]] void throw_out_of_bounds(std::string_view where, std::string_view field, double value,
                                       double lo, double hi);
 

@@ -21,7 +21,9 @@ namespace legtune {
 
 enum class ModelStatus { kValid, kInvalid };
 
-/// The first problem validation found: the field, its value and the bound it broke.
+/// The first problem validation found: the field, its value and the bound it broke. Fixed-size
+/// and allocation-free (the leg's loader fills it): the leg's form of a bounded Violation
+/// (core/error.hpp), described with the same outside_message().
 struct ValidationIssue {
   ModelStatus status = ModelStatus::kValid;
   std::array<char, 96> field{};  ///< e.g. "stance.knee.toe_off_phase[3]"
@@ -43,7 +45,7 @@ ValidationIssue validate(const GaitModelTpl<A>& model) noexcept {
   return validate(view(model));
 }
 
-/// "<field> = <value> is outside [<lo>, <hi>]" ("" when ok): the one message for a broken bound.
+/// outside_message() of the issue: "<field> = <value> is outside [<lo>, <hi>]" ("" when ok).
 std::string describe(const ValidationIssue& issue);
 /// Throws legtune::Error("<where>: <describe(issue)>") if `issue` is not ok.
 void require_valid(const ValidationIssue& issue, std::string_view where);
@@ -75,4 +77,3 @@ class Checker {
 }  // namespace detail
 
 }  // namespace legtune
-

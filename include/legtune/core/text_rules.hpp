@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include "legtune/core/error.hpp"
+
 // One rule per free-text field of the records (patients, sessions, profiles, blinded trials):
 // its length in characters, what that means in bytes, and which control characters it may hold.
 // The library owns the rules; the tuning interface's server checks every request's text against
@@ -43,22 +45,15 @@ inline constexpr std::array kTextRules{kPatientNameRule,  kPatientNotesRule, kSe
                                        kClinicianRule,    kSessionNotesRule, kProfileNameRule,
                                        kProfileNotesRule, kObservationsRule};
 
-/// A text that breaks its rule: the field (as named by the caller), the message (field, the value
-/// quoted with control characters escaped, what is wrong and the bound) and, for a length, the
-/// count and its bounds.
-struct TextViolation {
-  std::string field;
-  std::string message;
-  bool length = false;  ///< true: `count` characters outside [lower, upper]; false: the content
-  std::size_t count = 0, lower = 0, upper = 0;
-};
-
 /// The number of UTF-8 lead bytes of `text`: its code points when it is valid UTF-8.
 std::size_t character_count(std::string_view text);
 
-/// The first break of `rule` by `text`, or nullopt. `field` names it in the message (default: the
-/// rule's own field name; a request passes its path, e.g. "measures.first.observations").
-std::optional<TextViolation> find_text_violation(const TextRule& rule, std::string_view text,
-                                                 std::string_view field = {});
+/// The first break of `rule` by `text`, or nullopt: the field (as named by the caller), the
+/// message (field, the value quoted with control characters escaped, what is wrong and the bound)
+/// and, for a length (`bounded`), the count of characters and the rule's bounds. `field` names it
+/// (default: the rule's own field name; a request passes its path, e.g.
+/// "measures.first.observations").
+std::optional<Violation> find_text_violation(const TextRule& rule, std::string_view text,
+                                             std::string_view field = {});
 
 }  // namespace legtune

@@ -5,11 +5,12 @@
 #include <string>
 #include <string_view>
 
+#include "legtune/core/error.hpp"
 #include "legtune/fit/model_piece.hpp"
 
-// The five clinical tuning parameters of the paper's tuning interface, in clinical units as the clinician
-// sees them (% change from normative, degrees). This header's kParameters table is the single
-// source of truth for keys, units, bounds, defaults and help texts: the profile files, the
+// The five clinical tuning parameters of the paper's tuning interface, in clinical units as the
+// clinician sees them (% change from normative, degrees). This header's kParameters table is the
+// single source of truth for keys, units, bounds, defaults and help texts: the profile files, the
 // command line and the interface all read it. Conversion to SI (percent_to_scale, deg_to_rad in
 // core/units.hpp) happens where a parameter is applied to the training set.
 
@@ -52,8 +53,9 @@ struct ParameterInfo {
   fit::PieceSet dirties;
 };
 
-/// Bounds: ±50 % to +60 % for torques and stiffness, −10° to +30° for swing flexion, the paper's heuristic "safe but extreme" ranges; the ±60 separation rule from Reznick et al. (the interpolation
-/// between the two sit-stand scales misbehaves above 60 points of separation).
+/// Bounds: ±50 % to +60 % for torques and stiffness, −10° to +30° for swing flexion, the paper's
+/// heuristic "safe but extreme" ranges; the ±60 separation rule from Reznick et al. (the
+/// interpolation between the two sit-stand scales misbehaves above 60 points of separation).
 inline constexpr std::array<ParameterInfo, 5> kParameters{{
     {ParameterId::kStanceFlexionResistance, "stance_flexion_resistance_pct",
      "Stance flexion resistance", "%", -50.0, 60.0, 0.0,
@@ -108,18 +110,12 @@ inline double& value_of(ClinicalParameters& p, const ParameterInfo& info) {
   return p.*(info.member);
 }
 
-/// The first rule a set of values breaks, as data: the key at fault, its value and the interval it
-/// must lie in (the table's bounds, or for the separation rule the interval around
-/// sit_to_stand_pct), and the message validate() throws (without its `where` prefix).
-struct ParameterViolation {
-  std::string_view key;
-  double value = 0.0;
-  double lower = 0.0, upper = 0.0;
-  std::string message;  ///< "<key> = <value> is outside [<lower>, <upper>]", or the rule broken
-};
-
-/// nullopt when every value is finite, within its bounds and the separation rule holds.
-std::optional<ParameterViolation> find_violation(const ClinicalParameters& parameters);
+/// The first rule a set of values breaks, as data (core/error.hpp's Violation, always bounded):
+/// the key at fault, its value and the interval it must lie in (the table's bounds, or for the
+/// separation rule the interval around sit_to_stand_pct), and the message validate() throws
+/// (without its `where` prefix): "<key> = <value> is outside [<lower>, <upper>]", or the rule
+/// broken. nullopt when every value is finite, within its bounds and the separation rule holds.
+std::optional<Violation> find_violation(const ClinicalParameters& parameters);
 
 /// Throws legtune::Error naming `where`, the key, the value and the bound for the first value
 /// that is not finite, outside its bounds, or breaks the sit-stand separation rule.

@@ -34,11 +34,11 @@ struct Profile {
 /// in the interface, the terminal and the package manifest; kProfileNotesRule, free text), naming
 /// the field ("name" or "notes"), the value and the bound; nullopt when both hold. The one check of
 /// those rules: validate() and the tuning interface (before anything is recorded) use it.
-std::optional<TextViolation> find_text_violation(const Profile& profile);
+std::optional<Violation> find_text_violation(const Profile& profile);
 
 /// find_violation(parameters) plus the split rule: with split_sit_stand off, a stand_to_sit_pct
 /// that differs from sit_to_stand_pct is a violation whose interval is that one value.
-std::optional<ParameterViolation> find_violation(const Profile& profile);
+std::optional<Violation> find_violation(const Profile& profile);
 
 /// validate(parameters), the split rule, then the name and notes rules above: with split_sit_stand
 /// off, stand_to_sit_pct must equal sit_to_stand_pct. Throws legtune::Error naming `where`, the

@@ -52,7 +52,7 @@ class TuningSession {
   /// piece the data did not allow (a sit-stand parameter of a walking-only session): its key,
   /// value, the only value it may keep (its default, as lower = upper), and a message naming the
   /// missing activity, why it is missing and the fix. nullopt when every change can be fitted.
-  std::optional<ParameterViolation> find_unfitted(const ClinicalParameters& parameters) const;
+  std::optional<Violation> find_unfitted(const ClinicalParameters& parameters) const;
 
   const ClinicalParameters& parameters() const { return parameters_; }
   /// The current model (assembled by the last apply, or the baseline).

@@ -18,13 +18,13 @@
 
 namespace legtune::server {
 
+using nlohmann::json;
 using test::Client;
+using test::fresh_dir;
 using test::Id;
+using test::options_in;
 using test::Reply;
 using test::RunningServer;
-using test::fresh_dir;
-using test::options_in;
-using nlohmann::json;
 
 namespace {
 
@@ -196,6 +196,25 @@ TEST(ServerRecords, NumbersADoubleWouldRoundAndDuplicateKeysAreRefused) {
   const Reply twice = c.post_text(patient_path(id, "/generate"),
                                   R"({"parameters":{"push_off_pct":10,"push_off_pct":40}})");
   EXPECT_EQ(twice.status, 400) << twice.body.dump();
+  EXPECT_EQ(twice.body["field"], "parameters.push_off_pct") << twice.body.dump();
+  EXPECT_TRUE(c.get(patient_path(id, "/iterations")).body["iterations"].empty());
+  std::filesystem::remove_all(dir);
+}
+
+/// A key given twice is a 400 naming that key (field and message), at the top level too: never
+/// the last value (60, a valid push-off) silently taken.
+TEST(ServerRecords, ADuplicateKeyIsA400NamingTheKey) {
+  const auto dir = fresh_dir("records-duplicate");
+  RunningServer server(options_in(dir));
+  Client c = server.client();
+  const Id id = new_patient(c);
+  for (const std::string path : {"/generate", "/profiles"}) {
+    const Reply r = c.post_text(patient_path(id, path), R"({"push_off_pct":10,"push_off_pct":60})");
+    EXPECT_EQ(r.status, 400) << path << " " << r.body.dump();
+    EXPECT_EQ(r.body["field"], "push_off_pct") << path << " " << r.body.dump();
+    const std::string error = r.body["error"];
+    EXPECT_NE(error.find("push_off_pct: key appears twice"), std::string::npos) << error;
+  }
   EXPECT_TRUE(c.get(patient_path(id, "/iterations")).body["iterations"].empty());
   std::filesystem::remove_all(dir);
 }

@@ -103,7 +103,7 @@ TEST(Parameters, ViolationAsDataNamesKeyValueAndInterval) {
   p.push_off_pct = 61.0;
   auto v = find_violation(p);
   ASSERT_TRUE(v.has_value());
-  EXPECT_EQ(v->key, "push_off_pct");
+  EXPECT_EQ(v->field, "push_off_pct");
   EXPECT_EQ(v->value, 61.0);
   EXPECT_EQ(v->lower, -50.0);
   EXPECT_EQ(v->upper, 60.0);
@@ -115,7 +115,7 @@ TEST(Parameters, ViolationAsDataNamesKeyValueAndInterval) {
   p.stand_to_sit_pct = -21.0;
   v = find_violation(p);
   ASSERT_TRUE(v.has_value());
-  EXPECT_EQ(v->key, "stand_to_sit_pct");
+  EXPECT_EQ(v->field, "stand_to_sit_pct");
   EXPECT_EQ(v->value, -21.0);
   EXPECT_EQ(v->lower, -20.0);
   EXPECT_EQ(v->upper, 60.0);
@@ -125,7 +125,6 @@ TEST(Parameters, KeysText) {
   const std::string_view text = parameter_keys_text();
   for (const auto& info : kParameters) EXPECT_NE(text.find(info.key), std::string_view::npos);
 }
-
 
 TEST(Parameters, GroupIsTheActivityTheParameterTunes) {
   const std::pair<std::string_view, std::string_view> expected[] = {

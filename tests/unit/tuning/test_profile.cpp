@@ -37,7 +37,7 @@ TEST(Profile, SplitRuleViolationIsTheOneAllowedValue) {
   p.parameters.stand_to_sit_pct = 5.0;  // split off: must equal 10
   auto v = find_violation(p);
   ASSERT_TRUE(v.has_value());
-  EXPECT_EQ(v->key, "stand_to_sit_pct");
+  EXPECT_EQ(v->field, "stand_to_sit_pct");
   EXPECT_EQ(v->value, 5.0);
   EXPECT_EQ(v->lower, 10.0);
   EXPECT_EQ(v->upper, 10.0);
@@ -46,7 +46,7 @@ TEST(Profile, SplitRuleViolationIsTheOneAllowedValue) {
   p.parameters.push_off_pct = -51.0;  // the table's bounds come first
   v = find_violation(p);
   ASSERT_TRUE(v.has_value());
-  EXPECT_EQ(v->key, "push_off_pct");
+  EXPECT_EQ(v->field, "push_off_pct");
 }
 
 TEST(Profile, SetValueWithSplitOnChangesOnlyThatValue) {
@@ -170,7 +170,7 @@ TEST(ProfileFile, EveryValidationErrorNamesWhatIsWrong) {
   {
     json j = sample_json();
     j["parameters"]["push_off_pct"] = "50";
-    expect_load_error(j, {"push_off_pct", "a number", "string"});
+    expect_load_error(j, {"push_off_pct", "a number", "got \"50\""});  // quoted: a string
   }
   {
     json j = sample_json();
