@@ -65,22 +65,26 @@ else()
   target_link_libraries(legtune_control INTERFACE legtune_core)
 endif()
 
-# legtune_package: the controller package (model.bin + manifest.json) and the checked JSON reader
-# it uses: control + nlohmann-json (header-only) and nothing else, so the leg's shared library can
-# check a package's manifest without Eigen, fmt or matio.
+# legtune_package: the leg's boundary (src/package): the controller package (model.bin +
+# manifest.json), device settings files and the checked JSON reader they use: control +
+# nlohmann-json (header-only) and nothing else, so the leg's shared library can check a package's
+# manifest without Eigen, fmt or matio (scripts/check-includes keeps tuning out of the folder).
+# The built-in device settings, generated from devices/open_source_leg.json, are the legtune
+# library's: the leg never needs them.
 set(LEGTUNE_PACKAGE_SOURCES
-  src/io/controller_package.cpp src/io/device_settings_file.cpp src/io/json_input.cpp)
+  src/package/controller_package.cpp src/package/device_settings_file.cpp src/package/json_input.cpp)
 add_library(legtune_package STATIC ${LEGTUNE_PACKAGE_SOURCES})
 target_link_libraries(legtune_package PUBLIC legtune_control nlohmann_json::nlohmann_json
   PRIVATE legtune_warnings)
 
-# legtune: everything else (data, analysis, fit, tuning, io, assess).
+# legtune: everything else (data, analysis, fit, tuning, io, assess, the built-in device settings).
 file(GLOB_RECURSE LEGTUNE_SOURCES CONFIGURE_DEPENDS
-  src/data/*.cpp src/plot/*.cpp src/analysis/*.cpp src/qp/*.cpp src/fit/*.cpp src/tuning/*.cpp src/io/*.cpp src/assess/*.cpp)
+  src/data/*.cpp src/plot/*.cpp src/analysis/*.cpp src/qp/*.cpp src/fit/*.cpp src/tuning/*.cpp src/io/*.cpp src/assess/*.cpp
+  src/package/*.cpp)
 list(TRANSFORM LEGTUNE_PACKAGE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 list(REMOVE_ITEM LEGTUNE_SOURCES ${LEGTUNE_PACKAGE_SOURCES})
 # The Open-Source Leg's device settings (devices/open_source_leg.json), built into the library:
-# io/builtin_device_settings.hpp.
+# package/builtin_device_settings.hpp.
 set(LEGTUNE_OSL_SETTINGS_FILE ${CMAKE_CURRENT_SOURCE_DIR}/devices/open_source_leg.json)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${LEGTUNE_OSL_SETTINGS_FILE})
 file(READ ${LEGTUNE_OSL_SETTINGS_FILE} LEGTUNE_OSL_SETTINGS_JSON)

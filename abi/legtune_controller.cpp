@@ -15,8 +15,8 @@
 #include "legtune/control/model_binary.hpp"
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/units.hpp"
-#include "legtune/io/controller_package.hpp"
-#include "legtune/io/json_input.hpp"
+#include "legtune/package/controller_package.hpp"
+#include "legtune/package/json_input.hpp"
 
 namespace {
 
@@ -77,14 +77,14 @@ int32_t load_locked(Library& lib, const char* path) {
   std::filesystem::path file = path;
   std::error_code ec;
   const bool package_dir = std::filesystem::is_directory(file, ec);
-  if (package_dir) file /= io::kPackageModelFile;
+  if (package_dir) file /= package::kPackageModelFile;
   // model.bin and the manifest beside it read as one (through one handle on the directory): a
   // hot reload during an export never sees the two files of different exports.
   std::vector<std::uint8_t> bytes;
-  io::PackageFiles files;
+  package::PackageFiles files;
   try {
     const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : ".";
-    files = io::read_package_files(dir, file.filename().string(), /*manifest_required=*/false);
+    files = package::read_package_files(dir, file.filename().string(), /*manifest_required=*/false);
     bytes.assign(files.model.begin(), files.model.end());
   } catch (const std::exception& e) {
     lib.last_error = e.what();
@@ -103,15 +103,15 @@ int32_t load_locked(Library& lib, const char* path) {
   // The manifest is what the clinic saw and signed off (mass, limits): a package whose manifest
   // promises something else than model.bin holds is not loaded. A bare model.bin (firmware) has
   // only its own header and CRC; one inside a package directory is always checked.
-  const std::filesystem::path manifest = file.parent_path() / io::kPackageManifestFile;
+  const std::filesystem::path manifest = file.parent_path() / package::kPackageManifestFile;
   if (package_dir && !files.manifest) {
     lib.last_error = manifest.string() + ": cannot read " +
-                     std::string(io::kPackageManifestFileKind.name) + ": the package has none";
+                     std::string(package::kPackageManifestFileKind.name) + ": the package has none";
     return LEGTUNE_ERROR_CORRUPT;
   }
   if (files.manifest) {
     try {
-      io::verify_package_manifest(io::parse_json(*files.manifest, manifest.string()), *model,
+      package::verify_package_manifest(package::parse_json(*files.manifest, manifest.string()), *model,
                                   r.payload_crc32, bytes.size(), manifest.string());
     } catch (const std::exception& e) {
       lib.last_error = e.what();

@@ -15,8 +15,8 @@
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/units.hpp"
 #include "legtune/data/load.hpp"
-#include "legtune/io/builtin_device_settings.hpp"
-#include "legtune/io/controller_package.hpp"
+#include "legtune/package/builtin_device_settings.hpp"
+#include "legtune/package/controller_package.hpp"
 #include "legtune/io/model_file.hpp"
 #include "legtune/io/profile_file.hpp"
 #include "legtune/tuning/presets.hpp"
@@ -38,16 +38,16 @@ void save_and_export(const tuning::TuningSession& session, const tuning::Profile
 
   // Compiling validates again with the user's mass and the device settings (limits, thresholds):
   // the leg never receives a model that failed validation. These are the Open-Source Leg's
-  // (devices/open_source_leg.json); for other hardware, io::load_device_settings(your file).
-  const control::DeviceSettings& device = io::open_source_leg_device_settings();
+  // (devices/open_source_leg.json); for other hardware, package::load_device_settings(your file).
+  const control::DeviceSettings& device = package::open_source_leg_device_settings();
   auto compiled = std::make_unique<control::ControllerModel>(
       control::compile_controller_model(file.model, mass_kg, device));
-  io::PackageInfo info;
+  package::PackageInfo info;
   info.profile = profile.name;
-  const io::PackageSummary s =
-      io::write_controller_package(dir / name, *compiled, info, /*with_c_source=*/false);
+  const package::PackageSummary s =
+      package::write_controller_package(dir / name, *compiled, info, /*with_c_source=*/false);
   std::printf("exported %s: %zu bytes, CRC-32 %s\n", s.dir.c_str(), s.model_bytes,
-              io::crc32_hex(s.model_crc32).c_str());
+              package::crc32_hex(s.model_crc32).c_str());
 }
 
 /// One walking trial as the leg's logger would record it at 200 Hz, in the Open-Source Leg's

@@ -6,7 +6,7 @@
 #include "legtune/assess/plot_data.hpp"
 #include "legtune/data/load.hpp"
 #include "legtune/data/synthetic.hpp"
-#include "legtune/io/builtin_device_settings.hpp"
+#include "legtune/package/builtin_device_settings.hpp"
 #include "legtune/io/model_file.hpp"
 
 namespace legtune::server {
@@ -33,7 +33,7 @@ std::string_view to_string(Baseline::State state) {
 
 assess::AssessSettings plot_settings() {
   assess::AssessSettings s;
-  s.device = io::open_source_leg_device_settings();
+  s.device = package::open_source_leg_device_settings();
   return s;
 }
 

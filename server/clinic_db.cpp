@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "legtune/core/error.hpp"
-#include "legtune/io/json_input.hpp"
+#include "legtune/package/json_input.hpp"
 #include "legtune/io/model_file.hpp"
 #include "legtune/io/profile_file.hpp"
 
@@ -102,7 +102,7 @@ std::string profile_text(const tuning::Profile& profile) {
 }
 
 tuning::Profile profile_of(const std::string& text) {
-  return io::profile_from_json(io::parse_json(text, "clinic records"), "clinic records");
+  return io::profile_from_json(package::parse_json(text, "clinic records"), "clinic records");
 }
 
 IterationKind iteration_kind(const std::string& text) {

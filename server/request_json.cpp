@@ -4,7 +4,7 @@
 
 #include "http_error.hpp"
 #include "legtune/core/error.hpp"
-#include "legtune/io/json_input.hpp"
+#include "legtune/package/json_input.hpp"
 
 namespace legtune::server {
 
@@ -22,7 +22,7 @@ auto read(const json& object, std::string_view prefix, Read read_member) {
   try {
     std::string_view path = prefix;
     if (path.ends_with('.')) path.remove_suffix(1);
-    return read_member(io::FieldReader(object, "", std::string(path), true));
+    return read_member(package::FieldReader(object, "", std::string(path), true));
   } catch (const ViolationError& e) {
     throw_violation(e.violation());
   }
@@ -45,7 +45,7 @@ json parse_body(const std::string& body) {
   // when the text is at fault).
   json j;
   try {
-    j = io::parse_json(body, "body", io::JsonLimits{kMaxDepth});
+    j = package::parse_json(body, "body", package::JsonLimits{kMaxDepth});
   } catch (const ViolationError& e) {
     // The reader's message may quote the input near the error, possibly cut inside a character.
     const std::string& field = e.violation().field;
@@ -58,13 +58,13 @@ json parse_body(const std::string& body) {
 
 void require_known_keys(const json& object, std::initializer_list<std::string_view> allowed,
                         std::string_view prefix) {
-  read(object, prefix, [&](const io::FieldReader& r) { r.known_keys(allowed); });
+  read(object, prefix, [&](const package::FieldReader& r) { r.known_keys(allowed); });
 }
 
 std::optional<std::string> text_field(const json& object, const TextRule& rule, bool required,
                                       std::string_view prefix, std::string_view key) {
   const std::string_view k = key.empty() ? rule.field : key;
-  return read(object, prefix, [&](const io::FieldReader& r) {
+  return read(object, prefix, [&](const package::FieldReader& r) {
     return required ? r.text(k, rule) : r.optional_text(k, rule);
   });
 }
@@ -77,7 +77,7 @@ std::optional<std::string> word_field(const json& object, std::string_view key, 
 
 std::optional<double> number_field(const json& object, std::string_view key, bool required,
                                    std::string_view prefix) {
-  return read(object, prefix, [&](const io::FieldReader& r) {
+  return read(object, prefix, [&](const package::FieldReader& r) {
     return required ? r.number(key) : r.optional_number(key);
   });
 }
@@ -86,13 +86,13 @@ std::optional<long long> integer_field(const json& object, std::string_view key,
                                        std::string_view prefix) {
   constexpr long long lo = std::numeric_limits<long long>::min();
   constexpr long long hi = std::numeric_limits<long long>::max();
-  return read(object, prefix, [&](const io::FieldReader& r) {
+  return read(object, prefix, [&](const package::FieldReader& r) {
     return required ? r.integer(key, lo, hi) : r.optional_integer(key, lo, hi);
   });
 }
 
 std::optional<bool> bool_field(const json& object, std::string_view key, std::string_view prefix) {
-  return read(object, prefix, [&](const io::FieldReader& r) { return r.optional_boolean(key); });
+  return read(object, prefix, [&](const package::FieldReader& r) { return r.optional_boolean(key); });
 }
 
 void require_in_range(std::string_view field, double value, double lower, double upper) {

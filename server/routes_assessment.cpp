@@ -6,7 +6,7 @@
 
 #include "http_error.hpp"
 #include "legtune/assess/blinded_trials.hpp"
-#include "legtune/io/json_input.hpp"
+#include "legtune/package/json_input.hpp"
 #include "legtune/io/model_file.hpp"
 #include "request_json.hpp"
 #include "routes.hpp"
@@ -47,7 +47,7 @@ assess::TrialOrder order_of(const std::string& text) {
 }
 
 json measures_of(const TrialRecord& t) {
-  return io::parse_json(t.measures_json, "clinic records");
+  return package::parse_json(t.measures_json, "clinic records");
 }
 
 assess::OutcomeMeasures outcome_of(const json& m) {
@@ -112,7 +112,7 @@ json trial_json(const TrialRecord& t, bool revealed, const std::vector<ExportRec
          {"preference", t.preference.empty() ? json(nullptr) : json(t.preference)},
          {"recorded_utc", t.recorded_utc.empty() ? json(nullptr) : json(t.recorded_utc)},
          {"measures", measures_of(t)},
-         {"corrections", io::parse_json(t.corrections_json, "clinic records")}};
+         {"corrections", package::parse_json(t.corrections_json, "clinic records")}};
   const auto exported = presentation_exports(exports, assessment_id, t.index);
   for (std::size_t p = 0; p < 2; ++p) {
     json presentation{{"name", trial_name(t.index, p)},
@@ -265,7 +265,7 @@ void keep_correction(TrialRecord& trial, bool replace) {
                     {"field", "replace"},
                     {"recorded_utc", trial.recorded_utc}});
   }
-  json corrections = io::parse_json(trial.corrections_json, "clinic records");
+  json corrections = package::parse_json(trial.corrections_json, "clinic records");
   corrections.push_back({{"preference", trial.preference},
                          {"measures", measures_of(trial)},
                          {"recorded_utc", trial.recorded_utc},

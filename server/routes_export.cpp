@@ -1,7 +1,7 @@
 #include "http_error.hpp"
 #include "legtune/control/controller_model.hpp"
-#include "legtune/io/builtin_device_settings.hpp"
-#include "legtune/io/controller_package.hpp"
+#include "legtune/package/builtin_device_settings.hpp"
+#include "legtune/package/controller_package.hpp"
 #include "legtune/io/model_file.hpp"
 #include "request_json.hpp"
 #include "routes.hpp"
@@ -21,15 +21,15 @@ ExportRecord write_patient_package(ApiContext& ctx, const PatientRecord& patient
   const std::filesystem::path dir = ctx.export_dir / ("patient-" + std::to_string(patient.id));
   const auto compiled =
       std::make_unique<control::ControllerModel>(control::compile_controller_model(
-          session.model(), patient.mass_kg, io::open_source_leg_device_settings()));
-  io::PackageInfo info;
+          session.model(), patient.mass_kg, package::open_source_leg_device_settings()));
+  package::PackageInfo info;
   info.profile = profile_name;
   info.created_utc = io::utc_now_iso8601();
-  const io::PackageSummary summary =
-      io::write_controller_package(dir, *compiled, info, /*with_c_source=*/false);
+  const package::PackageSummary summary =
+      package::write_controller_package(dir, *compiled, info, /*with_c_source=*/false);
   ExportRecord record;
   record.path = std::filesystem::absolute(summary.dir).lexically_normal().string();
-  record.crc32 = io::crc32_hex(summary.model_crc32);
+  record.crc32 = package::crc32_hex(summary.model_crc32);
   record.created_utc = info.created_utc;
   record.kind = kind;
   record.revision = revision;

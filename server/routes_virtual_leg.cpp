@@ -6,8 +6,8 @@
 
 #include "http_error.hpp"
 #include "legtune/control/controller_model.hpp"
-#include "legtune/io/builtin_device_settings.hpp"
-#include "legtune/io/controller_package.hpp"
+#include "legtune/package/builtin_device_settings.hpp"
+#include "legtune/package/controller_package.hpp"
 #include "legtune/sim/simulation.hpp"
 #include "request_json.hpp"
 #include "routes.hpp"
@@ -39,10 +39,10 @@ std::filesystem::path write_scratch_package(const std::filesystem::path& dir,
                                             const GaitModel& model, double mass_kg,
                                             const std::string& name) {
   const auto compiled = std::make_unique<control::ControllerModel>(
-      control::compile_controller_model(model, mass_kg, io::open_source_leg_device_settings()));
-  io::PackageInfo info;
+      control::compile_controller_model(model, mass_kg, package::open_source_leg_device_settings()));
+  package::PackageInfo info;
   info.profile = name;
-  io::write_controller_package(dir / name, *compiled, info, /*with_c_source=*/false);
+  package::write_controller_package(dir / name, *compiled, info, /*with_c_source=*/false);
   return dir / name;
 }
 

@@ -2,7 +2,7 @@
 
 #include "http_error.hpp"
 #include "legtune/io/fit_json.hpp"
-#include "legtune/io/json_input.hpp"
+#include "legtune/package/json_input.hpp"
 #include "legtune/tuning/presets.hpp"
 #include "request_json.hpp"
 
@@ -45,7 +45,7 @@ json preset_label(const IterationRecord& r) {
 }
 
 json iteration_json(const IterationRecord& r) {
-  json fit = io::parse_json(r.fit_json, "clinic records");
+  json fit = package::parse_json(r.fit_json, "clinic records");
   return {{"revision", r.revision},
           {"kind", to_string(r.kind)},
           {"created_utc", r.created_utc},

@@ -10,8 +10,8 @@
 #include "legtune/core/error.hpp"
 #include "legtune/data/load.hpp"
 #include "legtune/data/synthetic.hpp"
-#include "legtune/io/builtin_device_settings.hpp"
-#include "legtune/io/device_settings_file.hpp"
+#include "legtune/package/builtin_device_settings.hpp"
+#include "legtune/package/device_settings_file.hpp"
 #include "legtune/io/model_file.hpp"
 
 namespace legtune::cli {
@@ -82,8 +82,8 @@ void run_assess(const AssessOptions& o) {
   }
   assess::AssessSettings settings;
   settings.user_mass_kg = o.mass_kg;
-  const control::DeviceSettings& osl = io::open_source_leg_device_settings();
-  settings.device = o.device.empty() ? osl : io::load_device_settings(o.device, osl);
+  const control::DeviceSettings& osl = package::open_source_leg_device_settings();
+  settings.device = o.device.empty() ? osl : package::load_device_settings(o.device, osl);
   const assess::OpenLoopRun ra = assess::run_open_loop(a.model, reference, settings);
   const assess::OpenLoopRun rb = assess::run_open_loop(b.model, reference, settings);
   const assess::Assessment s = assess::compare(ra, rb);

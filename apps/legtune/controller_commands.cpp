@@ -11,9 +11,9 @@
 #include "legtune/core/error.hpp"
 #include "legtune/data/load.hpp"
 #include "legtune/data/synthetic.hpp"
-#include "legtune/io/builtin_device_settings.hpp"
-#include "legtune/io/controller_package.hpp"
-#include "legtune/io/device_settings_file.hpp"
+#include "legtune/package/builtin_device_settings.hpp"
+#include "legtune/package/controller_package.hpp"
+#include "legtune/package/device_settings_file.hpp"
 #include "legtune/io/model_file.hpp"
 
 namespace legtune::cli {
@@ -56,13 +56,13 @@ void register_check(CLI::App* controller) {
   check->add_option("DIR", o->dir, "package directory")->required();
   check->add_flag("--json", o->json, "print the manifest as JSON");
   check->callback([o] {
-    const io::LoadedPackage p = io::read_controller_package(o->dir);
+    const package::LoadedPackage p = package::read_controller_package(o->dir);
     if (o->json) {
       nlohmann::json j = p.summary.manifest;
       j["check"] = "ok";
       std::cout << j.dump(2) << "\n";
     } else {
-      std::cout << io::describe_package(p);
+      std::cout << package::describe_package(p);
     }
   });
 }
@@ -97,20 +97,20 @@ void register_export(CLI::App& app) {
                   "docs/controller.md)");
   cmd->callback([o] {
     const io::ModelFile file = io::load_model_file(o->model);
-    const control::DeviceSettings& osl = io::open_source_leg_device_settings();
+    const control::DeviceSettings& osl = package::open_source_leg_device_settings();
     const control::DeviceSettings device =
-        o->device.empty() ? osl : io::load_device_settings(o->device, osl);
+        o->device.empty() ? osl : package::load_device_settings(o->device, osl);
     // Validates: sizes within the controller's fixed maxima, values, device settings, mass.
     const auto compiled = std::make_unique<control::ControllerModel>(
         control::compile_controller_model(file.model, o->mass_kg, device));
-    io::PackageInfo info;
+    package::PackageInfo info;
     info.profile = profile_name(file);
     info.source_model = o->model;
-    const io::PackageSummary s = io::write_controller_package(o->out, *compiled, info, o->c_source);
-    std::cout << "wrote " << s.dir.string() << ": " << io::kPackageModelFile << " ("
-              << s.model_bytes << " bytes, CRC-32 " << io::crc32_hex(s.model_crc32) << "), "
-              << io::kPackageManifestFile
-              << (o->c_source ? std::string(", ") + io::kPackageCSourceFile : std::string())
+    const package::PackageSummary s = package::write_controller_package(o->out, *compiled, info, o->c_source);
+    std::cout << "wrote " << s.dir.string() << ": " << package::kPackageModelFile << " ("
+              << s.model_bytes << " bytes, CRC-32 " << package::crc32_hex(s.model_crc32) << "), "
+              << package::kPackageManifestFile
+              << (o->c_source ? std::string(", ") + package::kPackageCSourceFile : std::string())
               << "\n";
   });
 }
@@ -170,7 +170,7 @@ void print_replay_report(const assess::ReplayReport& report, const std::string& 
 
 void run_replay(const ReplayOptions& o) {
   const Task trace_task = parse_task_option("--trace-task", o.trace_task);  // checked before anything runs
-  const io::LoadedPackage p = io::read_controller_package(o.package);
+  const package::LoadedPackage p = package::read_controller_package(o.package);
   if (!p.model->activities.walking) {
     throw Error("replay: " + o.package +
                 " has no walking model (activities.walking = false: "
@@ -186,7 +186,7 @@ void run_replay(const ReplayOptions& o) {
   const assess::ReplayReport report = assess::replay_dataset(*controller, data, subject, settings);
   nlohmann::json j = assess::to_json(report);
   j["package"] = o.package;
-  j["model_crc32"] = io::crc32_hex(p.summary.model_crc32);
+  j["model_crc32"] = package::crc32_hex(p.summary.model_crc32);
   j["data"] = data.source();
   if (data.synthetic()) j["data_label"] = kSyntheticLabel;
   if (!o.trace_out.empty()) {

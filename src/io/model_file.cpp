@@ -10,12 +10,15 @@
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
 #include "legtune/core/model_check.hpp"
-#include "legtune/io/json_input.hpp"
+#include "legtune/package/json_input.hpp"
 
 namespace legtune::io {
 namespace {
 
 using nlohmann::json;
+using package::FieldReader;
+using package::json_excerpt;
+using package::parse_json;
 constexpr const char* kChecksumKey = "checksum_fnv1a64";
 
 /// A string member that must be `expected`.

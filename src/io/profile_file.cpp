@@ -6,13 +6,15 @@
 
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
-#include "legtune/io/json_input.hpp"
+#include "legtune/package/json_input.hpp"
 
 namespace legtune::io {
 
 namespace {
 
 using nlohmann::json;
+using package::FieldReader;
+using package::load_json_file;
 using tuning::kParameters;
 using tuning::Profile;
 

@@ -6,7 +6,7 @@
 #include "engine.hpp"
 #include "leg_library.hpp"
 #include "legtune/core/units.hpp"
-#include "legtune/io/controller_package.hpp"
+#include "legtune/package/controller_package.hpp"
 
 namespace legtune::sim {
 
@@ -189,7 +189,7 @@ void Flags::raise(const std::string& flag) {
 VirtualLeg::VirtualLeg(LegPlant plant, std::filesystem::path package)
     : plant_(std::move(plant)),
       package_(std::move(package)),
-      model_(io::read_controller_package(package_).model) {}
+      model_(package::read_controller_package(package_).model) {}
 
 VirtualLeg::~VirtualLeg() = default;
 

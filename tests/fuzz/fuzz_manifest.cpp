@@ -8,8 +8,8 @@
 
 #include "fuzz_support.hpp"
 #include "legtune/control/model_binary.hpp"
-#include "legtune/io/controller_package.hpp"
-#include "legtune/io/json_input.hpp"
+#include "legtune/package/controller_package.hpp"
+#include "legtune/package/json_input.hpp"
 #include "legtune/core/atomic_file.hpp"
 
 namespace {
@@ -37,8 +37,8 @@ struct SeedPackage {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const SeedPackage seed;
   legtune::fuzz::expect_only_errors([&] {
-    legtune::io::verify_package_manifest(
-        legtune::io::parse_json(legtune::fuzz::as_text(data, size), "fuzz"), *seed.model,
+    legtune::package::verify_package_manifest(
+        legtune::package::parse_json(legtune::fuzz::as_text(data, size), "fuzz"), *seed.model,
         seed.crc, seed.bytes, "fuzz");
   });
   return 0;

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "legtune/io/json_input.hpp"
+#include "legtune/package/json_input.hpp"
 #include "legtune/io/model_file.hpp"
 
 namespace {
@@ -32,7 +32,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   legtune::fuzz::expect_only_errors([&] {
     // parse_model_file starts with this very call: text that is not JSON stops both here, so it
     // is parsed once, not twice (the parse is most of an execution's time).
-    json j = legtune::io::parse_json(text, "fuzz");
+    json j = legtune::package::parse_json(text, "fuzz");
     legtune::fuzz::expect_only_errors([&] { (void)legtune::io::parse_model_file(text, "fuzz"); });
     if (!j.is_object()) return;
     j.erase("checksum_fnv1a64");

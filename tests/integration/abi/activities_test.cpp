@@ -9,7 +9,7 @@
 #include "legtune/control/controller_model.hpp"
 #include "legtune/data/synthetic.hpp"
 #include "legtune/fit/model_fit.hpp"
-#include "legtune/io/controller_package.hpp"
+#include "legtune/package/controller_package.hpp"
 #include "legtune_controller.h"
 #include "support/temp_dir.hpp"
 
@@ -48,7 +48,7 @@ struct Package {
   test::TempDir dir;
   std::filesystem::path path = dir / "pkg";
   explicit Package(const GaitModel& g) {
-    io::write_controller_package(path, control::compile_controller_model(g, 80.0), {}, false);
+    package::write_controller_package(path, control::compile_controller_model(g, 80.0), {}, false);
   }
 };
 

@@ -22,11 +22,11 @@
 #include "legtune/control/model_binary.hpp"
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/units.hpp"
-#include "legtune/io/controller_package.hpp"
+#include "legtune/package/controller_package.hpp"
 #include "legtune_controller.h"
 #include "support/temp_dir.hpp"
 #include "unit/control/simple_walker.hpp"
-#include "unit/control/test_models.hpp"
+#include "support/test_models.hpp"
 
 namespace legtune {
 namespace {
@@ -66,7 +66,7 @@ struct Leg {
   Leg() {
     model = std::make_unique<control::ControllerModel>(test::make_controller_model());
     model->user_mass_kg = 80.0;
-    io::write_controller_package(pkg, *model, {}, false);
+    package::write_controller_package(pkg, *model, {}, false);
     EXPECT_EQ(legtune_load_model(pkg.c_str()), LEGTUNE_OK) << legtune_last_error();
   }
   ~Leg() { legtune_terminate(); }
@@ -206,7 +206,7 @@ TEST(AbiFaults, HotReloadDuringBackToBackExportsNeverSeesTwoExportsMixed) {
     control::ControllerModel m = *leg.model;
     for (int i = 0; i < 2000 && !done; ++i) {
       m.user_mass_kg = i % 2 == 0 ? 90.0 : 80.0;
-      io::write_controller_package(leg.pkg, m, {}, false);
+      package::write_controller_package(leg.pkg, m, {}, false);
       ++exports;
     }
   });
@@ -246,8 +246,8 @@ TEST(AbiFaults, CorruptPackagesOfferedForHotReloadAreRefusedAndTheModelKeepsRunn
   };
   // What a damaged or hostile package can look like.
   const fs::path bad = leg.dir / "bad";
-  const std::string bin = read_file(leg.pkg / io::kPackageModelFile);
-  const std::string manifest = read_file(leg.pkg / io::kPackageManifestFile);
+  const std::string bin = read_file(leg.pkg / package::kPackageModelFile);
+  const std::string manifest = read_file(leg.pkg / package::kPackageManifestFile);
   struct Offer {
     std::string what;
     std::function<void()> make;
@@ -256,8 +256,8 @@ TEST(AbiFaults, CorruptPackagesOfferedForHotReloadAreRefusedAndTheModelKeepsRunn
   auto package = [&](const std::string& b, const std::string& m) {
     fs::remove_all(bad);
     fs::create_directories(bad);
-    write_file_atomically(bad / io::kPackageModelFile, b);
-    if (!m.empty()) write_file_atomically(bad / io::kPackageManifestFile, m);
+    write_file_atomically(bad / package::kPackageModelFile, b);
+    if (!m.empty()) write_file_atomically(bad / package::kPackageManifestFile, m);
   };
   std::string flipped = bin, reserved = bin, truncated = bin.substr(0, bin.size() - 8);
   flipped[bin.size() / 2] = static_cast<char>(flipped[bin.size() / 2] ^ 0x20);
@@ -277,7 +277,7 @@ TEST(AbiFaults, CorruptPackagesOfferedForHotReloadAreRefusedAndTheModelKeepsRunn
        [&] {
          fs::remove_all(bad);
          fs::create_directories(bad);
-         ::mkfifo((bad / io::kPackageModelFile).c_str(), 0600);
+         ::mkfifo((bad / package::kPackageModelFile).c_str(), 0600);
        },
        LEGTUNE_ERROR_READ},
   };

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../../support/cli.hpp"
-#include "../../unit/control/test_models.hpp"
+#include "support/test_models.hpp"
 #include "legtune/control/model_binary.hpp"
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"

@@ -7,17 +7,17 @@
 #include <memory>
 #include <regex>
 
-#include "../../unit/control/test_models.hpp"
+#include "support/test_models.hpp"
 #include "legtune/control/model_binary.hpp"
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
-#include "legtune/io/builtin_device_settings.hpp"
-#include "legtune/io/controller_package.hpp"
-#include "legtune/io/device_settings_file.hpp"
+#include "legtune/package/builtin_device_settings.hpp"
+#include "legtune/package/controller_package.hpp"
+#include "legtune/package/device_settings_file.hpp"
 #include "legtune/io/model_file.hpp"
 
-namespace legtune::io {
+namespace legtune::package {
 namespace {
 
 namespace fs = std::filesystem;
@@ -150,19 +150,19 @@ TEST(AbiExample, WritesPackageAndReplayTrace) {
 }
 
 }  // namespace
-}  // namespace legtune::io
+}  // namespace legtune::package
 
-namespace legtune::io {
+namespace legtune::package {
 namespace {
 
 TEST(ExportCli, WritesAPackageFromAModelFileAndRefusesInvalidOnes) {
   const fs::path dir = fresh_dir("export");
   fs::create_directories(dir);
-  ModelFile file;
+  io::ModelFile file;
   file.model = test::make_gait_model();
   file.profile = {{"name", "stiffer-knee"}};
-  file.created_utc = utc_now_iso8601();
-  save_model_file(dir / "model.json", file);
+  file.created_utc = io::utc_now_iso8601();
+  io::save_model_file(dir / "model.json", file);
   const std::string cli = LEGTUNE_CLI_PATH;
   const std::string model = (dir / "model.json").string();
   ASSERT_EQ(run(cli + " export --model " + model + " --out " + (dir / "pkg").string() +
@@ -192,9 +192,9 @@ TEST(ExportCli, WritesAPackageFromAModelFileAndRefusesInvalidOnes) {
 }
 
 }  // namespace
-}  // namespace legtune::io
+}  // namespace legtune::package
 
-namespace legtune::io {
+namespace legtune::package {
 namespace {
 
 TEST(DeviceSettingsFile, ManifestSectionRoundTripsAndPartialFilesKeepDefaults) {
@@ -258,10 +258,10 @@ TEST(DeviceSettingsFile, TheOpenSourceLegsFileSetsEveryKeyAndIsTheBuiltInOne) {
 TEST(ExportCli, WithoutADeviceFileThePackageCarriesTheOpenSourceLegsSettings) {
   const fs::path dir = fresh_dir("export_osl");
   fs::create_directories(dir);
-  ModelFile file;
+  io::ModelFile file;
   file.model = test::make_gait_model();
-  file.created_utc = utc_now_iso8601();
-  save_model_file(dir / "model.json", file);
+  file.created_utc = io::utc_now_iso8601();
+  io::save_model_file(dir / "model.json", file);
   write_file_atomically(dir / "device.json", R"({"knee": {"torque_limit_Nm": 90}})");
   const std::string base =
       std::string(LEGTUNE_CLI_PATH) + " export --model " + (dir / "model.json").string();
@@ -293,10 +293,10 @@ TEST(ExportCli, WithoutADeviceFileThePackageCarriesTheOpenSourceLegsSettings) {
 TEST(ExportCli, DeviceSettingsFileSetsTheLimitsAndIsValidated) {
   const fs::path dir = fresh_dir("export_device");
   fs::create_directories(dir);
-  ModelFile file;
+  io::ModelFile file;
   file.model = test::make_gait_model();
-  file.created_utc = utc_now_iso8601();
-  save_model_file(dir / "model.json", file);
+  file.created_utc = io::utc_now_iso8601();
+  io::save_model_file(dir / "model.json", file);
   write_file_atomically(dir / "device.json",
                         R"({"knee": {"torque_limit_Nm": 90}, "load_on_N": 100})");
   const std::string cli = LEGTUNE_CLI_PATH;
@@ -320,4 +320,4 @@ TEST(ExportCli, DeviceSettingsFileSetsTheLimitsAndIsValidated) {
 }
 
 }  // namespace
-}  // namespace legtune::io
+}  // namespace legtune::package

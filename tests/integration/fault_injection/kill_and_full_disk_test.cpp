@@ -18,7 +18,7 @@
 
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
-#include "legtune/io/controller_package.hpp"
+#include "legtune/package/controller_package.hpp"
 #include "legtune/io/model_file.hpp"
 #include "legtune/io/profile_file.hpp"
 #include "support/temp_dir.hpp"
@@ -178,8 +178,8 @@ TEST(FaultInjection, KilledExportLeavesTheOldOrTheNewPackage) {
   const int runs = kill_at_random_moments(
       {.min = 30, .max = 300, .budget = std::chrono::seconds(12)}, err, args,
       [&](int i) {
-        io::LoadedPackage p;
-        ASSERT_NO_THROW(p = io::read_controller_package(pkg)) << "run " << i;
+        package::LoadedPackage p;
+        ASSERT_NO_THROW(p = package::read_controller_package(pkg)) << "run " << i;
         const double mass = p.model->user_mass_kg;
         EXPECT_TRUE(mass == 70.0 || mass == 80.0) << mass;
         completed += mass == (i % 2 ? 80.0 : 70.0);
@@ -250,7 +250,7 @@ TEST(FaultInjection, FullDiskDuringSaveIsAClearErrorAndKeepsTheOldFile) {
   EXPECT_EQ(exported.exit_code, 1);
   EXPECT_NE(exported.stderr_text.find("File too large"), std::string::npos) << exported.stderr_text;
   EXPECT_EQ(read_file(pkg / "model.bin"), bin_before);
-  EXPECT_EQ(io::read_controller_package(pkg).model->user_mass_kg, 75.0);
+  EXPECT_EQ(package::read_controller_package(pkg).model->user_mass_kg, 75.0);
   EXPECT_EQ(all_entries(dir.path()), 4u) << "p.json, model.json, pkg, .err and nothing else";
 }
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "api_client.hpp"
-#include "legtune/io/controller_package.hpp"
+#include "legtune/package/controller_package.hpp"
 #include "legtune/tuning/parameters.hpp"
 #include "legtune/tuning/presets.hpp"
 
@@ -253,7 +253,7 @@ TEST(ServerApi, PreviewIsARealRefitThatIsNotRecorded) {
   const Reply export_before = c.post(patient_path(id, "/export"), json::object());
   ASSERT_EQ(export_before.status, 200) << export_before.body.dump();
   const auto knee_stiffness_before =
-      io::read_controller_package(export_before.body["path"].get<std::string>()).model->stance[0].stiffness;
+      package::read_controller_package(export_before.body["path"].get<std::string>()).model->stance[0].stiffness;
   const Reply preview = c.post(patient_path(id, "/preview"),
                                {{"parameters", {{"stance_flexion_resistance_pct", 40}}}});
   ASSERT_EQ(preview.status, 200) << preview.body.dump();
@@ -265,11 +265,11 @@ TEST(ServerApi, PreviewIsARealRefitThatIsNotRecorded) {
   // stiffness equals the first export's (to refit round-off; warm starts differ) and differs from
   // the previewed model's.
   const Reply export_after = c.post(patient_path(id, "/export"), json::object());
-  const io::LoadedPackage after = io::read_controller_package(export_after.body["path"].get<std::string>());
+  const package::LoadedPackage after = package::read_controller_package(export_after.body["path"].get<std::string>());
   c.post(patient_path(id, "/generate"), {{"parameters", {{"stance_flexion_resistance_pct", 40}}}});
   const Reply export_previewed = c.post(patient_path(id, "/export"), json::object());
-  const io::LoadedPackage previewed =
-      io::read_controller_package(export_previewed.body["path"].get<std::string>());
+  const package::LoadedPackage previewed =
+      package::read_controller_package(export_previewed.body["path"].get<std::string>());
   EXPECT_LT(max_difference(after.model->stance[0].stiffness, knee_stiffness_before), 1e-6);
   EXPECT_GT(max_difference(previewed.model->stance[0].stiffness, knee_stiffness_before), 1e-3);
 }
@@ -327,8 +327,8 @@ TEST(ServerApi, ExportWritesAPackageTheLegCanLoad) {
   EXPECT_EQ(std::filesystem::canonical(path.parent_path()),
             std::filesystem::canonical(shared().server().export_dir()));
   // Read back independently through the package reader (checksums, validation).
-  const io::LoadedPackage package = io::read_controller_package(path);
-  EXPECT_EQ(io::crc32_hex(package.summary.model_crc32), r.body["crc32"]);
+  const package::LoadedPackage package = package::read_controller_package(path);
+  EXPECT_EQ(package::crc32_hex(package.summary.model_crc32), r.body["crc32"]);
   EXPECT_EQ(package.model->user_mass_kg, 90.0);
   EXPECT_EQ(r.body["revision"], 1);
   const Reply list = c.get(patient_path(id, "/exports"));
@@ -423,7 +423,7 @@ TEST(ServerApi, NamesAreDataNeverPaths) {
     EXPECT_EQ(entry.path().filename().string().rfind("patient-", 0), 0u) << entry.path();
   // The package's manifest carries the profile name as data.
   EXPECT_EQ(
-      io::read_controller_package(e.body["path"].get<std::string>()).summary.manifest["profile"],
+      package::read_controller_package(e.body["path"].get<std::string>()).summary.manifest["profile"],
       evil);
 }
 

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "api_client.hpp"
-#include "legtune/io/controller_package.hpp"
+#include "legtune/package/controller_package.hpp"
 #include "legtune/io/model_file.hpp"
 
 // The records a clinician corrects and relies on: patient edits and notes, what is on the leg,
@@ -38,7 +38,7 @@ Id new_patient(Client& c, const json& body) {
 
 /// The CRC-32 of the model.bin the package directory holds, read from the files themselves.
 std::string crc_on_disk(const std::string& dir) {
-  return io::crc32_hex(io::read_controller_package(dir).summary.model_crc32);
+  return package::crc32_hex(package::read_controller_package(dir).summary.model_crc32);
 }
 
 TEST(ServerClinicSession, PatientNotesAreTheRecordedOnesAndAnEditChangesOnlyWhatItNames) {
@@ -81,11 +81,11 @@ TEST(ServerClinicSession, AnEditedMassScalesTheNextExport) {
   Client c = shared().client();
   const Id id = new_patient(c, {{"name", "M.S."}, {"mass_kg", 60}});
   const std::string path = c.post(patient_path(id, "/export"), json::object()).body["path"];
-  const double before = io::read_controller_package(path).model->user_mass_kg;
+  const double before = package::read_controller_package(path).model->user_mass_kg;
   ASSERT_EQ(c.patch(patient_path(id), {{"mass_kg", 90}}).status, 200);
   c.post(patient_path(id, "/export"), json::object());
   EXPECT_DOUBLE_EQ(before, 60.0);
-  EXPECT_DOUBLE_EQ(io::read_controller_package(path).model->user_mass_kg, 90.0);
+  EXPECT_DOUBLE_EQ(package::read_controller_package(path).model->user_mass_kg, 90.0);
 }
 
 TEST(ServerClinicSession, EachRevisionsPackageNamesThatRevision) {
@@ -96,7 +96,7 @@ TEST(ServerClinicSession, EachRevisionsPackageNamesThatRevision) {
                            {{"parameters", {{"push_off_pct", 10.0 * revision}}}});
     ASSERT_EQ(g.status, 200) << g.body.dump();
     const std::string dir = c.post(patient_path(id, "/export"), json::object()).body["path"];
-    EXPECT_EQ(io::read_controller_package(dir).summary.manifest["profile"],
+    EXPECT_EQ(package::read_controller_package(dir).summary.manifest["profile"],
               "revision " + std::to_string(revision));
   }
 }
@@ -241,7 +241,7 @@ TEST(ServerClinicSession, AGenerateOfAPresetsValuesIsRecordedAsThatPreset) {
   EXPECT_EQ(ok.body["iteration"]["profile"], high["name"]);
   EXPECT_EQ(ok.body["iteration"]["preset_label"], high["label"]);
   const std::string dir = c.post(patient_path(id, "/export"), json::object()).body["path"];
-  EXPECT_EQ(io::read_controller_package(dir).summary.manifest["profile"], high["name"]);
+  EXPECT_EQ(package::read_controller_package(dir).summary.manifest["profile"], high["name"]);
 }
 
 TEST(ServerClinicSession, MinutesPerIterationAreReportedPerActivityAsThePaperDoes) {

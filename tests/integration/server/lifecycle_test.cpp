@@ -4,7 +4,7 @@
 #include <set>
 
 #include "api_client.hpp"
-#include "legtune/io/controller_package.hpp"
+#include "legtune/package/controller_package.hpp"
 
 // What needs a server of its own: restart persistence, the token, SSE to a second client, the
 // blinded assessment end to end, and 503 while no baseline exists.
@@ -164,10 +164,10 @@ TEST(ServerLifecycle, BlindedAssessmentHidesThenRevealsAndSummarizes) {
           c.post(base + "/trials/" + std::to_string(n) + "/export", {{"presentation", p}});
       ASSERT_EQ(e.status, 200) << e.body.dump();
       EXPECT_FALSE(e.body.contains("crc32"));
-      const io::LoadedPackage package =
-          io::read_controller_package(e.body["path"].get<std::string>());
+      const package::LoadedPackage package =
+          package::read_controller_package(e.body["path"].get<std::string>());
       EXPECT_EQ(package.summary.manifest["profile"], e.body["name"]);
-      exported_crc[e.body["name"].get<std::string>()] = io::crc32_hex(package.summary.model_crc32);
+      exported_crc[e.body["name"].get<std::string>()] = package::crc32_hex(package.summary.model_crc32);
     }
   }
   const Reply bad =

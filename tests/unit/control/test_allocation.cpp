@@ -9,7 +9,7 @@
 
 #include "legtune/control/controller.hpp"
 #include "simple_walker.hpp"
-#include "test_models.hpp"
+#include "support/test_models.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};

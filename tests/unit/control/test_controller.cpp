@@ -11,7 +11,7 @@
 #include "legtune/control/controller.hpp"
 #include "legtune/core/error.hpp"
 #include "simple_walker.hpp"
-#include "test_models.hpp"
+#include "support/test_models.hpp"
 
 namespace legtune::control {
 namespace {

@@ -8,7 +8,7 @@
 #include "legtune/control/crc32.hpp"
 #include "legtune/control/model_binary.hpp"
 #include "legtune/core/error.hpp"
-#include "test_models.hpp"
+#include "support/test_models.hpp"
 
 namespace legtune::control {
 namespace {

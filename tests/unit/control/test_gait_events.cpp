@@ -4,7 +4,7 @@
 
 #include "legtune/control/controller.hpp"
 #include "simple_walker.hpp"
-#include "test_models.hpp"
+#include "support/test_models.hpp"
 
 // Stance and swing switch on the load with hysteresis (docs/controller.md): loaded above
 // load_on_N, unloaded below load_off_N, and a load between the two keeps whatever state the leg

@@ -10,7 +10,7 @@
 #include "legtune/control/controller.hpp"
 #include "legtune/control/joint_law.hpp"
 #include "simple_walker.hpp"
-#include "test_models.hpp"
+#include "support/test_models.hpp"
 
 namespace legtune::control {
 namespace {

@@ -9,7 +9,7 @@
 #include <memory>
 
 #include "legtune/control/joint_law.hpp"
-#include "test_models.hpp"
+#include "support/test_models.hpp"
 
 namespace legtune::control {
 namespace {

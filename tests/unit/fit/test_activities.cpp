@@ -9,6 +9,7 @@
 #include "legtune/data/synthetic.hpp"
 #include "legtune/fit/model_fit.hpp"
 #include "legtune/tuning/session.hpp"
+#include "support/population.hpp"
 
 namespace legtune::fit {
 
@@ -18,10 +19,7 @@ using data::Trial;
 
 namespace {
 
-const Dataset& population() {
-  static const Dataset d = generate_synthetic_population();
-  return d;
-}
+using test::population;
 
 /// The population with only the trials of the listed activities.
 Dataset keep(std::initializer_list<Activity> activities, std::string source) {
@@ -117,7 +115,7 @@ TEST(FitActivities, AWalkingOnlySessionTunesWalkingAndRefusesSitStandParameters)
   p.sit_to_stand_pct = 10.0;
   const auto unfitted = session.find_unfitted(p);
   ASSERT_TRUE(unfitted.has_value());
-  EXPECT_EQ(unfitted->key, "sit_to_stand_pct");
+  EXPECT_EQ(unfitted->field, "sit_to_stand_pct");
   EXPECT_EQ(unfitted->value, 10.0);
   EXPECT_EQ(unfitted->lower, 0.0);
   EXPECT_EQ(unfitted->upper, 0.0);

@@ -16,12 +16,12 @@
 #include "legtune/control/model_binary.hpp"
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
-#include "legtune/io/controller_package.hpp"
-#include "legtune/io/json_input.hpp"
+#include "legtune/package/controller_package.hpp"
+#include "legtune/package/json_input.hpp"
 #include "support/cli.hpp"
 #include "support/error_of.hpp"
 #include "support/temp_dir.hpp"
-#include "unit/control/test_models.hpp"
+#include "support/test_models.hpp"
 
 namespace legtune {
 namespace {
@@ -35,15 +35,15 @@ using test::error_of;
 void write_package(const fs::path& dir, double mass_kg = 80.0) {
   control::ControllerModel m = test::make_controller_model();
   m.user_mass_kg = mass_kg;
-  io::write_controller_package(dir, m, {}, false);
+  package::write_controller_package(dir, m, {}, false);
 }
 
 json manifest_of(const fs::path& dir) {
-  return io::load_json_file(dir / io::kPackageManifestFile, io::kPackageManifestFileKind);
+  return package::load_json_file(dir / package::kPackageManifestFile, package::kPackageManifestFileKind);
 }
 
 void set_manifest(const fs::path& dir, const json& j) {
-  write_file_atomically(dir / io::kPackageManifestFile, j.dump(2));
+  write_file_atomically(dir / package::kPackageManifestFile, j.dump(2));
 }
 
 std::string cli_check(const fs::path& dir, int& exit_code) {
@@ -56,7 +56,7 @@ TEST(PackageIntegrity, ManifestMustPromiseWhatModelBinHolds) {
   TempDir tmp;
   const fs::path dir = tmp / "pkg";
   write_package(dir);
-  ASSERT_NO_THROW(io::read_controller_package(dir));
+  ASSERT_NO_THROW(package::read_controller_package(dir));
   const json good = manifest_of(dir);
   struct Case {
     const char* path;
@@ -75,7 +75,7 @@ TEST(PackageIntegrity, ManifestMustPromiseWhatModelBinHolds) {
     json bad = good;
     bad[json::json_pointer(c.path)] = c.value;
     set_manifest(dir, bad);
-    const std::string e = error_of([&] { io::read_controller_package(dir); });
+    const std::string e = error_of([&] { package::read_controller_package(dir); });
     EXPECT_NE(e.find(c.message), std::string::npos) << c.path << ": " << e;
     EXPECT_NE(e.find("manifest.json"), std::string::npos) << e;
     int code = 0;
@@ -95,12 +95,12 @@ TEST(PackageIntegrity, EveryHeaderByteIsChecked) {
   TempDir tmp;
   const fs::path dir = tmp / "pkg";
   write_package(dir);
-  const std::string original = read_file(dir / io::kPackageModelFile);
+  const std::string original = read_file(dir / package::kPackageModelFile);
   for (std::size_t i : {4u, 6u, 8u, 16u, 17u, 18u, 19u}) {  // version, header size, size, reserved
     std::string bin = original;
     bin[i] = static_cast<char>(bin[i] ^ 0x01);
-    write_file_atomically(dir / io::kPackageModelFile, bin);
-    EXPECT_THROW(io::read_controller_package(dir), Error) << "byte " << i;
+    write_file_atomically(dir / package::kPackageModelFile, bin);
+    EXPECT_THROW(package::read_controller_package(dir), Error) << "byte " << i;
     int code = 0;
     cli_check(dir, code);
     EXPECT_EQ(code, 1) << "byte " << i;
@@ -115,16 +115,16 @@ TEST(PackageIntegrity, ExportReplacesTheWholeDirectoryOrNothing) {
   write_file_atomically(dir / "model.bin.tmp-2147483646-1", "junk");
   fs::create_directories(tmp / ".pkg.tmp-2147483646-7");
   write_package(dir, 80.0);
-  EXPECT_EQ(io::read_controller_package(dir).model->user_mass_kg, 80.0);
+  EXPECT_EQ(package::read_controller_package(dir).model->user_mass_kg, 80.0);
   EXPECT_FALSE(fs::exists(dir / "model.bin.tmp-2147483646-1"));
   EXPECT_FALSE(fs::exists(tmp / ".pkg.tmp-2147483646-7"));  // the stale directory is cleaned up
   const auto entries = std::distance(fs::directory_iterator(tmp.path()), fs::directory_iterator());
   EXPECT_EQ(entries, 1);  // only pkg: no temporaries beside it
   // With --c-source and then without: the C file does not survive from the older export.
-  io::write_controller_package(dir, test::make_controller_model(), {}, true);
-  EXPECT_TRUE(fs::exists(dir / io::kPackageCSourceFile));
+  package::write_controller_package(dir, test::make_controller_model(), {}, true);
+  EXPECT_TRUE(fs::exists(dir / package::kPackageCSourceFile));
   write_package(dir, 80.0);
-  EXPECT_FALSE(fs::exists(dir / io::kPackageCSourceFile));
+  EXPECT_FALSE(fs::exists(dir / package::kPackageCSourceFile));
 }
 
 /// The probe's reproduction: during back-to-back exports, readers opened model.bin and
@@ -151,7 +151,7 @@ TEST(PackageIntegrity, ReadersNeverSeeTwoExportsMixedDuringBackToBackExports) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while (exports < 300 && reads < 1000000 && std::chrono::steady_clock::now() < until) {
     try {
-      const io::LoadedPackage p = io::read_controller_package(dir);
+      const package::LoadedPackage p = package::read_controller_package(dir);
       const double mass = p.model->user_mass_kg;
       if (mass != 70.0 && mass != 90.0) failures.push_back("mass " + std::to_string(mass));
     } catch (const std::exception& e) {
@@ -174,7 +174,7 @@ TEST(PackageIntegrity, ADirectoryThatIsNotAPackageIsNeverReplaced) {
   const std::string e = error_of([&] { write_package(dir); });
   EXPECT_NE(e.find("chapter1.tex"), std::string::npos) << e;
   EXPECT_EQ(read_file(dir / "chapter1.tex"), "precious");
-  EXPECT_FALSE(fs::exists(dir / io::kPackageModelFile));
+  EXPECT_FALSE(fs::exists(dir / package::kPackageModelFile));
   write_file_atomically(tmp / "file", "x");
   EXPECT_NE(error_of([&] { write_package(tmp / "file"); }).find("expected a directory"),
             std::string::npos);

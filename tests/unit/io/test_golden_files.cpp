@@ -12,8 +12,8 @@
 #include "golden_model.hpp"
 #include "legtune/control/model_binary.hpp"
 #include "legtune/core/atomic_file.hpp"
-#include "legtune/io/controller_package.hpp"
-#include "legtune/io/device_settings_file.hpp"
+#include "legtune/package/controller_package.hpp"
+#include "legtune/package/device_settings_file.hpp"
 #include "legtune/io/model_file.hpp"
 #include "support/temp_dir.hpp"
 
@@ -302,13 +302,13 @@ TEST(GoldenFiles, ControllerPackageVersion3) {
   const control::ControllerModel source = test::golden_controller_model();
   const test::TempDir temp;
   const fs::path dir = temp / "package";
-  const io::PackageInfo info{"golden-profile", "golden_model.json", "2026-12-14T12:34:56Z"};
-  (void)io::write_controller_package(dir, source, info, true);
-  expect_golden("package_v3/manifest.json", file_text(dir / io::kPackageManifestFile));
-  expect_golden("package_v3/model.bin", file_text(dir / io::kPackageModelFile));
-  expect_golden("package_v3/legtune_model.c", file_text(dir / io::kPackageCSourceFile));
+  const package::PackageInfo info{"golden-profile", "golden_model.json", "2026-12-14T12:34:56Z"};
+  (void)package::write_controller_package(dir, source, info, true);
+  expect_golden("package_v3/manifest.json", file_text(dir / package::kPackageManifestFile));
+  expect_golden("package_v3/model.bin", file_text(dir / package::kPackageModelFile));
+  expect_golden("package_v3/legtune_model.c", file_text(dir / package::kPackageCSourceFile));
   // The committed package loads, and what it states is what the model carries.
-  const io::LoadedPackage p = io::read_controller_package(kGolden / "package_v3");
+  const package::LoadedPackage p = package::read_controller_package(kGolden / "package_v3");
   expect_same(*p.model, test::golden_gait_model(), test::kGoldenMassKg,
               test::golden_device_settings());
   const nlohmann::json& m = p.summary.manifest;
@@ -333,8 +333,8 @@ TEST(GoldenFiles, ControllerPackageVersion3) {
 
 TEST(GoldenFiles, DeviceSettingsFile) {
   const control::DeviceSettings source = test::golden_device_settings();
-  expect_golden("device_settings.json", io::device_settings_json(source).dump(2) + "\n");
-  const control::DeviceSettings back = io::load_device_settings(kGolden / "device_settings.json");
+  expect_golden("device_settings.json", package::device_settings_json(source).dump(2) + "\n");
+  const control::DeviceSettings back = package::load_device_settings(kGolden / "device_settings.json");
   // Degrees at the file edge: equal to the source within the conversion's last bits.
   expect_same(back, source, 1e-15);
   // The keys say degrees and hold degrees (a round trip cannot tell: it converts both ways).

@@ -7,7 +7,7 @@
 
 #include "golden_model.hpp"
 #include "legtune/core/error.hpp"
-#include "legtune/io/controller_package.hpp"
+#include "legtune/package/controller_package.hpp"
 #include "legtune/io/model_file.hpp"
 #include "support/temp_dir.hpp"
 
@@ -60,17 +60,17 @@ TEST(ModelActivities, AFileClaimingNoActivityIsRefusedNamingTheField) {
 TEST(ModelActivities, ThePackageManifestAndItsDescriptionSayWhatIsNotAvailable) {
   test::TempDir dir;
   const control::ControllerModel m = control::compile_controller_model(holding(true, false), 80.0);
-  (void)io::write_controller_package(dir / "pkg", m, {}, false);
-  const io::LoadedPackage p = io::read_controller_package(dir / "pkg");
+  (void)package::write_controller_package(dir / "pkg", m, {}, false);
+  const package::LoadedPackage p = package::read_controller_package(dir / "pkg");
   EXPECT_EQ(p.summary.manifest["activities"]["walking"], true);
   EXPECT_EQ(p.summary.manifest["activities"]["sit_stand"], false);
   EXPECT_FALSE(p.model->activities.sit_stand);
-  const std::string text = io::describe_package(p);
+  const std::string text = package::describe_package(p);
   EXPECT_NE(text.find("sit-stand not available"), std::string::npos) << text;
   // A manifest that claims sit-stand for a walking-only model.bin is refused.
   nlohmann::json manifest = p.summary.manifest;
   manifest["activities"]["sit_stand"] = true;
-  EXPECT_THROW(io::verify_package_manifest(manifest, *p.model, p.summary.model_crc32,
+  EXPECT_THROW(package::verify_package_manifest(manifest, *p.model, p.summary.model_crc32,
                                            p.summary.model_bytes, "manifest.json"),
                Error);
 }

@@ -10,8 +10,8 @@
 #include <string>
 
 #include "legtune/control/controller_model.hpp"
-#include "legtune/io/builtin_device_settings.hpp"
-#include "legtune/io/controller_package.hpp"
+#include "legtune/package/builtin_device_settings.hpp"
+#include "legtune/package/controller_package.hpp"
 #include "legtune/tuning/session.hpp"
 
 namespace legtune::test {
@@ -26,14 +26,14 @@ inline std::filesystem::path fresh_sim_dir(const std::string& name) {
 
 inline std::filesystem::path export_sim_package(
     const GaitModel& model, const std::filesystem::path& dir, const std::string& name,
-    const control::DeviceSettings& device = io::open_source_leg_device_settings(),
+    const control::DeviceSettings& device = package::open_source_leg_device_settings(),
     double mass_kg = 75.0) {
   const auto compiled = std::make_unique<control::ControllerModel>(
       control::compile_controller_model(model, mass_kg, device));
-  io::PackageInfo info;
+  package::PackageInfo info;
   info.profile = name;
   info.created_utc = "2026-01-01T00:00:00Z";
-  io::write_controller_package(dir / name, *compiled, info, false);
+  package::write_controller_package(dir / name, *compiled, info, false);
   return dir / name;
 }
 

@@ -32,7 +32,7 @@ struct World {
     baseline_model = session.model();
     packages["baseline"] = test::export_sim_package(session.model(), dir, "baseline");
     // The swing gains the leg shipped with before the simulator (the generic default's damping).
-    control::DeviceSettings former = io::open_source_leg_device_settings();
+    control::DeviceSettings former = package::open_source_leg_device_settings();
     former.joints[0].swing_damping_Nms_per_rad = 3.0;
     packages["former_gains"] =
         test::export_sim_package(session.model(), dir, "former_gains", former);

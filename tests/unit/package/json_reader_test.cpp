@@ -4,12 +4,12 @@
 #include <string>
 
 #include "legtune/core/error.hpp"
-#include "legtune/io/json_input.hpp"
+#include "legtune/package/json_input.hpp"
 
 // The one reader of untrusted and stored JSON: parse_json refuses a key given twice at any depth,
 // and FieldReader names each refused member by its path, with the interval when a bound is broken.
 
-namespace legtune::io {
+namespace legtune::package {
 namespace {
 
 using nlohmann::json;
@@ -119,4 +119,4 @@ TEST(JsonReader, NullIsMissingOnlyWhenTheReaderSaysSo) {
 }
 
 }  // namespace
-}  // namespace legtune::io
+}  // namespace legtune::package

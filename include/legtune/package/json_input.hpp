@@ -24,7 +24,7 @@
 //     parameters.push_off_pct, files[2]; its Violation's `field`, empty when the text as a whole
 //     is at fault), the value and what was expected, never a bare "[json.exception…]" text.
 
-namespace legtune::io {
+namespace legtune::package {
 
 struct JsonLimits {
   /// Objects and arrays nested inside each other. Every legtune format needs fewer than 10.
@@ -99,4 +99,4 @@ class FieldReader {
   bool null_is_absent_;
 };
 
-}  // namespace legtune::io
+}  // namespace legtune::package

@@ -1,4 +1,4 @@
-#include "legtune/io/controller_package.hpp"
+#include "legtune/package/controller_package.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -9,10 +9,10 @@
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
-#include "legtune/io/device_settings_file.hpp"
-#include "legtune/io/json_input.hpp"
+#include "legtune/package/device_settings_file.hpp"
+#include "legtune/package/json_input.hpp"
 
-namespace legtune::io {
+namespace legtune::package {
 namespace {
 
 std::string now_utc() {
@@ -250,4 +250,4 @@ std::string describe_package(const LoadedPackage& p) {
   return out.str();
 }
 
-}  // namespace legtune::io
+}  // namespace legtune::package

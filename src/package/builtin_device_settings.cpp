@@ -1,9 +1,9 @@
-#include "legtune/io/builtin_device_settings.hpp"
+#include "legtune/package/builtin_device_settings.hpp"
 
-#include "legtune/io/device_settings_file.hpp"
-#include "legtune/io/json_input.hpp"
+#include "legtune/package/device_settings_file.hpp"
+#include "legtune/package/json_input.hpp"
 
-namespace legtune::io {
+namespace legtune::package {
 
 namespace detail {
 const char* builtin_osl_device_settings_json();  // generated from the file by CMake
@@ -16,4 +16,4 @@ const control::DeviceSettings& open_source_leg_device_settings() {
   return settings;
 }
 
-}  // namespace legtune::io
+}  // namespace legtune::package

@@ -1,4 +1,4 @@
-#include "legtune/io/json_input.hpp"
+#include "legtune/package/json_input.hpp"
 
 #include <algorithm>
 #include <cfloat>
@@ -11,7 +11,7 @@
 
 #include "legtune/core/error.hpp"
 
-namespace legtune::io {
+namespace legtune::package {
 namespace {
 
 using nlohmann::json;
@@ -312,4 +312,4 @@ FieldReader FieldReader::object(std::string_view key) const {
   return FieldReader(v, where_, field(key), null_is_absent_);
 }
 
-}  // namespace legtune::io
+}  // namespace legtune::package

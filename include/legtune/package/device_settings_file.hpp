@@ -14,7 +14,7 @@
 // defaults); an unknown key or a non-number is an error naming it. Ranges are checked when the
 // model is compiled (control::validate), with the field, the value and the bound.
 
-namespace legtune::io {
+namespace legtune::package {
 
 /// Device settings are a few kilobytes.
 inline constexpr FileKind kDeviceSettingsFileKind{"device settings file", std::size_t{1} << 20};
@@ -29,4 +29,4 @@ control::DeviceSettings device_settings_from_json(const nlohmann::json& j, std::
 control::DeviceSettings load_device_settings(const std::filesystem::path& path,
                                              const control::DeviceSettings& base = {});
 
-}  // namespace legtune::io
+}  // namespace legtune::package

@@ -9,7 +9,7 @@
 // device settings file is given; its knee swing gains were chosen with the virtual leg
 // (docs/simulation.md). control::DeviceSettings{} holds generic starting values, not a device's.
 
-namespace legtune::io {
+namespace legtune::package {
 
 /// Where the built-in settings come from (for messages and manifests).
 inline constexpr std::string_view kOpenSourceLegSettingsFile = "devices/open_source_leg.json";
@@ -17,4 +17,4 @@ inline constexpr std::string_view kOpenSourceLegSettingsFile = "devices/open_sou
 /// The Open-Source Leg's device settings, read from the built-in file once.
 const control::DeviceSettings& open_source_leg_device_settings();
 
-}  // namespace legtune::io
+}  // namespace legtune::package

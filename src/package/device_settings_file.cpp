@@ -1,4 +1,4 @@
-#include "legtune/io/device_settings_file.hpp"
+#include "legtune/package/device_settings_file.hpp"
 
 #include <initializer_list>
 #include <string>
@@ -8,9 +8,9 @@
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
-#include "legtune/io/json_input.hpp"
+#include "legtune/package/json_input.hpp"
 
-namespace legtune::io {
+namespace legtune::package {
 namespace {
 
 using control::DeviceSettings;
@@ -92,4 +92,4 @@ DeviceSettings load_device_settings(const std::filesystem::path& path, const Dev
                                    base);
 }
 
-}  // namespace legtune::io
+}  // namespace legtune::package

@@ -21,7 +21,7 @@
 // controller check`, `replay`, the leg's library) check that every promise of the manifest about
 // the model (checksum, size, mass, device limits, ranges, grid) is what model.bin holds.
 
-namespace legtune::io {
+namespace legtune::package {
 
 inline constexpr const char* kPackageModelFile = "model.bin";
 inline constexpr const char* kPackageManifestFile = "manifest.json";
@@ -91,4 +91,4 @@ std::string describe_package(const LoadedPackage& package);
 /// "0xCBF43926".
 std::string crc32_hex(std::uint32_t crc);
 
-}  // namespace legtune::io
+}  // namespace legtune::package
