@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "../tests/unit/control/simple_walker.hpp"
-#include "../tests/unit/control/test_models.hpp"
+#include "../tests/support/test_models.hpp"
 #include "legtune/control/controller.hpp"
 
 namespace {
