@@ -1,5 +1,5 @@
-/* Compiles the ABI header as C and pins the struct layout the issue prescribes (field order,
- * doubles first, then int32 fields), so a reordering breaks the build, not the leg. */
+/* Compiles the ABI header as C and pins the struct layout the leg's ctypes loop relies on (field
+ * order, doubles first, then int32 fields), so a reordering breaks the build, not the leg. */
 #include <stddef.h>
 
 #include "legtune_controller.h"

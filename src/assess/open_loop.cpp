@@ -7,6 +7,14 @@
 
 namespace legtune::assess {
 
+using control::GaitState;
+using control::joint_command;
+using control::joint_view;
+using control::JointCommand;
+using control::JointLawState;
+using control::JointMode;
+using control::JointModelView;
+using control::JointState;
 using data::Curve;
 using data::Dataset;
 
@@ -43,9 +51,8 @@ OpenLoopJoint empty_joint() {
 
 /// One joint through the controller's law along the reference cycle: two cycles, the second
 /// recorded, so the heel strike blends from the end of swing as in steady walking.
-Curve commanded_torque(const GaitModel& model, int joint, const ReferenceTask& ref,
-                       double toe_off, const AssessSettings& settings) {
-  using namespace control;
+Curve commanded_torque(const GaitModel& model, int joint, const ReferenceTask& ref, double toe_off,
+                       const AssessSettings& settings) {
   const auto i = static_cast<std::size_t>(joint);
   const JointModelView view = joint_view(model, joint);
   const bool walking = ref.task.activity == Activity::kWalk;

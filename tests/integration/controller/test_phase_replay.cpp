@@ -2,9 +2,10 @@
 
 #include <memory>
 
-#include "../../unit/control/test_models.hpp"
 #include "legtune/assess/controller_replay.hpp"
 #include "legtune/data/synthetic.hpp"
+#include "support/population.hpp"
+#include "support/test_models.hpp"
 
 namespace legtune::assess {
 
@@ -15,10 +16,7 @@ using data::Trial;
 
 namespace {
 
-const Dataset& population() {
-  static const Dataset d = generate_synthetic_population();
-  return d;
-}
+using test::population;
 
 TEST(ControllerReplay, ResamplesStridesInTime) {
   const Dataset& d = population();

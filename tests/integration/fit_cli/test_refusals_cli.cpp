@@ -12,13 +12,13 @@
 #include "legtune/data/csv_format.hpp"
 #include "legtune/data/synthetic.hpp"
 #include "support/cli.hpp"
+#include "support/population.hpp"
 #include "support/temp_dir.hpp"
 
 namespace legtune {
 
 using data::Channel;
 using data::Dataset;
-using data::generate_synthetic_population;
 using data::index_of;
 using data::StrideBlock;
 using data::Trial;
@@ -32,15 +32,14 @@ namespace fs = std::filesystem;
 fs::path write_damaged(const test::TempDir& dir, const std::string& name,
                        const std::function<bool(const Trial&)>& keep,
                        const std::function<void(Trial&)>& damage) {
-  static const Dataset all = generate_synthetic_population();
   std::vector<Trial> trials;
-  for (const Trial& t : all.trials()) {
+  for (const Trial& t : test::population().trials()) {
     if (t.subject != 0 || !keep(t)) continue;
     trials.push_back(t);
     damage(trials.back());
   }
   const fs::path csv = dir / name;
-  write_csv(Dataset({all.subjects()[0]}, std::move(trials), name, false), csv);
+  write_csv(Dataset({test::population().subjects()[0]}, std::move(trials), name, false), csv);
   return csv;
 }
 

@@ -8,6 +8,7 @@
 #include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
 #include "legtune/data/synthetic.hpp"
+#include "support/population.hpp"
 #include "support/temp_dir.hpp"
 
 namespace legtune::assess {
@@ -44,10 +45,7 @@ GaitModel constant_model(double k, double p, double b, double swing_deg) {
   return m;
 }
 
-const Dataset& population() {
-  static const Dataset d = generate_synthetic_population();
-  return d;
-}
+using test::population;
 
 TEST(Replay, StanceTorqueIsTheImpedanceLawOnTheReference) {
   const auto ref = reference_kinematics(population(), std::nullopt);

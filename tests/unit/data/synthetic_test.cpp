@@ -1,15 +1,16 @@
+#include "legtune/data/synthetic.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
-
 #include <nlohmann/json.hpp>
 
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/units.hpp"
 #include "legtune/data/landmarks.hpp"
 #include "legtune/data/sign_check.hpp"
-#include "legtune/data/synthetic.hpp"
 #include "support/cli.hpp"
+#include "support/population.hpp"
 #include "support/temp_dir.hpp"
 
 // Plausibility of the embedded synthetic population against ranges from published
@@ -18,10 +19,7 @@
 namespace legtune::data {
 namespace {
 
-const Dataset& population() {
-  static const Dataset d = generate_synthetic_population();
-  return d;
-}
+using test::population;
 
 double knee_at_heel_strike_deg(const Task& task) {
   return rad_to_deg(population_mean(population(), task, Channel::kKneeAngle)[0]);

@@ -6,6 +6,7 @@
 #include "legtune/data/synthetic.hpp"
 #include "legtune/fit/least_squares.hpp"
 #include "legtune/fit/model_fit.hpp"
+#include "support/population.hpp"
 
 // The fits' sufficient statistics against brute force on copied samples: the stance sums per
 // subject's trajectory, the sit-stand power sums, and leaving a trajectory out.
@@ -25,10 +26,7 @@ using data::Trial;
 
 namespace {
 
-const Dataset& population() {
-  static const Dataset d = generate_synthetic_population();
-  return d;
-}
+using test::population;
 
 double relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).lpNorm<Eigen::Infinity>() / b.lpNorm<Eigen::Infinity>();

@@ -5,6 +5,7 @@
 #include "legtune/core/gait_model.hpp"
 #include "legtune/data/synthetic.hpp"
 #include "legtune/fit/sit_stand_fit.hpp"
+#include "support/population.hpp"
 
 // The sit-stand fit on torques generated from a known law with a strong velocity-dependent
 // equilibrium, over the synthetic population's real sit-stand kinematics:
@@ -23,10 +24,7 @@ using data::Trial;
 
 namespace {
 
-const Dataset& population() {
-  static const Dataset d = generate_synthetic_population();
-  return d;
-}
+using test::population;
 
 constexpr double kE2 = 0.35;  // rad: the equilibrium moves 20° while the knee flexes
 

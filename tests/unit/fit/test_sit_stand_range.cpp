@@ -10,6 +10,7 @@
 #include "legtune/core/units.hpp"
 #include "legtune/data/synthetic.hpp"
 #include "legtune/fit/sit_stand_fit.hpp"
+#include "support/population.hpp"
 
 namespace legtune::fit {
 
@@ -22,10 +23,7 @@ using data::Trial;
 
 namespace {
 
-const Dataset& population() {
-  static const Dataset d = generate_synthetic_population();
-  return d;
-}
+using test::population;
 
 /// Knee velocities (rad/s) that cover both f = 0 (rising, still), the ramp and f = 1 (sitting).
 constexpr double kVelocities[] = {-2.0, -0.3, 0.0, 0.1, 0.15, 0.3, 2.0};

@@ -2,6 +2,7 @@
 
 #include "legtune/data/synthetic.hpp"
 #include "legtune/fit/stance_fit.hpp"
+#include "support/population.hpp"
 
 // Acceptance is the paper's rule, normalized error ≤ the joint's limit (5 % ankle, 15 % knee),
 // applied exactly: a fit just under its limit is accepted, the same fit just over is rejected
@@ -15,10 +16,7 @@ using data::generate_synthetic_population;
 
 namespace {
 
-const Dataset& population() {
-  static const Dataset d = generate_synthetic_population();
-  return d;
-}
+using test::population;
 
 TEST(StanceAcceptance, TheLimitIsAppliedExactlyPerJoint) {
   for (Joint joint : {Joint::kKnee, Joint::kAnkle}) {

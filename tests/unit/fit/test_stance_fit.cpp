@@ -7,6 +7,7 @@
 #include "legtune/core/gait_model.hpp"
 #include "legtune/data/synthetic.hpp"
 #include "legtune/fit/stance_fit.hpp"
+#include "support/population.hpp"
 
 namespace legtune::fit {
 
@@ -17,10 +18,7 @@ using data::StrideBlock;
 
 namespace {
 
-const Dataset& population() {
-  static const Dataset d = generate_synthetic_population();
-  return d;
-}
+using test::population;
 
 /// Known coefficients (shifted Legendre in x): K ~ 2–3.5, P small, B ~ 0.05, a knee-like law.
 StanceCoefficients known_law() {

@@ -9,6 +9,7 @@
 #include "legtune/data/synthetic.hpp"
 #include "legtune/fit/sit_stand_fit.hpp"
 #include "legtune/fit/swing_fit.hpp"
+#include "support/population.hpp"
 
 namespace legtune::fit {
 
@@ -22,10 +23,7 @@ using data::Trial;
 
 namespace {
 
-const Dataset& population() {
-  static const Dataset d = generate_synthetic_population();
-  return d;
-}
+using test::population;
 
 /// The dense weighted LS over the Kronecker regressor (rows: phase sample × task), with ridge.
 Eigen::VectorXd dense_solution(const SwingFitCache& c, const Eigen::VectorXd& omega, double ridge) {

@@ -11,6 +11,7 @@
 #include "legtune/core/units.hpp"
 #include "legtune/data/synthetic.hpp"
 #include "legtune/fit/sit_stand_fit.hpp"
+#include "support/population.hpp"
 
 namespace legtune::tuning {
 
@@ -24,10 +25,7 @@ namespace {
 
 constexpr int kN = static_cast<int>(kPhasePoints);
 
-const Dataset& population() {
-  static const Dataset d = generate_synthetic_population();
-  return d;
-}
+using test::population;
 
 Curve level(Channel c) {
   return population_mean(population(), walking_task(1.0, 0.0), c);

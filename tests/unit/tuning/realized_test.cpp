@@ -17,6 +17,7 @@
 #include "legtune/data/synthetic.hpp"
 #include "legtune/tuning/presets.hpp"
 #include "legtune/tuning/session.hpp"
+#include "support/population.hpp"
 
 // What each parameter realizes on the model the leg runs, checked against measurements that do
 // not go through tuning/realized: the controller's own law replayed open-loop along the mean
@@ -28,10 +29,7 @@ using data::Dataset;
 
 namespace {
 
-const Dataset& population() {
-  static const Dataset d = data::generate_synthetic_population();
-  return d;
-}
+using test::population;
 
 const std::vector<assess::ReferenceTask>& replay_reference() {
   static const auto r = assess::reference_kinematics(population(), std::nullopt);

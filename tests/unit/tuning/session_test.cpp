@@ -12,6 +12,7 @@
 #include "legtune/core/units.hpp"
 #include "legtune/data/synthetic.hpp"
 #include "legtune/tuning/presets.hpp"
+#include "support/population.hpp"
 
 // The tuning requirements on the synthetic population: what each clinical parameter does to the
 // model, carried from level ground to every slope, and that incremental regeneration equals a
@@ -24,10 +25,7 @@ using data::generate_synthetic_population;
 
 namespace {
 
-const Dataset& population() {
-  static const Dataset d = generate_synthetic_population();
-  return d;
-}
+using test::population;
 
 const std::vector<assess::ReferenceTask>& reference() {
   static const auto r = assess::reference_kinematics(population(), std::nullopt);
