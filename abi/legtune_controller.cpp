@@ -111,8 +111,8 @@ int32_t load_locked(Library& lib, const char* path) {
   }
   if (files.manifest) {
     try {
-      package::verify_package_manifest(package::parse_json(*files.manifest, manifest.string()), *model,
-                                  r.payload_crc32, bytes.size(), manifest.string());
+      package::verify_package_manifest(package::parse_json(*files.manifest, manifest.string()),
+                                       *model, r.payload_crc32, bytes.size(), manifest.string());
     } catch (const std::exception& e) {
       lib.last_error = e.what();
       return LEGTUNE_ERROR_CORRUPT;

@@ -5,8 +5,8 @@
 #include <memory>
 #include <vector>
 
-#include "../tests/unit/control/simple_walker.hpp"
 #include "../tests/support/test_models.hpp"
+#include "../tests/unit/control/simple_walker.hpp"
 #include "legtune/control/controller.hpp"
 
 namespace {

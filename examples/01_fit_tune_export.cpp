@@ -15,10 +15,10 @@
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/units.hpp"
 #include "legtune/data/load.hpp"
-#include "legtune/package/builtin_device_settings.hpp"
-#include "legtune/package/controller_package.hpp"
 #include "legtune/io/model_file.hpp"
 #include "legtune/io/profile_file.hpp"
+#include "legtune/package/builtin_device_settings.hpp"
+#include "legtune/package/controller_package.hpp"
 #include "legtune/tuning/presets.hpp"
 #include "legtune/tuning/session.hpp"
 

@@ -6,8 +6,8 @@
 #include "legtune/assess/plot_data.hpp"
 #include "legtune/data/load.hpp"
 #include "legtune/data/synthetic.hpp"
-#include "legtune/package/builtin_device_settings.hpp"
 #include "legtune/io/model_file.hpp"
+#include "legtune/package/builtin_device_settings.hpp"
 
 namespace legtune::server {
 

@@ -5,9 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include "legtune/core/error.hpp"
-#include "legtune/package/json_input.hpp"
 #include "legtune/io/model_file.hpp"
 #include "legtune/io/profile_file.hpp"
+#include "legtune/package/json_input.hpp"
 
 namespace legtune::server {
 

@@ -92,7 +92,8 @@ std::optional<long long> integer_field(const json& object, std::string_view key,
 }
 
 std::optional<bool> bool_field(const json& object, std::string_view key, std::string_view prefix) {
-  return read(object, prefix, [&](const package::FieldReader& r) { return r.optional_boolean(key); });
+  return read(object, prefix,
+              [&](const package::FieldReader& r) { return r.optional_boolean(key); });
 }
 
 void require_in_range(std::string_view field, double value, double lower, double upper) {

@@ -7,10 +7,10 @@
 
 #include "legtune/core/text_rules.hpp"
 
-// Reading request bodies: parse_json and FieldReader (legtune/package/json_input.hpp), the library's one
-// reader, with its refusal mapped to the API's error: an HttpError naming the field, 400 for
-// malformed, missing, unknown or duplicate (an unbounded Violation), 422 for out of bounds (a
-// bounded one, with value, lower and upper), so handlers read fields without checking types
+// Reading request bodies: parse_json and FieldReader (legtune/package/json_input.hpp), the
+// library's one reader, with its refusal mapped to the API's error: an HttpError naming the field,
+// 400 for malformed, missing, unknown or duplicate (an unbounded Violation), 422 for out of bounds
+// (a bounded one, with value, lower and upper), so handlers read fields without checking types
 // themselves.
 
 namespace legtune::server {

@@ -6,8 +6,8 @@
 
 #include "http_error.hpp"
 #include "legtune/assess/blinded_trials.hpp"
-#include "legtune/package/json_input.hpp"
 #include "legtune/io/model_file.hpp"
+#include "legtune/package/json_input.hpp"
 #include "request_json.hpp"
 #include "routes.hpp"
 #include "tuning_json.hpp"

@@ -38,8 +38,9 @@ std::vector<sim::TaskStride> panel_strides(const data::Dataset& data, bool all_t
 std::filesystem::path write_scratch_package(const std::filesystem::path& dir,
                                             const GaitModel& model, double mass_kg,
                                             const std::string& name) {
-  const auto compiled = std::make_unique<control::ControllerModel>(
-      control::compile_controller_model(model, mass_kg, package::open_source_leg_device_settings()));
+  const auto compiled =
+      std::make_unique<control::ControllerModel>(control::compile_controller_model(
+          model, mass_kg, package::open_source_leg_device_settings()));
   package::PackageInfo info;
   info.profile = name;
   package::write_controller_package(dir / name, *compiled, info, /*with_c_source=*/false);

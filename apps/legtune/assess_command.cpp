@@ -1,7 +1,7 @@
+#include <fmt/format.h>
+
 #include <iostream>
 #include <memory>
-
-#include <fmt/format.h>
 
 #include "commands.hpp"
 #include "legtune/assess/comparison.hpp"
@@ -10,9 +10,9 @@
 #include "legtune/core/error.hpp"
 #include "legtune/data/load.hpp"
 #include "legtune/data/synthetic.hpp"
+#include "legtune/io/model_file.hpp"
 #include "legtune/package/builtin_device_settings.hpp"
 #include "legtune/package/device_settings_file.hpp"
-#include "legtune/io/model_file.hpp"
 
 namespace legtune::cli {
 

@@ -11,10 +11,10 @@
 #include "legtune/core/error.hpp"
 #include "legtune/data/load.hpp"
 #include "legtune/data/synthetic.hpp"
+#include "legtune/io/model_file.hpp"
 #include "legtune/package/builtin_device_settings.hpp"
 #include "legtune/package/controller_package.hpp"
 #include "legtune/package/device_settings_file.hpp"
-#include "legtune/io/model_file.hpp"
 
 namespace legtune::cli {
 
@@ -106,7 +106,8 @@ void register_export(CLI::App& app) {
     package::PackageInfo info;
     info.profile = profile_name(file);
     info.source_model = o->model;
-    const package::PackageSummary s = package::write_controller_package(o->out, *compiled, info, o->c_source);
+    const package::PackageSummary s =
+        package::write_controller_package(o->out, *compiled, info, o->c_source);
     std::cout << "wrote " << s.dir.string() << ": " << package::kPackageModelFile << " ("
               << s.model_bytes << " bytes, CRC-32 " << package::crc32_hex(s.model_crc32) << "), "
               << package::kPackageManifestFile

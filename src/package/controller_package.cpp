@@ -48,11 +48,12 @@ nlohmann::json package_manifest(const control::ControllerModel& m, const Package
       {"created_utc", info.created_utc.empty() ? now_utc() : info.created_utc},
       {"user_mass_kg", m.user_mass_kg},
       {"activities", {{"walking", m.activities.walking}, {"sit_stand", m.activities.sit_stand}}},
-      {"ranges", m.activities.walking
-                     ? nlohmann::json{{"speed_mps", {{"min", r.speed_min_mps}, {"max", r.speed_max_mps}}},
-                                      {"incline_deg",
-                                       {{"min", r.incline_min_deg}, {"max", r.incline_max_deg}}}}
-                     : nlohmann::json(nullptr)},
+      {"ranges",
+       m.activities.walking
+           ? nlohmann::json{{"speed_mps", {{"min", r.speed_min_mps}, {"max", r.speed_max_mps}}},
+                            {"incline_deg",
+                             {{"min", r.incline_min_deg}, {"max", r.incline_max_deg}}}}
+           : nlohmann::json(nullptr)},
       {"stance_grid",
        {{"knee_nodes", m.stance[0].speeds_mps.count * m.stance[0].inclines_deg.count},
         {"ankle_nodes", m.stance[1].speeds_mps.count * m.stance[1].inclines_deg.count},
@@ -139,7 +140,7 @@ void require_same(const nlohmann::json& expected, const nlohmann::json& actual,
     return;
   }
   const bool integer_expected = expected.is_number_integer();
-  const bool same_kind = integer_expected ? actual.is_number_integer()
+  const bool same_kind = integer_expected       ? actual.is_number_integer()
                          : expected.is_number() ? actual.is_number()
                                                 : actual.type() == expected.type();
   if (!same_kind || actual != expected) {
@@ -224,8 +225,8 @@ std::string describe_package(const LoadedPackage& p) {
       << "  model.bin: " << p.summary.model_bytes << " bytes, format v"
       << control::kModelFormatVersion << ", CRC-32 " << crc32_hex(p.summary.model_crc32)
       << " (matches the manifest)\n"
-      << "  profile: " << j["profile"].get<std::string>() << ", created " << j["created_utc"].get<std::string>()
-      << "\n"
+      << "  profile: " << j["profile"].get<std::string>() << ", created "
+      << j["created_utc"].get<std::string>() << "\n"
       << "  user mass: " << m.user_mass_kg << " kg\n"
       << "  activities: walking " << (m.activities.walking ? "yes" : "not available")
       << ", sit-stand " << (m.activities.sit_stand ? "yes" : "not available")

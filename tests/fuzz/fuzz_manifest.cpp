@@ -8,9 +8,9 @@
 
 #include "fuzz_support.hpp"
 #include "legtune/control/model_binary.hpp"
+#include "legtune/core/atomic_file.hpp"
 #include "legtune/package/controller_package.hpp"
 #include "legtune/package/json_input.hpp"
-#include "legtune/core/atomic_file.hpp"
 
 namespace {
 

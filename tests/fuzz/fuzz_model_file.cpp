@@ -7,8 +7,8 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "legtune/package/json_input.hpp"
 #include "legtune/io/model_file.hpp"
+#include "legtune/package/json_input.hpp"
 
 namespace {
 

@@ -4,8 +4,8 @@
 #include <string_view>
 
 #include "fuzz_support.hpp"
-#include "legtune/package/json_input.hpp"
 #include "legtune/io/profile_file.hpp"
+#include "legtune/package/json_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text = legtune::fuzz::as_text(data, size);

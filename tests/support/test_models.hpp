@@ -81,7 +81,8 @@ inline GaitModel make_gait_model(double stiffness_scale = 1.0) {
   return g;
 }
 
-inline control::ControllerModel make_controller_model(double stiffness_scale = 1.0, double mass = 75.0) {
+inline control::ControllerModel make_controller_model(double stiffness_scale = 1.0,
+                                                      double mass = 75.0) {
   return control::compile_controller_model(make_gait_model(stiffness_scale), mass);
 }
 

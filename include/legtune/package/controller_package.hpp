@@ -1,9 +1,9 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
-#include <optional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,8 +66,9 @@ PackageFiles read_package_files(const std::filesystem::path& dir,
                                 std::string_view model_name = kPackageModelFile,
                                 bool manifest_required = true);
 
-/// Reads and checks a package (read_package_files): the model decodes (header, CRC, structure, validation) and the
-/// manifest agrees with it (verify_package_manifest). Throws legtune::Error saying what is wrong.
+/// Reads and checks a package (read_package_files): the model decodes (header, CRC, structure,
+/// validation) and the manifest agrees with it (verify_package_manifest). Throws legtune::Error
+/// saying what is wrong.
 LoadedPackage read_controller_package(const std::filesystem::path& dir);
 
 /// Throws legtune::Error naming `where`, the field, the manifest's value and model.bin's unless

@@ -71,8 +71,8 @@ struct StanceResult {
 
 class VirtualLeg {
  public:
-  /// Reads and checks the package (package::read_controller_package) for its mass and swing reference;
-  /// the controller itself is the leg's library loading the same directory.
+  /// Reads and checks the package (package::read_controller_package) for its mass and swing
+  /// reference; the controller itself is the leg's library loading the same directory.
   VirtualLeg(LegPlant plant, std::filesystem::path package);
   ~VirtualLeg();
 

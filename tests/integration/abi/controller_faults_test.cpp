@@ -25,8 +25,8 @@
 #include "legtune/package/controller_package.hpp"
 #include "legtune_controller.h"
 #include "support/temp_dir.hpp"
-#include "unit/control/simple_walker.hpp"
 #include "support/test_models.hpp"
+#include "unit/control/simple_walker.hpp"
 
 namespace legtune {
 namespace {

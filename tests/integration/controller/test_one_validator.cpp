@@ -1,21 +1,21 @@
 // One validator: every loader refuses the same bad model with the same message (field, value,
 // bound): the model file's loader (`eval`, `assess`, `export`), compilation for the leg, and the
 // leg's binary loader (`controller check`, `replay`, liblegtune_controller.so).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fmt/format.h>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "../../support/cli.hpp"
-#include "support/test_models.hpp"
 #include "legtune/control/model_binary.hpp"
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
 #include "legtune/core/model_check.hpp"
 #include "legtune/io/model_file.hpp"
 #include "support/temp_dir.hpp"
+#include "support/test_models.hpp"
 
 namespace legtune {
 namespace {

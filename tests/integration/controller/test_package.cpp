@@ -7,15 +7,15 @@
 #include <memory>
 #include <regex>
 
-#include "support/test_models.hpp"
 #include "legtune/control/model_binary.hpp"
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
+#include "legtune/io/model_file.hpp"
 #include "legtune/package/builtin_device_settings.hpp"
 #include "legtune/package/controller_package.hpp"
 #include "legtune/package/device_settings_file.hpp"
-#include "legtune/io/model_file.hpp"
+#include "support/test_models.hpp"
 
 namespace legtune::package {
 namespace {

@@ -18,9 +18,9 @@
 
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
-#include "legtune/package/controller_package.hpp"
 #include "legtune/io/model_file.hpp"
 #include "legtune/io/profile_file.hpp"
+#include "legtune/package/controller_package.hpp"
 #include "support/temp_dir.hpp"
 
 namespace legtune {

@@ -253,7 +253,9 @@ TEST(ServerApi, PreviewIsARealRefitThatIsNotRecorded) {
   const Reply export_before = c.post(patient_path(id, "/export"), json::object());
   ASSERT_EQ(export_before.status, 200) << export_before.body.dump();
   const auto knee_stiffness_before =
-      package::read_controller_package(export_before.body["path"].get<std::string>()).model->stance[0].stiffness;
+      package::read_controller_package(export_before.body["path"].get<std::string>())
+          .model->stance[0]
+          .stiffness;
   const Reply preview = c.post(patient_path(id, "/preview"),
                                {{"parameters", {{"stance_flexion_resistance_pct", 40}}}});
   ASSERT_EQ(preview.status, 200) << preview.body.dump();
@@ -265,7 +267,8 @@ TEST(ServerApi, PreviewIsARealRefitThatIsNotRecorded) {
   // stiffness equals the first export's (to refit round-off; warm starts differ) and differs from
   // the previewed model's.
   const Reply export_after = c.post(patient_path(id, "/export"), json::object());
-  const package::LoadedPackage after = package::read_controller_package(export_after.body["path"].get<std::string>());
+  const package::LoadedPackage after =
+      package::read_controller_package(export_after.body["path"].get<std::string>());
   c.post(patient_path(id, "/generate"), {{"parameters", {{"stance_flexion_resistance_pct", 40}}}});
   const Reply export_previewed = c.post(patient_path(id, "/export"), json::object());
   const package::LoadedPackage previewed =
@@ -422,9 +425,9 @@ TEST(ServerApi, NamesAreDataNeverPaths) {
   for (const auto& entry : std::filesystem::directory_iterator(shared().server().export_dir()))
     EXPECT_EQ(entry.path().filename().string().rfind("patient-", 0), 0u) << entry.path();
   // The package's manifest carries the profile name as data.
-  EXPECT_EQ(
-      package::read_controller_package(e.body["path"].get<std::string>()).summary.manifest["profile"],
-      evil);
+  EXPECT_EQ(package::read_controller_package(e.body["path"].get<std::string>())
+                .summary.manifest["profile"],
+            evil);
 }
 
 }  // namespace

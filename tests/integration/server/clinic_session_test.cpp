@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
 #include "api_client.hpp"
-#include "legtune/package/controller_package.hpp"
 #include "legtune/io/model_file.hpp"
+#include "legtune/package/controller_package.hpp"
 
 // The records a clinician corrects and relies on: patient edits and notes, what is on the leg,
 // the profile named in each revision's package, and blinded trials that record only what the

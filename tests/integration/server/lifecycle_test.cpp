@@ -167,7 +167,8 @@ TEST(ServerLifecycle, BlindedAssessmentHidesThenRevealsAndSummarizes) {
       const package::LoadedPackage package =
           package::read_controller_package(e.body["path"].get<std::string>());
       EXPECT_EQ(package.summary.manifest["profile"], e.body["name"]);
-      exported_crc[e.body["name"].get<std::string>()] = package::crc32_hex(package.summary.model_crc32);
+      exported_crc[e.body["name"].get<std::string>()] =
+          package::crc32_hex(package.summary.model_crc32);
     }
   }
   const Reply bad =

@@ -39,7 +39,8 @@ void write_package(const fs::path& dir, double mass_kg = 80.0) {
 }
 
 json manifest_of(const fs::path& dir) {
-  return package::load_json_file(dir / package::kPackageManifestFile, package::kPackageManifestFileKind);
+  return package::load_json_file(dir / package::kPackageManifestFile,
+                                 package::kPackageManifestFileKind);
 }
 
 void set_manifest(const fs::path& dir, const json& j) {

@@ -12,9 +12,9 @@
 #include "golden_model.hpp"
 #include "legtune/control/model_binary.hpp"
 #include "legtune/core/atomic_file.hpp"
+#include "legtune/io/model_file.hpp"
 #include "legtune/package/controller_package.hpp"
 #include "legtune/package/device_settings_file.hpp"
-#include "legtune/io/model_file.hpp"
 #include "support/temp_dir.hpp"
 
 // One golden file per format version: the model file (JSON, version 1), the leg's binary model
@@ -334,7 +334,8 @@ TEST(GoldenFiles, ControllerPackageVersion3) {
 TEST(GoldenFiles, DeviceSettingsFile) {
   const control::DeviceSettings source = test::golden_device_settings();
   expect_golden("device_settings.json", package::device_settings_json(source).dump(2) + "\n");
-  const control::DeviceSettings back = package::load_device_settings(kGolden / "device_settings.json");
+  const control::DeviceSettings back =
+      package::load_device_settings(kGolden / "device_settings.json");
   // Degrees at the file edge: equal to the source within the conversion's last bits.
   expect_same(back, source, 1e-15);
   // The keys say degrees and hold degrees (a round trip cannot tell: it converts both ways).

@@ -7,8 +7,8 @@
 
 #include "golden_model.hpp"
 #include "legtune/core/error.hpp"
-#include "legtune/package/controller_package.hpp"
 #include "legtune/io/model_file.hpp"
+#include "legtune/package/controller_package.hpp"
 #include "support/temp_dir.hpp"
 
 namespace legtune {
@@ -71,7 +71,7 @@ TEST(ModelActivities, ThePackageManifestAndItsDescriptionSayWhatIsNotAvailable) 
   nlohmann::json manifest = p.summary.manifest;
   manifest["activities"]["sit_stand"] = true;
   EXPECT_THROW(package::verify_package_manifest(manifest, *p.model, p.summary.model_crc32,
-                                           p.summary.model_bytes, "manifest.json"),
+                                                p.summary.model_bytes, "manifest.json"),
                Error);
 }
 

@@ -11,10 +11,10 @@
 
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
-#include "legtune/package/device_settings_file.hpp"
-#include "legtune/package/json_input.hpp"
 #include "legtune/io/model_file.hpp"
 #include "legtune/io/profile_file.hpp"
+#include "legtune/package/device_settings_file.hpp"
+#include "legtune/package/json_input.hpp"
 #include "support/cli.hpp"
 #include "support/error_of.hpp"
 #include "support/temp_dir.hpp"
@@ -97,8 +97,8 @@ TEST(JsonInput, NumbersAreNeverRoundedSilently) {
             std::string::npos)
       << big;
   EXPECT_EQ(big.find("json.exception"), std::string::npos) << big;
-  const std::string tiny =
-      error_of([] { package::parse_json(R"({"parameters": {"push_off_pct": 1e-400}})", "p.json"); });
+  const std::string tiny = error_of(
+      [] { package::parse_json(R"({"parameters": {"push_off_pct": 1e-400}})", "p.json"); });
   EXPECT_NE(tiny.find("parameters.push_off_pct = 1e-400 is too small for a double"),
             std::string::npos)
       << tiny;
@@ -108,9 +108,11 @@ TEST(JsonInput, NumbersAreNeverRoundedSilently) {
 }
 
 TEST(JsonInput, DuplicateKeysAndSyntaxErrorsNameTheField) {
-  const std::string dup = error_of([] { package::parse_json(R"({"a": {"b": 1, "b": 2}})", "d.json"); });
+  const std::string dup =
+      error_of([] { package::parse_json(R"({"a": {"b": 1, "b": 2}})", "d.json"); });
   EXPECT_NE(dup.find("d.json: a.b: key appears twice"), std::string::npos) << dup;
-  const std::string syntax = error_of([] { package::parse_json(R"({"a": {"b": tru}})", "s.json"); });
+  const std::string syntax =
+      error_of([] { package::parse_json(R"({"a": {"b": tru}})", "s.json"); });
   EXPECT_NE(syntax.find("s.json: not valid JSON at byte"), std::string::npos) << syntax;
   EXPECT_NE(syntax.find("(at a.b)"), std::string::npos) << syntax;
   EXPECT_EQ(syntax.find("[json.exception"), std::string::npos) << syntax;
