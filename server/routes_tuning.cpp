@@ -59,9 +59,11 @@ struct Change {
 /// walking-only data) is the client's mistake, answered 422 naming it, not a server error.
 tuning::Regeneration apply_parameters(PatientTuning& tuning,
                                       const tuning::ClinicalParameters& parameters) {
-  if (const auto unfitted = tuning.session.find_unfitted(parameters))
-    throw_violation(*unfitted, "parameters.");
-  return tuning.session.apply(parameters);
+  try {
+    return tuning.session.apply(parameters);
+  } catch (const ViolationError& e) {  // typed: the session's one check, named as the request's
+    throw_violation(e.violation(), "parameters.");
+  }
 }
 
 /// Refits to `change`, records it as the next iteration, tells the patient's other clients.

@@ -123,32 +123,17 @@ json export_json(const ExportRecord& r) {
 }
 
 tuning::Profile candidate_profile(const tuning::Profile& current, const json& body) {
-  tuning::Profile candidate = current;
-  if (const auto split = bool_field(body, "split_sit_stand"))
-    tuning::set_split_sit_stand(candidate, *split);
+  tuning::ParameterChanges changes;
   const auto it = body.find("parameters");
   if (it != body.end() && !it->is_null()) {
     if (!it->is_object()) throw_bad_request("parameters", "parameters must be an object");
-    for (const auto& [key, value] : it->items()) {
-      const tuning::ParameterInfo* info = tuning::find_parameter(key);
-      if (info == nullptr) {
-        throw_bad_request("parameters." + key,
-                          "unknown parameter " + key +
-                              " (known: " + std::string(tuning::parameter_keys_text()) + ")");
-      }
-      tuning::value_of(candidate.parameters, *info) = *number_field(*it, key, true, "parameters.");
-    }
-    // The library's linking rule: with split off, sit_to_stand_pct sets both directions.
-    if (it->contains("sit_to_stand_pct") && !it->contains("stand_to_sit_pct") &&
-        !candidate.advanced.split_sit_stand) {
-      const auto v = find_violation(candidate);
-      if (!v || v->field == "stand_to_sit_pct")
-        tuning::set_value(candidate, "sit_to_stand_pct", candidate.parameters.sit_to_stand_pct);
-    }
+    for (const auto& [key, value] : it->items())
+      changes.emplace_back(key, *number_field(*it, key, true, "parameters."));
   }
-  if (const auto violation = tuning::find_violation(candidate))
+  auto candidate = tuning::apply_changes(current, changes, bool_field(body, "split_sit_stand"));
+  if (const auto* violation = std::get_if<Violation>(&candidate))
     throw_violation(*violation, "parameters.");
-  return candidate;
+  return std::get<tuning::Profile>(std::move(candidate));
 }
 
 }  // namespace legtune::server

@@ -26,8 +26,9 @@ nlohmann::json patient_json(const PatientRecord& patient, int revision, int iter
 nlohmann::json export_json(const ExportRecord& record);
 
 /// A new candidate profile: `current` with the request's "parameters" and "split_sit_stand"
-/// applied (400 for unknown keys or non-numbers, 422 for any rule broken, each naming the field).
-/// With split off, setting sit_to_stand_pct sets stand_to_sit_pct too.
+/// applied by tuning::apply_changes, the library's rules (400 for non-numbers and unknown keys,
+/// 422 for any rule broken, each naming the field): this adapter only reads the body and maps the
+/// Violation.
 tuning::Profile candidate_profile(const tuning::Profile& current, const nlohmann::json& body);
 
 }  // namespace legtune::server

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "legtune/core/error.hpp"
 
@@ -60,8 +61,8 @@ std::optional<Violation> find_violation(const ClinicalParameters& parameters) {
 }
 
 void validate(const ClinicalParameters& parameters, std::string_view where) {
-  if (const auto violation = find_violation(parameters))
-    throw Error(std::string(where) + ": " + violation->message);
+  if (auto violation = find_violation(parameters))
+    throw ViolationError(where, std::move(*violation));
 }
 
 }  // namespace legtune::tuning

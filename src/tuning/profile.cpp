@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "legtune/core/error.hpp"
 
@@ -16,6 +17,11 @@ const ParameterInfo& known_parameter(std::string_view key) {
                 "' (known: " + std::string(parameter_keys_text()) + ")");
   }
   return *info;
+}
+
+/// The split rule's link: with split off, stand_to_sit_pct follows sit_to_stand_pct.
+void link_stand_to_sit(Profile& profile) {
+  profile.parameters.stand_to_sit_pct = profile.parameters.sit_to_stand_pct;
 }
 
 }  // namespace
@@ -37,10 +43,29 @@ std::optional<Violation> find_violation(const Profile& profile) {
 }
 
 void validate(const Profile& profile, std::string_view where) {
-  if (const auto violation = find_violation(profile))
-    throw Error(std::string(where) + ": " + violation->message);
-  if (const auto bad = find_text_violation(profile))
-    throw Error(std::string(where) + ": " + bad->message);
+  if (auto violation = find_violation(profile)) throw ViolationError(where, std::move(*violation));
+  if (auto bad = find_text_violation(profile)) throw ViolationError(where, std::move(*bad));
+}
+
+std::variant<Profile, Violation> apply_changes(const Profile& profile,
+                                               const ParameterChanges& changes,
+                                               std::optional<bool> split) {
+  Profile p = profile;
+  if (split) set_split_sit_stand(p, *split);
+  bool sit = false, stand = false;
+  for (const auto& [key, value] : changes) {
+    const ParameterInfo* info = find_parameter(key);
+    if (info == nullptr) {
+      return Violation{key, "unknown parameter " + key +
+                                " (known: " + std::string(parameter_keys_text()) + ")"};
+    }
+    value_of(p.parameters, *info) = value;
+    sit = sit || info->id == ParameterId::kSitToStand;
+    stand = stand || info->id == ParameterId::kStandToSit;
+  }
+  if (sit && !stand && !p.advanced.split_sit_stand) link_stand_to_sit(p);
+  if (auto violation = find_violation(p)) return std::move(*violation);
+  return p;
 }
 
 std::optional<Violation> find_text_violation(const Profile& profile) {
@@ -62,7 +87,7 @@ SetEffect set_value(Profile& profile, std::string_view key, double value) {
     if (info.id == ParameterId::kSitToStand) {
       const bool changes_other = p.stand_to_sit_pct != value;
       p.sit_to_stand_pct = value;
-      p.stand_to_sit_pct = value;
+      link_stand_to_sit(profile);
       return changes_other ? SetEffect::kSetAndLinked : SetEffect::kSet;
     }
   }
@@ -74,7 +99,7 @@ SetEffect set_split_sit_stand(Profile& profile, bool split) {
   profile.advanced.split_sit_stand = split;
   auto& p = profile.parameters;
   if (split || p.stand_to_sit_pct == p.sit_to_stand_pct) return SetEffect::kSet;
-  p.stand_to_sit_pct = p.sit_to_stand_pct;
+  link_stand_to_sit(profile);
   return SetEffect::kSetAndLinked;
 }
 

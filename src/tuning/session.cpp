@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <utility>
 
 #include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
@@ -275,8 +276,7 @@ Regeneration TuningSession::apply(const ClinicalParameters& p) {
   validate(p, "tuning parameters");
   const auto start = Clock::now();
   fit::PieceSet dirty;
-  if (const auto unfitted = find_unfitted(p))
-    throw Error("tuning parameters: " + unfitted->message);
+  if (auto unfitted = find_unfitted(p)) throw ViolationError("tuning parameters", std::move(*unfitted));
   for (const ParameterInfo& info : kParameters) {
     if (value_of(p, info) == value_of(parameters_, info)) continue;
     set_training_inputs(info.id, p);

@@ -117,8 +117,9 @@ inline double& value_of(ClinicalParameters& p, const ParameterInfo& info) {
 /// broken. nullopt when every value is finite, within its bounds and the separation rule holds.
 std::optional<Violation> find_violation(const ClinicalParameters& parameters);
 
-/// Throws legtune::Error naming `where`, the key, the value and the bound for the first value
-/// that is not finite, outside its bounds, or breaks the sit-stand separation rule.
+/// Throws ViolationError (find_violation's Violation) naming `where`, the key, the value and the
+/// bound for the first value that is not finite, outside its bounds, or breaks the sit-stand
+/// separation rule.
 void validate(const ClinicalParameters& parameters, std::string_view where);
 
 /// Comma-separated list of the keys (for "unknown key" messages).

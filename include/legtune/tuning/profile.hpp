@@ -3,6 +3,9 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <variant>
+#include <vector>
 
 #include "legtune/core/text_rules.hpp"
 #include "legtune/tuning/parameters.hpp"
@@ -41,9 +44,21 @@ std::optional<Violation> find_text_violation(const Profile& profile);
 std::optional<Violation> find_violation(const Profile& profile);
 
 /// validate(parameters), the split rule, then the name and notes rules above: with split_sit_stand
-/// off, stand_to_sit_pct must equal sit_to_stand_pct. Throws legtune::Error naming `where`, the
+/// off, stand_to_sit_pct must equal sit_to_stand_pct. Throws ViolationError naming `where`, the
 /// key, the value and the bound.
 void validate(const Profile& profile, std::string_view where);
+
+/// Parameter values by key, in the order given.
+using ParameterChanges = std::vector<std::pair<std::string, double>>;
+
+/// `profile` with `split` (when given) and then every change applied, or the first rule the
+/// result breaks: an unknown key (unbounded), a value outside its bounds, the separation rule or
+/// the split rule (bounded, find_violation). With split off, a change of sit_to_stand_pct without
+/// one of stand_to_sit_pct sets both directions (the rule set_value applies one key at a time).
+/// The one place a request's parameters become a profile (the tuning service's adapter).
+std::variant<Profile, Violation> apply_changes(const Profile& profile,
+                                               const ParameterChanges& changes,
+                                               std::optional<bool> split = std::nullopt);
 
 /// What set_value did besides setting the value (for the command line to report).
 enum class SetEffect { kSet, kSetAndLinked };

@@ -45,8 +45,9 @@ class TuningSession {
   /// Builds every fit cache from the data and fits the untuned (baseline) model.
   explicit TuningSession(const data::Dataset& data, const fit::ModelFitSettings& settings = {});
 
-  /// Validates the parameters (Error naming key, value and bound; or the find_unfitted message),
-  /// then refits what changed.
+  /// Validates the parameters (a ViolationError: validate()'s, or find_unfitted's as "tuning
+  /// parameters: <message>"), then refits what changed. Its Violation is the caller's to map
+  /// (the tuning service: a 422 naming the field), no second check needed.
   Regeneration apply(const ClinicalParameters& parameters);
   /// The first parameter that `parameters` change from the session's and that needs a model
   /// piece the data did not allow (a sit-stand parameter of a walking-only session): its key,

@@ -182,7 +182,8 @@ TEST(ServerRecords, EveryTextFieldHasOneRuleCheckedBeforeAnythingIsRecorded) {
 }
 
 /// Bodies are read by the library's one JSON reader: 1e-400 (which a double holds only as 0) and
-/// a key given twice are refused naming the field, not read as 0 or as the last value.
+/// a key given twice, nested or at the top level, are refused naming the field (a 400), not read
+/// as 0 or as the last value.
 TEST(ServerRecords, NumbersADoubleWouldRoundAndDuplicateKeysAreRefused) {
   const auto dir = fresh_dir("records-numbers");
   RunningServer server(options_in(dir));
@@ -197,17 +198,7 @@ TEST(ServerRecords, NumbersADoubleWouldRoundAndDuplicateKeysAreRefused) {
                                   R"({"parameters":{"push_off_pct":10,"push_off_pct":40}})");
   EXPECT_EQ(twice.status, 400) << twice.body.dump();
   EXPECT_EQ(twice.body["field"], "parameters.push_off_pct") << twice.body.dump();
-  EXPECT_TRUE(c.get(patient_path(id, "/iterations")).body["iterations"].empty());
-  std::filesystem::remove_all(dir);
-}
-
-/// A key given twice is a 400 naming that key (field and message), at the top level too: never
-/// the last value (60, a valid push-off) silently taken.
-TEST(ServerRecords, ADuplicateKeyIsA400NamingTheKey) {
-  const auto dir = fresh_dir("records-duplicate");
-  RunningServer server(options_in(dir));
-  Client c = server.client();
-  const Id id = new_patient(c);
+  // At the top level too: a 400 naming the key, never the last value (60, a valid push-off).
   for (const std::string path : {"/generate", "/profiles"}) {
     const Reply r = c.post_text(patient_path(id, path), R"({"push_off_pct":10,"push_off_pct":60})");
     EXPECT_EQ(r.status, 400) << path << " " << r.body.dump();

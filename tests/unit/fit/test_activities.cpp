@@ -122,7 +122,9 @@ TEST(FitActivities, AWalkingOnlySessionTunesWalkingAndRefusesSitStandParameters)
   try {
     (void)session.apply(p);
     ADD_FAILURE() << "applied";
-  } catch (const Error& e) {
+  } catch (const ViolationError& e) {  // typed: the caller maps it without a second check
+    EXPECT_EQ(e.violation().field, "sit_to_stand_pct");
+    EXPECT_EQ(e.violation().upper, 0.0);
     const std::string msg = e.what();
     EXPECT_TRUE(contains(msg, "sit_to_stand_pct = 10")) << msg;
     EXPECT_TRUE(contains(msg, "leave it at 0")) << msg;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <variant>
+
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/io/profile_file.hpp"
 #include "legtune/tuning/profile.hpp"
@@ -28,6 +30,49 @@ Profile sample_profile() {
 
 json sample_json() {
   return json(io::profile_to_json(sample_profile()));
+}
+
+/// The profile apply_changes returns, or a failure naming its violation.
+Profile applied(const std::variant<Profile, Violation>& result) {
+  if (const auto* v = std::get_if<Violation>(&result)) {
+    ADD_FAILURE() << v->message;
+    return {};
+  }
+  return std::get<Profile>(result);
+}
+
+TEST(Profile, ApplyChangesLinksSitStandWhileSplitIsOff) {
+  Profile p;  // split off, every value 0
+  Profile r = applied(apply_changes(p, {{"sit_to_stand_pct", 10.0}, {"push_off_pct", 5.0}}));
+  EXPECT_EQ(r.parameters.sit_to_stand_pct, 10.0);
+  EXPECT_EQ(r.parameters.stand_to_sit_pct, 10.0);  // follows
+  EXPECT_EQ(r.parameters.push_off_pct, 5.0);
+  EXPECT_EQ(p.parameters.sit_to_stand_pct, 0.0);  // the input is left as it was
+  // Split on (given with the changes, applied first): each direction is its own.
+  r = applied(apply_changes(p, {{"stand_to_sit_pct", 20.0}}, true));
+  EXPECT_TRUE(r.advanced.split_sit_stand);
+  EXPECT_EQ(r.parameters.stand_to_sit_pct, 20.0);
+  EXPECT_EQ(r.parameters.sit_to_stand_pct, 0.0);
+  // Turning split off links stand-to-sit to sit-to-stand again.
+  r = applied(apply_changes(r, {}, false));
+  EXPECT_EQ(r.parameters.stand_to_sit_pct, 0.0);
+}
+
+TEST(Profile, ApplyChangesReturnsTheFirstRuleBroken) {
+  const Profile p;
+  auto v = std::get<Violation>(apply_changes(p, {{"kick", 1.0}}));
+  EXPECT_FALSE(v.bounded);
+  EXPECT_EQ(v.field, "kick");
+  EXPECT_EQ(v.message.rfind("unknown parameter kick (known: ", 0), 0u) << v.message;
+  v = std::get<Violation>(apply_changes(p, {{"push_off_pct", 61.0}}));
+  EXPECT_TRUE(v.bounded);
+  EXPECT_EQ(v.message, "push_off_pct = 61 is outside [-50, 60]");
+  // Split off: both directions sent and different is the split rule, whose interval is the one
+  // value sit_to_stand_pct allows.
+  v = std::get<Violation>(apply_changes(p, {{"sit_to_stand_pct", 10.0}, {"stand_to_sit_pct", 20.0}}));
+  EXPECT_EQ(v.field, "stand_to_sit_pct");
+  EXPECT_EQ(v.lower, 10.0);
+  EXPECT_EQ(v.upper, 10.0);
 }
 
 TEST(Profile, SplitRuleViolationIsTheOneAllowedValue) {
