@@ -2,9 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cmath>
-#include <ctime>
 #include <limits>
 
 #include "legtune/core/atomic_file.hpp"
@@ -191,15 +189,6 @@ void save_model_file(const std::filesystem::path& path, const ModelFile& file) {
 
 ModelFile load_model_file(const std::filesystem::path& path) {
   return parse_model_file(read_file(path, kModelFileKind), path.string());
-}
-
-std::string utc_now_iso8601() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 }  // namespace legtune::io

@@ -1,30 +1,17 @@
 #include "legtune/package/controller_package.hpp"
 
-#include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <sstream>
 
 #include "legtune/control/model_binary.hpp"
 #include "legtune/core/atomic_file.hpp"
+#include "legtune/core/clock.hpp"
 #include "legtune/core/error.hpp"
 #include "legtune/core/units.hpp"
 #include "legtune/package/device_settings_file.hpp"
 #include "legtune/package/json_input.hpp"
 
 namespace legtune::package {
-namespace {
-
-std::string now_utc() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
-}  // namespace
 
 std::string crc32_hex(std::uint32_t crc) {
   char buf[16];
@@ -45,7 +32,7 @@ nlohmann::json package_manifest(const control::ControllerModel& m, const Package
       {"model_bytes", bytes},
       {"profile", info.profile},
       {"source_model", info.source_model},
-      {"created_utc", info.created_utc.empty() ? now_utc() : info.created_utc},
+      {"created_utc", info.created_utc.empty() ? utc_now_iso8601() : info.created_utc},
       {"user_mass_kg", m.user_mass_kg},
       {"activities", {{"walking", m.activities.walking}, {"sit_stand", m.activities.sit_stand}}},
       {"ranges",

@@ -122,9 +122,10 @@ class CheckingBuilder {
 
   bool open(json&& container) {
     if (levels_.size() >= limits_.max_depth) {
-      return fail(path(), path() + ": nesting depth = " + std::to_string(levels_.size() + 1) +
-                              " is outside [1, " + std::to_string(limits_.max_depth) +
-                              "] (objects and arrays inside each other)");
+      return fail(path(), outside_message(path() + ": nesting depth",
+                                          std::to_string(levels_.size() + 1), 1.0,
+                                          static_cast<double>(limits_.max_depth)) +
+                              " (objects and arrays inside each other)");
     }
     json* v = place(std::move(container));
     levels_.push_back(Level{v, {}, {}});

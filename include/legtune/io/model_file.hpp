@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "legtune/core/atomic_file.hpp"
+#include "legtune/core/clock.hpp"
 #include "legtune/core/gait_model.hpp"
 
 // The controller model file: versioned JSON that holds everything needed to evaluate the
@@ -59,7 +60,7 @@ ModelFile parse_model_file(std::string_view text, std::string_view where);
 void save_model_file(const std::filesystem::path& path, const ModelFile& file);
 ModelFile load_model_file(const std::filesystem::path& path);
 
-/// Now, as ISO 8601 UTC.
-std::string utc_now_iso8601();
+/// Now, as ISO 8601 UTC (core/clock.hpp; the model file's and the records' created_utc).
+using legtune::utc_now_iso8601;
 
 }  // namespace legtune::io
