@@ -34,6 +34,7 @@ json parameters_table() {
                           {"lower", info.lower},
                           {"upper", info.upper},
                           {"normative", info.default_value},
+                          {"step", info.step},
                           {"help", info.help},
                           {"group", tuning::parameter_group(info)}});
   }

@@ -135,7 +135,8 @@ tuning::Profile candidate_profile(const tuning::Profile& current, const json& bo
                           "unknown parameter " + key +
                               " (known: " + std::string(tuning::parameter_keys_text()) + ")");
       }
-      tuning::value_of(candidate.parameters, *info) = *number_field(*it, key, true, "parameters.");
+      tuning::value_of(candidate.parameters, *info) =
+          tuning::snap_to_step(*info, *number_field(*it, key, true, "parameters."));
     }
     // The library's linking rule: with split off, sit_to_stand_pct sets both directions.
     if (it->contains("sit_to_stand_pct") && !it->contains("stand_to_sit_pct") &&

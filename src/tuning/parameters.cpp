@@ -20,6 +20,11 @@ const ParameterInfo& parameter_info(ParameterId id) {
   throw Error("parameter_info: unknown parameter id");  // unreachable for a valid enum value
 }
 
+double snap_to_step(const ParameterInfo& info, double value) {
+  if (!std::isfinite(value) || value < info.lower || value > info.upper) return value;
+  return std::round(value / info.step) * info.step;
+}
+
 const ParameterInfo* find_parameter(std::string_view key) {
   for (const auto& info : kParameters)
     if (info.key == key) return &info;

@@ -46,10 +46,11 @@ std::optional<TextViolation> find_text_violation(const Profile& profile) {
   return legtune::find_text_violation(kProfileNotesRule, profile.notes);
 }
 
-SetEffect set_value(Profile& profile, std::string_view key, double value) {
+SetEffect set_value(Profile& profile, std::string_view key, double entered) {
   const ParameterInfo& info = known_parameter(key);
-  if (!std::isfinite(value) || value < info.lower || value > info.upper)
-    throw_out_of_bounds("set", info.key, value, info.lower, info.upper);
+  if (!std::isfinite(entered) || entered < info.lower || entered > info.upper)
+    throw_out_of_bounds("set", info.key, entered, info.lower, info.upper);
+  const double value = snap_to_step(info, entered);
   auto& p = profile.parameters;
   if (!profile.advanced.split_sit_stand) {
     if (info.id == ParameterId::kStandToSit && value != p.sit_to_stand_pct) {

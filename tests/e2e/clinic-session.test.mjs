@@ -45,7 +45,8 @@ function crcOnDisk() {
 test('Try on the leg generates the values shown and puts them on the leg', async () => {
   assert.equal(await info().getAttribute('data-on-leg'), 'none');
   await page.locator('#p-push_off_pct').focus();
-  for (let i = 0; i < 3; i++) await page.keyboard.press('ArrowRight');
+  // The slider steps at the parameter's resolution, 0.5 %: six presses are +3 %.
+  for (let i = 0; i < 6; i++) await page.keyboard.press('ArrowRight');
   await page.waitForSelector('section.is-preview, .is-preview');
   await page.click('#try-on-leg');
   await page.waitForSelector('#export-info[data-current-exported="true"]');
@@ -205,4 +206,43 @@ test('A/B: an open comparison can be abandoned; a trial records only after both 
   assert.equal(trial.corrections.length, 1);
   assert.equal(trial.corrections[0].preference, 'first');
   assert.deepEqual(page.errors, []);
+});
+
+test('a typed value is recorded at its step and reads the same on the tuning screen, in the history and in the report', async () => {
+  const other = (await server.api('POST', '/api/patients', { name: 'Steps', mass_kg: 70, side: 'right' })).body;
+  await page.goto(`${server.url}/#/tune/${other.id}`);
+  await page.waitForSelector('html[data-tuning-complete="true"]', { timeout: 30000 });
+  const type = async (key, text) => {
+    await page.fill(`#p-${key}-num`, text);
+    await page.press(`#p-${key}-num`, 'Enter');
+  };
+  await type('push_off_pct', '12.5');
+  await type('swing_knee_flexion_deg', '2.25');
+  // The box and the slider show what will be recorded: 2.25° is between steps, 2.5° is recorded.
+  assert.equal(await page.inputValue('#p-push_off_pct-num'), '12.5');
+  assert.equal(await page.inputValue('#p-push_off_pct'), '12.5');
+  assert.equal(await page.inputValue('#p-swing_knee_flexion_deg-num'), '2.5');
+  assert.equal(await page.inputValue('#p-swing_knee_flexion_deg'), '2.5');
+  await page.click('#generate');
+  await page.waitForFunction(() => /Recorded as revision 1/.test(document.body.textContent));
+  const { iterations } = (await server.api('GET', `/api/patients/${other.id}/iterations`)).body;
+  assert.equal(iterations[0].parameters.push_off_pct, 12.5);
+  assert.equal(iterations[0].parameters.swing_knee_flexion_deg, 2.5);
+  // The service rounds an API client's value the same way.
+  const direct = await server.api('POST', `/api/patients/${other.id}/preview`, { parameters: { swing_knee_flexion_deg: 2.25 } });
+  assert.equal(direct.body.parameters.swing_knee_flexion_deg, 2.5);
+
+  await page.goto(`${server.url}/#/patients/${other.id}/history`);
+  await page.waitForSelector('#history-table');
+  const row = await page.textContent('#history-table tr[data-revision="1"]');
+  assert.match(row, /\+12\.5 %/);
+  assert.match(row, /\+2\.5°/);
+  await page.goto(`${server.url}/#/patients/${other.id}/report`);
+  await page.waitForSelector('[data-report-ready="true"]', { timeout: 20000 });
+  const report = await page.textContent('#report');
+  assert.match(report, /\+12\.5 %/);
+  assert.match(report, /\+2\.5°/);
+  assert.doesNotMatch(report, /\+13 %|\+2°|\+3°/);
+  await page.goto(`${server.url}/#/tune/${patient.id}`);
+  await page.waitForSelector('html[data-tuning-complete="true"]', { timeout: 30000 });
 });

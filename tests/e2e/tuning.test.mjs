@@ -112,7 +112,7 @@ test('a typed value out of bounds is refused with its range', async () => {
   await input.fill('45');
   await input.press('Enter');
   assert.equal(await input.getAttribute('aria-invalid'), 'true');
-  assert.match(await page.locator('.param[data-key="swing_knee_flexion_deg"] .row-error').textContent(), /-10 to 30/);
+  assert.match(await page.locator('.param[data-key="swing_knee_flexion_deg"] .row-error').textContent(), /between −10° and \+30° \(45 was entered\)/);
   await input.fill('5');
   await input.press('Enter');
   assert.equal(await page.locator('#p-swing_knee_flexion_deg').inputValue(), '5');

@@ -1,9 +1,10 @@
-// Unit tests of the page's pure formatting (web/app/ui.js) under node's own test runner: the
+// Unit tests of the page's pure formatting (web/app/ui.js, format.js) under node's own test runner: the
 // clock never reads as a time of day, API fields become words with their unit, and an out-of-bounds
 // answer becomes a sentence with the bounds in the field's unit.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { clock, duration, fieldWords, errorText } from '../../web/app/ui.js';
+import { fieldWords, errorText } from '../../web/app/ui.js';
+import { clock, duration } from '../../web/app/format.js';
 
 test('the session clock is an elapsed time, not a time of day', () => {
   assert.equal(clock(0), '0 s');

@@ -1,7 +1,8 @@
 // A revealed blinded assessment as tables: the service's summary per condition (preference
 // counts, five-times sit-to-stand and timed-walk times as mean ± SD, observations) and what each
 // trial presented first and second. Shared by the assessment view and the session report.
-import { h, formatStats } from './sessions-util.js';
+import { h } from './sessions-util.js';
+import { formatStats } from './format.js';
 
 const CONDITIONS = ['A', 'B'];
 

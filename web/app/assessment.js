@@ -7,12 +7,13 @@
 // service reveals the order and summarizes per condition; this page shows it.
 import * as api from './sessions-api.js';
 import { registerView } from './router.js';
-import { when } from './ui.js';
+
 import { h, fill, field, statusLine, showError, showOk } from './sessions-util.js';
 import { link } from './sessions-nav.js';
 import { stopwatch } from './stopwatch.js';
 import { summaryTable, orderTable } from './assessment-summary.js';
 import { limitText } from './text-rules.js';
+import { when } from './format.js';
 
 registerView({
   path: '/patients/:id/assessment',

@@ -5,12 +5,13 @@
 // iteration's parameters, via preview, which records nothing).
 import * as api from './sessions-api.js';
 import { registerView } from './router.js';
-import { when, percent, signed, duration, unitText } from './ui.js';
-import { h, fill, field, statusLine, showError, showOk, formatTimeOfDay } from './sessions-util.js';
+
+import { h, fill, field, statusLine, showError, showOk } from './sessions-util.js';
 import { link } from './sessions-nav.js';
 import { overlayFigures } from './sessions-plots.js';
 import { palette } from './plots.js';
 import { GAUGES, gaugeValue, byRevision, changedKeys, excludedList, kindText } from './iterations.js';
+import { parameterValue, unitText, percent, duration, when, formatTimeOfDay } from './format.js';
 
 registerView({
   path: '/patients/:id/history',
@@ -85,7 +86,7 @@ function historyTable(state) {
         h('td', { class: 'st-num' }, Number.isFinite(since) ? duration(since) : '—'),
         h('td', {}, kindText(it)),
         table.map((info) => h('td', { class: `st-num${changed.has(info.key) ? ' st-changed' : ''}` },
-          signed(it.parameters[info.key] ?? 0, info.unit, 0))),
+          parameterValue(it.parameters[info.key] ?? 0, info))),
         GAUGES.map((g) => h('td', { class: 'st-num' }, percent(gaugeValue(it.fit, g)))),
         h('td', {}, it.revision === latest
           ? h('span', { class: 'st-tag' }, 'current')
@@ -158,9 +159,9 @@ function comparisonTable(state, A, B) {
     const vb = B.parameters[info.key] ?? 0;
     rows.push(h('tr', { class: changed.has(info.key) ? 'st-changed' : '', dataset: { key: info.key } },
       h('th', { scope: 'row' }, info.label),
-      h('td', { class: 'st-num' }, signed(va, info.unit, 0)),
-      h('td', { class: 'st-num' }, signed(vb, info.unit, 0)),
-      h('td', { class: 'st-num' }, changed.has(info.key) ? signed(vb - va, info.unit, 0) : 'same')));
+      h('td', { class: 'st-num' }, parameterValue(va, info)),
+      h('td', { class: 'st-num' }, parameterValue(vb, info)),
+      h('td', { class: 'st-num' }, changed.has(info.key) ? parameterValue(vb - va, info) : 'same')));
   }
   for (const g of GAUGES) {
     const va = gaugeValue(A.fit, g);

@@ -1,6 +1,7 @@
 // What the history, the comparison and the report read from recorded iterations (docs/api.md:
 // GET /api/patients/{id}/iterations): the four VAF gauges, excluded tasks in words, and which
 // parameters changed.
+import { excludedText } from './format.js';
 
 /** The four gauges, in the order the tuning screen shows them. */
 export const GAUGES = [
@@ -19,14 +20,6 @@ export function gaugeValue(fit, gauge) {
 /** Oldest first. */
 export function byRevision(iterations) {
   return [...iterations].sort((a, b) => a.revision - b.revision);
-}
-
-/** "knee, 1.2 m/s, +10°" for one excluded walking task. */
-export function excludedText(task) {
-  if (typeof task === 'string') return task;
-  const incline = Number(task.incline_deg);
-  const slope = incline > 0 ? `+${incline}°` : `${incline}°`;
-  return `${task.joint}, ${task.speed_mps} m/s, ${slope}`;
 }
 
 export function excludedList(fit) {

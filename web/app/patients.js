@@ -2,11 +2,12 @@
 // patient's page with the sessions (date, clinician) and the ways into tuning, history, the
 // report and the blinded assessment.
 import * as api from './sessions-api.js';
-import { when } from './ui.js';
-import { h, fill, field, statusLine, showError, showOk, todayIso } from './sessions-util.js';
+
+import { h, fill, field, statusLine, showError, showOk } from './sessions-util.js';
 import { link } from './sessions-nav.js';
 import { registerView } from './router.js';
 import { limitText } from './text-rules.js';
+import { when, todayIso } from './format.js';
 
 registerView({
   path: '/patients',

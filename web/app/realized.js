@@ -4,11 +4,10 @@
 // a 5° deviation from the mean trajectory (baseline grey, tuned in colour), which is what the
 // stiffness parameter changes and the torque along the mean trajectory cannot show.
 import { h } from './ui.js';
+import { taskText } from './format.js';
 import { linePlot, baselineColour, tunedColour } from './plots.js';
 
 const fmt = (v, digits = 1) => (Number.isFinite(v) ? `${v >= 0 ? '+' : '−'}${Math.abs(v).toFixed(digits)}` : '–');
-const inclineText = (d) => (d === 0 ? 'level' : `${d > 0 ? '+' : '−'}${Math.abs(d)}°`);
-const taskText = (t) => `${Number(t.speed_mps).toFixed(1)} m/s ${inclineText(t.incline_deg)}`;
 
 /// The realized figure shown beside each parameter's control, by parameter key: {text, moved}
 /// (moved: some realized figure is at least 0.05 away from zero).

@@ -5,13 +5,14 @@
 // the app around it and keeps tables and figures whole across page breaks.
 import * as api from './sessions-api.js';
 import { registerView } from './router.js';
-import { when, percent, signed, duration } from './ui.js';
-import { h, fill, statusLine, showError, formatTimeOfDay } from './sessions-util.js';
+
+import { h, fill, statusLine, showError } from './sessions-util.js';
 import { link } from './sessions-nav.js';
 import { overlayFigures, inclineMultiples, legendKey } from './sessions-plots.js';
 import { baselineColour, tunedColour, loadUPlot } from './plots.js';
 import { GAUGES, gaugeValue, byRevision, changedKeys, excludedList, kindText } from './iterations.js';
 import { summaryTable, orderTable } from './assessment-summary.js';
+import { parameterValue, percent, duration, when, formatTimeOfDay } from './format.js';
 
 registerView({
   path: '/patients/:id/report',
@@ -109,9 +110,9 @@ function finalSection(data, table) {
           const v = final.parameters[info.key] ?? 0;
           return h('tr', { class: v !== info.normative ? 'st-changed' : '', dataset: { key: info.key } },
             h('th', { scope: 'row' }, info.label),
-            h('td', { class: 'st-num' }, signed(v, info.unit, 0)),
-            h('td', { class: 'st-num' }, signed(info.normative, info.unit, 0)),
-            h('td', { class: 'st-num' }, `${signed(info.lower, info.unit, 0)} to ${signed(info.upper, info.unit, 0)}`));
+            h('td', { class: 'st-num' }, parameterValue(v, info)),
+            h('td', { class: 'st-num' }, parameterValue(info.normative, info)),
+            h('td', { class: 'st-num' }, `${parameterValue(info.lower, info)} to ${parameterValue(info.upper, info)}`));
         })),
         h('caption', { class: 'st-caption-bottom' }, `Sit-to-stand and stand-to-sit ${final.split_sit_stand ? 'tuned separately' : 'tuned together'}.`)),
       h('div', { class: 'st-gauges', id: 'final-gauges' },
@@ -156,7 +157,7 @@ function iterationSection(data, table) {
       h('tbody', {}, its.map((it, i) => {
         const prev = i > 0 ? its[i - 1].parameters : Object.fromEntries(table.map((t) => [t.key, t.normative]));
         const changed = table.filter((t) => changedKeys(table, prev, it.parameters).includes(t.key))
-          .map((t) => `${t.label} ${signed(it.parameters[t.key], t.unit, 0)}`);
+          .map((t) => `${t.label} ${parameterValue(it.parameters[t.key], t)}`);
         return h('tr', {},
           h('th', { scope: 'row' }, String(it.revision)),
           h('td', { class: 'st-nowrap' }, formatTimeOfDay(it.created_utc)),

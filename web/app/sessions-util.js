@@ -1,5 +1,5 @@
 // Helpers shared by the patient, history, report and assessment views on top of ui.js: labelled
-// fields, status lines, times of day and the mean ± SD the report and the blinded assessment show.
+// fields and status lines.
 import { h, errorText } from './ui.js';
 
 export { h };
@@ -39,35 +39,4 @@ export function showError(el, err) {
 export function showOk(el, text) {
   el.textContent = text;
   el.classList.remove('st-error');
-}
-
-// ---- time ----------------------------------------------------------------------------------
-
-export function formatTimeOfDay(iso) {
-  if (!iso) return '—';
-  const d = new Date(iso);
-  if (Number.isNaN(d.getTime())) return String(iso);
-  return d.toLocaleTimeString(undefined, { hour: '2-digit', minute: '2-digit', second: '2-digit' });
-}
-
-/** Stopwatch seconds → "12.34 s". */
-export function formatSeconds(seconds, digits = 2) {
-  if (seconds === null || seconds === undefined || !Number.isFinite(seconds)) return '—';
-  return `${seconds.toFixed(digits)} s`;
-}
-
-export function todayIso() {
-  const d = new Date();
-  const pad = (n) => String(n).padStart(2, '0');
-  return `${d.getFullYear()}-${pad(d.getMonth() + 1)}-${pad(d.getDate())}`;
-}
-
-// ---- statistics ----------------------------------------------------------------------------
-
-/** The service's {n, mean, sd} (sd: sample standard deviation, null below two values) as
- *  "15.75 ± 0.49 s (n = 3)"; "—" when nothing was measured. */
-export function formatStats(stats, unit = 's', digits = 2) {
-  if (!stats || !stats.n) return '—';
-  const sd = Number.isFinite(stats.sd) ? ` ± ${stats.sd.toFixed(digits)}` : '';
-  return `${stats.mean.toFixed(digits)}${sd} ${unit} (n = ${stats.n})`;
 }

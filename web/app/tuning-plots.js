@@ -7,6 +7,7 @@
 //   swing knee trajectory      — the knee's swing reference per incline;
 //   sit-stand knee torque      — sit-to-stand and stand-to-sit.
 import { h } from './ui.js';
+import { inclineText } from './format.js';
 import { linePlot, baselineColour, tunedColour } from './plots.js';
 
 const css = (name) => getComputedStyle(document.documentElement).getPropertyValue(name).trim();
@@ -17,7 +18,6 @@ function inclineColours() {
 }
 const colourOf = (incline, i) => inclineColours()[String(incline)] ?? [css('--oi-green'), css('--oi-purple')][i % 2];
 
-const inclineText = (d) => (d === 0 ? 'level' : `${d > 0 ? '+' : '−'}${Math.abs(d)}°`);
 const JOINTS = [
   ['ankle', 'Ankle'],
   ['knee', 'Knee'],

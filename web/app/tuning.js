@@ -3,7 +3,7 @@
 // screen per patient at #/tune/{id}; #/tune picks a patient.
 import { api, subscribe, throttleLatest, ApiError } from './api.js';
 import { registerView, go } from './router.js';
-import { h, toast, errorText, unitText, signed, percent, clock, when } from './ui.js';
+import { h, toast, errorText } from './ui.js';
 import { renderPlots } from './tuning-plots.js';
 import { loadUPlot } from './plots.js';
 import { legStateView, crcText } from './leg-state.js';
@@ -11,6 +11,7 @@ import { openPresetPicker, presetLabel } from './preset-picker.js';
 import { renderRealized, renderRealizedBesideControls } from './realized.js';
 import { createVirtualLegPanel } from './virtual-leg.js';
 import { limitText } from './text-rules.js';
+import { parameterValue, parameterNumber, snapToStep, unitText, percent, clock, when, taskText, excludedText } from './format.js';
 
 // At most one preview request in flight, the next at least this long after: a refit takes about a
 // millisecond and the round trip a few, so a dragged slider updates the screen ~15 times a second.
@@ -291,17 +292,16 @@ function mountTuning(section, patientId) {
   /// role 'linked' = the sit-stand value that drives both directions while split is off.
   function parameterRow(p, role) {
     const id = `p-${p.key}`;
-    const step = p.unit === 'deg' ? 0.5 : 1;
     const span = p.upper - p.lower;
     const normativeAt = (100 * (p.normative - p.lower)) / span;
     const slider = h('input', {
-      type: 'range', id, min: p.lower, max: p.upper, step, value: p.normative,
+      type: 'range', id, min: p.lower, max: p.upper, step: p.step, value: p.normative,
       'aria-describedby': `${id}-help`,
       oninput: () => setValue(p.key, Number(slider.value), 'slider'),
       onchange: () => preview.flush(),
     });
     const number = h('input', {
-      type: 'number', id: `${id}-num`, min: p.lower, max: p.upper, step, value: p.normative, class: 'num',
+      type: 'number', id: `${id}-num`, min: p.lower, max: p.upper, step: p.step, value: p.normative, class: 'num',
       'aria-label': `${p.label} value in ${p.unit === 'deg' ? 'degrees' : 'percent'}`,
       onchange: () => typed(),
       onkeydown: (e) => { if (e.key === 'Enter') typed(); },
@@ -310,25 +310,27 @@ function mountTuning(section, patientId) {
       const v = Number(number.value);
       if (number.value === '' || !Number.isFinite(v) || v < p.lower || v > p.upper) {
         number.setAttribute('aria-invalid', 'true');
-        showRowError(p.key, `${p.label}: ${number.value || 'empty'} is outside ${p.lower} to ${p.upper} ${unitText(p.unit)}`);
+        showRowError(p.key, `${p.label} must be between ${parameterValue(p.lower, p)} and ${parameterValue(p.upper, p)} (${number.value || 'nothing'} was entered).`);
         return;
       }
-      setValue(p.key, v, 'typed');
+      // Recorded at the parameter's step: the box shows what will be recorded.
+      setValue(p.key, snapToStep(v, p), 'typed');
+      number.value = parameterNumber(s.values[p.key], p);
       preview.flush();
     }
     const label = h('label', { for: id, class: 'p-label' }, rowLabel(p, role));
     const error = h('div', { class: 'row-error small', role: 'alert', hidden: true });
     const help = h('div', { class: 'visually-hidden', id: `${id}-help` },
-      `${p.help || ''} Normative ${p.normative} ${unitText(p.unit)}, range ${p.lower} to ${p.upper}.`);
+      `${p.help || ''} Normative ${parameterValue(p.normative, p)}, range ${parameterValue(p.lower, p)} to ${parameterValue(p.upper, p)}, in steps of ${p.step}.`);
     const row = h('div', { class: 'param', dataset: { key: p.key, role: role || '' }, title: p.help || '' },
       h('div', { class: 'param-head' }, label, h('span', { class: 'param-value' }, number, h('span', { class: 'unit' }, unitText(p.unit)))),
       h('div', { class: 'slider-wrap', style: { '--normative': `${normativeAt}%` } },
         slider,
         h('span', { class: 'normative-mark', 'aria-hidden': 'true', title: 'Normative (0)' })),
       h('div', { class: 'scale small muted num', 'aria-hidden': 'true' },
-        h('span', {}, signed(p.lower, p.unit)),
+        h('span', {}, parameterValue(p.lower, p)),
         h('span', { class: 'scale-normative', style: { left: `${normativeAt}%` } }, 'normative'),
-        h('span', {}, signed(p.upper, p.unit))),
+        h('span', {}, parameterValue(p.upper, p))),
       h('div', { class: 'realized-value small num', dataset: { realized: p.key } }),
       error, help);
     ui.rows[p.key] = { row, slider, number, label, error, info: p, role };
@@ -376,7 +378,7 @@ function mountTuning(section, patientId) {
     const [sts, sts2] = sitKeys();
     for (const [key, r] of Object.entries(ui.rows)) {
       const v = s.values[key];
-      if (document.activeElement !== r.number) r.number.value = formatValue(v, r.info);
+      if (document.activeElement !== r.number) r.number.value = parameterNumber(v, r.info);
       r.number.removeAttribute('aria-invalid');
       r.slider.value = v;
       const p = r.info;
@@ -396,7 +398,7 @@ function mountTuning(section, patientId) {
       const moved = info(bite.moved);
       const other = info(bite.other);
       ui.splitNote.replaceChildren(
-        `${moved.label} held at ${signed(bite.held, moved.unit)}: at most ${s.separation} points from ${other.label.toLowerCase()} (${signed(s.values[bite.other], other.unit)}). `,
+        `${moved.label} held at ${parameterValue(bite.held, moved)}: at most ${s.separation} points from ${other.label.toLowerCase()} (${parameterValue(s.values[bite.other], other)}). `,
         h('button', { type: 'button', class: 'link small', onclick: openAdvanced }, 'Why?'));
     }
     updateDirty();
@@ -406,7 +408,6 @@ function mountTuning(section, patientId) {
   /// The name of the preset the controls show: the last one applied, while its values stand.
   const activePreset = () => (s.preset && sameValues(s.values, s.preset.values) ? s.preset.name : null);
 
-  const formatValue = (v, p) => (p.unit === 'deg' ? Number(v).toFixed(1).replace(/\.0$/, '') : String(Math.round(v * 10) / 10));
   const snapshot = () => ({ ...s.values });
   const sameValues = (a, b) => s.table.every((p) => Math.abs((a?.[p.key] ?? 0) - (b?.[p.key] ?? 0)) < 1e-9);
 
@@ -517,7 +518,7 @@ function mountTuning(section, patientId) {
 
   function describeChange(a, b) {
     return s.table.filter((p) => Math.abs((a[p.key] ?? 0) - (b[p.key] ?? 0)) > 1e-9)
-      .map((p) => `${p.label} ${signed(b[p.key], p.unit)} (yours ${signed(a[p.key], p.unit)})`).join(', ');
+      .map((p) => `${p.label} ${parameterValue(b[p.key], p)} (yours ${parameterValue(a[p.key], p)})`).join(', ');
   }
 
   /// Puts a whole set of values on the controls (preset, profile) and previews them.
@@ -700,7 +701,7 @@ function mountTuning(section, patientId) {
   }
 
   function summary(values = {}) {
-    return s.table.filter((p) => (values[p.key] ?? 0) !== p.normative).map((p) => `${p.label} ${signed(values[p.key], p.unit)}`).join(', ') || 'all normative';
+    return s.table.filter((p) => (values[p.key] ?? 0) !== p.normative).map((p) => `${p.label} ${parameterValue(values[p.key], p)}`).join(', ') || 'all normative';
   }
 
   function openAdvanced() {
@@ -855,24 +856,6 @@ function excludedSummary(excluded) {
     groups.get(key).speeds.push(e.speed_mps);
   }
   return [...groups.values()]
-    .map((g) => g.text ?? `${g.joint} ${taskText({ incline_deg: g.incline })} at ${g.speeds.sort((a, b) => a - b).join(', ')} m/s`)
+    .map((g) => g.text ?? `${g.joint} ${taskText({ incline_deg: g.incline })} at ${g.speeds.sort((a, b) => a - b).map((v) => v.toFixed(1)).join(', ')} m/s`)
     .join('; ');
 }
-
-function excludedText(e) {
-  if (typeof e === 'string') return e;
-  const parts = [];
-  if (e.incline_deg !== undefined) parts.push(taskText(e));
-  if (e.joint) parts.push(e.joint);
-  if (e.reason) parts.push(`(${e.reason})`);
-  return parts.join(' ') || JSON.stringify(e);
-}
-
-export function taskText(t) {
-  if (!t || typeof t !== 'object') return String(t);
-  const slope = t.incline_deg;
-  const speed = t.speed_mps;
-  const slopeText = slope === 0 ? 'level' : `${slope > 0 ? '+' : '−'}${Math.abs(slope)}° ${slope > 0 ? 'incline' : 'decline'}`;
-  return speed !== undefined ? `${slopeText} at ${speed} m/s` : slopeText;
-}
-

@@ -1,4 +1,5 @@
-// Small shared helpers for every view: an element builder, notices, number formatting.
+// Small shared helpers for every view: an element builder, notices, error texts (values and
+// times are written by format.js).
 
 /// h('button', {class: 'primary', onclick: fn, 'aria-label': '…'}, 'Text', child, …)
 /// Attributes starting with "on" become listeners; `dataset` and `style` objects are merged;
@@ -88,54 +89,4 @@ export function errorText(error) {
   }
   if (error.name === 'TypeError') return SERVICE_DOWN;
   return error.message || String(error);
-}
-
-/// Unit text as a clinician reads it.
-export function unitText(unit) {
-  return unit === 'deg' ? '°' : unit;
-}
-
-/// A signed value with its unit: "+25 %", "−5°", "0 %".
-export function signed(value, unit, digits = 0) {
-  const v = Number(value);
-  const text = Math.abs(v).toFixed(digits);
-  const sign = v > 0 ? '+' : v < 0 ? '−' : '';
-  const u = unitText(unit);
-  return `${sign}${text}${u === '°' ? '°' : ` ${u}`}`;
-}
-
-export function percent(fraction, digits = 1) {
-  return Number.isFinite(fraction) ? `${(100 * fraction).toFixed(digits)} %` : '–';
-}
-
-/// "3 min 05 s", "42 s".
-export function duration(seconds) {
-  const s = Math.max(0, Math.round(seconds));
-  const m = Math.floor(s / 60);
-  const rest = String(s % 60).padStart(2, '0');
-  return m ? `${m} min ${rest} s` : `${s} s`;
-}
-
-/// Elapsed time that cannot be read as a time of day: "45 s", "3 min 05 s", "1 h 02 min".
-export function clock(seconds) {
-  const s = Math.max(0, Math.floor(seconds));
-  if (s < 3600) return duration(s);
-  const mm = String(Math.floor((s % 3600) / 60)).padStart(2, '0');
-  return `${Math.floor(s / 3600)} h ${mm} min`;
-}
-
-/// "14 Dec 2026, 23:59" in the viewer's locale and time zone.
-export function when(isoUtc) {
-  const d = new Date(isoUtc);
-  if (Number.isNaN(d.getTime())) return isoUtc || '';
-  return d.toLocaleString(undefined, { dateStyle: 'medium', timeStyle: 'short' });
-}
-
-/// "00:48" today, else "14 Dec, 23:59": short enough for a status line.
-export function whenShort(isoUtc) {
-  const d = new Date(isoUtc);
-  if (Number.isNaN(d.getTime())) return isoUtc || '';
-  const time = d.toLocaleTimeString(undefined, { hour: '2-digit', minute: '2-digit', hour12: false });
-  if (d.toDateString() === new Date().toDateString()) return `today ${time}`;
-  return `${d.toLocaleDateString(undefined, { day: 'numeric', month: 'short' })}, ${time}`;
 }

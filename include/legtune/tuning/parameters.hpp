@@ -43,6 +43,10 @@ struct ParameterInfo {
   double lower;            ///< inclusive bounds, in `unit`
   double upper;
   double default_value;
+  /// The resolution a value is recorded at, in `unit`: a value set from outside (set_value, the
+  /// service's requests) is rounded to a multiple of it (snap_to_step), so what a screen shows at
+  /// this resolution is exactly what was recorded and exported. The bounds are multiples of it.
+  double step;
   std::string_view effect;       ///< what it changes in the model (training data or constraints)
   std::string_view help;         ///< help text for the interface, in the clinician's words
   std::string_view preset_stem;  ///< preset names: <stem>-high, <stem>-low
@@ -56,7 +60,7 @@ struct ParameterInfo {
 /// between the two sit-stand scales misbehaves above 60 points of separation).
 inline constexpr std::array<ParameterInfo, 5> kParameters{{
     {ParameterId::kStanceFlexionResistance, "stance_flexion_resistance_pct",
-     "Stance flexion resistance", "%", -50.0, 60.0, 0.0,
+     "Stance flexion resistance", "%", -50.0, 60.0, 0.0, 0.5,
      "scales K_min,hs, the knee's minimum stiffness over weight acceptance, in the knee stance "
      "fits; a negative setting also caps K there at the same heel-strike value",
      "How firmly the knee resists bending just after heel strike. Raise it if the knee feels "
@@ -64,31 +68,45 @@ inline constexpr std::array<ParameterInfo, 5> kParameters{{
      "stance-flexion-resistance", &ClinicalParameters::stance_flexion_resistance_pct,
      {fit::ModelPiece::kKneeStance}},
     {ParameterId::kSwingKneeFlexion, "swing_knee_flexion_deg", "Swing knee flexion", "deg", -10.0,
-     30.0, 0.0,
+     30.0, 0.0, 0.5,
      "adds a smooth bump psi_Flx (peak = the value, at each trajectory's peak swing flexion, zero "
      "in stance) to the knee training trajectories of every walking task",
      "Extra knee bend during swing, in degrees at the peak. Raise it for more toe clearance "
      "(tripping, scuffing); lower it if the foot swings too high or swing feels slow.",
      "swing-knee-flexion", &ClinicalParameters::swing_knee_flexion_deg,
      {fit::ModelPiece::kKneeSwing}},
-    {ParameterId::kPushOff, "push_off_pct", "Push-off", "%", -50.0, 60.0, 0.0,
+    {ParameterId::kPushOff, "push_off_pct", "Push-off", "%", -50.0, 60.0, 0.0, 0.5,
      "scales the level-ground ankle torque around its push-off peak (bump gamma_Pot) and adds the "
      "change psi_Pot to the reference ankle torque of every walking task",
      "Ankle push-off power at the end of stance. Raise it for a stronger step-off and longer "
      "steps; lower it if push-off feels abrupt or propels too hard.",
      "push-off", &ClinicalParameters::push_off_pct, {fit::ModelPiece::kAnkleStance}},
-    {ParameterId::kSitToStand, "sit_to_stand_pct", "Sit-to-stand support", "%", -50.0, 60.0, 0.0,
+    {ParameterId::kSitToStand, "sit_to_stand_pct", "Sit-to-stand support", "%", -50.0, 60.0, 0.0, 0.5,
      "scales the sit-to-stand reference knee torque in the sit-stand fit",
      "Knee support while rising from a chair. Raise it if standing up is hard work; lower it if "
      "the knee extends too forcefully.",
      "sit-to-stand", &ClinicalParameters::sit_to_stand_pct, {fit::ModelPiece::kKneeSitStand}},
-    {ParameterId::kStandToSit, "stand_to_sit_pct", "Stand-to-sit support", "%", -50.0, 60.0, 0.0,
+    {ParameterId::kStandToSit, "stand_to_sit_pct", "Stand-to-sit support", "%", -50.0, 60.0, 0.0, 0.5,
      "scales the stand-to-sit reference knee torque in the sit-stand fit; the two sit-stand scales "
      "are interpolated over the last 10 % of standing and the first 10 % of sitting",
      "Knee support while sitting down. Raise it for a slower, more controlled descent; lower it "
      "if sitting down feels blocked. Differs from sit-to-stand only with split sit-stand on.",
      "stand-to-sit", &ClinicalParameters::stand_to_sit_pct, {fit::ModelPiece::kKneeSitStand}},
 }};
+
+/// Every bound and default a multiple of its step: a snapped value inside the bounds stays inside.
+consteval bool bounds_on_steps() {
+  auto on_step = [](double v, double step) {
+    const double n = v / step;
+    return n == static_cast<double>(static_cast<long long>(n));
+  };
+  for (const auto& info : kParameters)
+    if (!(info.step > 0.0) || !on_step(info.lower, info.step) || !on_step(info.upper, info.step) ||
+        !on_step(info.default_value, info.step))
+      return false;
+  return true;
+}
+static_assert(bounds_on_steps(), "a parameter's bounds and default must be multiples of its step");
 
 /// |sit_to_stand_pct − stand_to_sit_pct| may not exceed this (percentage points).
 inline constexpr double kMaxSitStandSeparationPct = 60.0;
@@ -98,6 +116,10 @@ inline constexpr double kMaxSitStandSeparationPct = 60.0;
 std::string_view parameter_group(const ParameterInfo& info);
 
 const ParameterInfo& parameter_info(ParameterId id);
+/// `value` rounded to the nearest multiple of the parameter's step (halves away from zero). A
+/// value outside the bounds, or not finite, is returned as it is, for the validator to name as
+/// it was entered.
+double snap_to_step(const ParameterInfo& info, double value);
 /// nullptr when `key` is not a parameter key.
 const ParameterInfo* find_parameter(std::string_view key);
 

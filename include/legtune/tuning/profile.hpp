@@ -50,7 +50,8 @@ enum class SetEffect { kSet, kSetAndLinked };
 
 /// Sets one parameter by key, enforcing the split rule: with split off, setting
 /// sit_to_stand_pct also sets stand_to_sit_pct (kSetAndLinked), and setting stand_to_sit_pct to
-/// anything else than sit_to_stand_pct is an error. Checks the value's bounds; the separation rule
+/// anything else than sit_to_stand_pct is an error. Checks the value's bounds, then records it
+/// rounded to the parameter's step (snap_to_step); the separation rule
 /// is checked by validate() once all changes are made. Unknown key → Error.
 SetEffect set_value(Profile& profile, std::string_view key, double value);
 

@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <utility>
+#include <vector>
+
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/io/profile_file.hpp"
 #include "legtune/tuning/profile.hpp"
@@ -87,6 +91,23 @@ TEST(Profile, SetValueRejectsUnknownKeysAndOutOfBounds) {
   expect_error([&] { set_value(p, "swing_knee_flexion_deg", 30.5); },
                {"swing_knee_flexion_deg", "30.5", "-10", "30"});
   EXPECT_EQ(p, Profile{});
+}
+
+// Every parameter's step is 0.5 of its unit: set values are recorded at that resolution, the
+// nearest multiple, halves away from zero (hand-rounded expectations).
+TEST(Profile, SetValueRecordsTheNearestStep) {
+  Profile p;
+  p.advanced.split_sit_stand = true;
+  const std::vector<std::pair<double, double>> entered_recorded{
+      {2.25, 2.5}, {2.24, 2.0}, {-2.25, -2.5}, {12.5, 12.5}, {12.3, 12.5}, {59.9, 60.0}, {-49.8, -50.0}};
+  for (const auto& [entered, recorded] : entered_recorded) {
+    set_value(p, "swing_knee_flexion_deg", std::clamp(entered, -10.0, 30.0));
+    set_value(p, "push_off_pct", entered);
+    EXPECT_EQ(p.swing_knee_flexion_deg, std::clamp(recorded, -10.0, 30.0)) << entered;
+    EXPECT_EQ(p.push_off_pct, recorded) << entered;
+  }
+  // A value outside the bounds is refused as entered, not as the step it would round to.
+  expect_error([&] { set_value(p, "push_off_pct", 60.2); }, {"push_off_pct", "60.2", "60"});
 }
 
 TEST(Profile, ValidateRejectsUnlinkedValuesWithSplitOff) {
