@@ -64,10 +64,28 @@ tuning::Regeneration apply_parameters(PatientTuning& tuning,
   return tuning.session.apply(parameters);
 }
 
+/// A plain generate of the values already recorded (a second click, a second tab that sent the
+/// same values) would record a duplicate iteration: it is answered with the recorded state.
+bool repeats_recorded(const PatientTuning& tuning, const Change& change) {
+  return change.kind == IterationKind::kGenerate && tuning.revision > 0 &&
+         change.profile.parameters == tuning.recorded.parameters &&
+         change.profile.advanced == tuning.recorded.advanced;
+}
+
+/// The answer to a change that records nothing: the recorded state, `"recorded": false`.
+json recorded_state(ApiContext& ctx, const PatientTuning& tuning, const json& fit) {
+  json out = tuning_state_json(tuning.recorded, fit);
+  out["revision"] = tuning.revision;
+  out["recorded"] = false;
+  out["plots"] = plots_json(ctx, tuning.session);
+  return out;
+}
+
 /// Refits to `change`, records it as the next iteration, tells the patient's other clients.
 json commit(ApiContext& ctx, Id patient, PatientTuning& tuning, const Change& change) {
   const tuning::Regeneration regen = apply_parameters(tuning, change.profile.parameters);
   json fit = fit_json(tuning.session, regen);
+  if (repeats_recorded(tuning, change)) return recorded_state(ctx, tuning, fit);
   IterationRecord record;
   record.patient_id = patient;
   record.revision = tuning.revision + 1;
@@ -86,6 +104,7 @@ json commit(ApiContext& ctx, Id patient, PatientTuning& tuning, const Change& ch
   tuning.revision = record.revision;
   json out = tuning_state_json(tuning.recorded, fit);
   out["revision"] = tuning.revision;
+  out["recorded"] = true;
   out["iteration"] = iteration_json(record);
   ctx.hub.publish(patient_topic(patient), "iteration",
                   {{"revision", tuning.revision},

@@ -231,6 +231,10 @@ test('a typed value is recorded at its step and reads the same on the tuning scr
   // The service rounds an API client's value the same way.
   const direct = await server.api('POST', `/api/patients/${other.id}/preview`, { parameters: { swing_knee_flexion_deg: 2.25 } });
   assert.equal(direct.body.parameters.swing_knee_flexion_deg, 2.5);
+  // Generate again with nothing changed: said, and no duplicate iteration.
+  await page.click('#generate');
+  await page.waitForFunction(() => /already has these values/.test(document.getElementById('toasts').textContent));
+  assert.equal((await server.api('GET', `/api/patients/${other.id}/iterations`)).body.iterations.length, 1);
 
   await page.goto(`${server.url}/#/patients/${other.id}/history`);
   await page.waitForSelector('#history-table');

@@ -463,6 +463,13 @@ function mountTuning(section, patientId) {
         revision: s.generated?.revision ?? 0,
         ...(preset ? { preset } : {}),
       });
+      if (result.recorded === false) {
+        // The values of the recorded revision again: the service recorded no duplicate.
+        s.generated = { revision: result.revision, parameters: snapshot(), result };
+        show(result, { preview: false });
+        toast(`Revision ${result.revision} already has these values: nothing new was recorded.`, 'info', 3000);
+        return true;
+      }
       recorded(result);
       toast(`Iteration ${s.iterations} recorded`, 'info', 2500);
       ui.virtualLeg.refresh(base);

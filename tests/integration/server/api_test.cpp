@@ -247,6 +247,29 @@ TEST(ServerApi, ConcurrentGeneratesOnOneRevisionOneWins) {
   EXPECT_EQ(c.get(patient_path(id, "/iterations")).body["iterations"].size(), 1u);
 }
 
+// A second Generate of the recorded values (a double click, or a second tab that learnt the first
+// tab's values and sends them again) records no duplicate iteration; a change of the split does.
+TEST(ServerApi, AGenerateOfTheRecordedValuesRecordsNothing) {
+  Client c = shared().client();
+  const Id id = new_patient(c);
+  const json values = {{"push_off_pct", 20}, {"swing_knee_flexion_deg", 5}};
+  const Reply first = c.post(patient_path(id, "/generate"), {{"parameters", values}, {"revision", 0}});
+  ASSERT_EQ(first.status, 200) << first.body.dump();
+  EXPECT_EQ(first.body["recorded"], true);
+  const Reply again = c.post(patient_path(id, "/generate"), {{"parameters", values}, {"revision", 1}});
+  ASSERT_EQ(again.status, 200) << again.body.dump();
+  EXPECT_EQ(again.body["recorded"], false);
+  EXPECT_EQ(again.body["revision"], 1);
+  EXPECT_FALSE(again.body.contains("iteration"));
+  EXPECT_EQ(again.body["parameters"]["push_off_pct"], 20.0);
+  EXPECT_EQ(c.get(patient_path(id, "/iterations")).body["iterations"].size(), 1u);
+  const Reply split = c.post(patient_path(id, "/generate"),
+                             {{"parameters", values}, {"split_sit_stand", true}, {"revision", 1}});
+  ASSERT_EQ(split.status, 200) << split.body.dump();
+  EXPECT_EQ(split.body["recorded"], true);
+  EXPECT_EQ(split.body["revision"], 2);
+}
+
 TEST(ServerApi, PreviewIsARealRefitThatIsNotRecorded) {
   Client c = shared().client();
   const Id id = new_patient(c);
