@@ -87,6 +87,17 @@ ALTER TABLE assessment_trials ADD COLUMN corrections_json TEXT NOT NULL DEFAULT 
 ALTER TABLE assessments ADD COLUMN abandoned_utc TEXT;
 ALTER TABLE patients ADD COLUMN updated_utc TEXT;
 )sql",
+    // 3: archived patients; the calibration step's HIGH/LOW preference per parameter.
+    R"sql(
+ALTER TABLE patients ADD COLUMN archived_utc TEXT;
+CREATE TABLE calibrations (
+  id INTEGER PRIMARY KEY,
+  patient_id INTEGER NOT NULL REFERENCES patients(id),
+  parameter TEXT NOT NULL,
+  preferred TEXT NOT NULL CHECK (preferred IN ('high', 'low', 'neither')),
+  notes TEXT NOT NULL,
+  recorded_utc TEXT NOT NULL);
+)sql",
 };
 
 constexpr int kSchemaVersion = static_cast<int>(std::size(kMigrations));
@@ -126,7 +137,7 @@ IterationRecord read_iteration(const sql::Statement& q) {
 }
 
 PatientRecord read_patient(const sql::Statement& q) {
-  return {q.integer(0), q.text(1), q.real(2), q.text(3), q.text(4), q.text(5)};
+  return {q.integer(0), q.text(1), q.real(2), q.text(3), q.text(4), q.text(5), q.text(6)};
 }
 
 }  // namespace
@@ -208,7 +219,8 @@ PatientRecord ClinicDb::add_patient(const PatientRecord& patient) {
 std::vector<PatientRecord> ClinicDb::patients() {
   std::lock_guard lock(mutex_);
   sql::Statement q(db_,
-                   "SELECT id, name, mass_kg, side, notes, created_utc FROM patients ORDER BY id");
+                   "SELECT id, name, mass_kg, side, notes, created_utc, archived_utc FROM patients "
+                   "ORDER BY id");
   std::vector<PatientRecord> out;
   while (q.step()) out.push_back(read_patient(q));
   return out;
@@ -217,7 +229,8 @@ std::vector<PatientRecord> ClinicDb::patients() {
 std::optional<PatientRecord> ClinicDb::patient(Id id) {
   std::lock_guard lock(mutex_);
   sql::Statement q(db_,
-                   "SELECT id, name, mass_kg, side, notes, created_utc FROM patients WHERE id = ?");
+                   "SELECT id, name, mass_kg, side, notes, created_utc, archived_utc FROM patients "
+                   "WHERE id = ?");
   q.bind(1, id);
   if (!q.step()) return std::nullopt;
   return read_patient(q);
@@ -227,16 +240,47 @@ void ClinicDb::update_patient(const PatientRecord& patient) {
   std::lock_guard lock(mutex_);
   sql::Transaction t(db_);
   sql::Statement(db_,
-                 "UPDATE patients SET name = ?, mass_kg = ?, side = ?, notes = ?, updated_utc = ? "
-                 "WHERE id = ?")
+                 "UPDATE patients SET name = ?, mass_kg = ?, side = ?, notes = ?, updated_utc = ?, "
+                 "archived_utc = NULLIF(?, '') WHERE id = ?")
       .bind(1, patient.name)
       .bind(2, patient.mass_kg)
       .bind(3, patient.side)
       .bind(4, patient.notes)
       .bind(5, io::utc_now_iso8601())
-      .bind(6, patient.id)
+      .bind(6, patient.archived_utc)
+      .bind(7, patient.id)
       .run();
   t.commit();
+}
+
+CalibrationRecord ClinicDb::add_calibration(CalibrationRecord r) {
+  std::lock_guard lock(mutex_);
+  sql::Transaction t(db_);
+  r.recorded_utc = io::utc_now_iso8601();
+  sql::Statement(db_,
+                 "INSERT INTO calibrations (patient_id, parameter, preferred, notes, recorded_utc) "
+                 "VALUES (?, ?, ?, ?, ?)")
+      .bind(1, r.patient_id)
+      .bind(2, r.parameter)
+      .bind(3, r.preferred)
+      .bind(4, r.notes)
+      .bind(5, r.recorded_utc)
+      .run();
+  r.id = db_.last_insert_id();
+  t.commit();
+  return r;
+}
+
+std::vector<CalibrationRecord> ClinicDb::calibrations(Id patient_id) {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_,
+                   "SELECT id, patient_id, parameter, preferred, notes, recorded_utc "
+                   "FROM calibrations WHERE patient_id = ? ORDER BY id");
+  q.bind(1, patient_id);
+  std::vector<CalibrationRecord> out;
+  while (q.step())
+    out.push_back({q.integer(0), q.integer(1), q.text(2), q.text(3), q.text(4), q.text(5)});
+  return out;
 }
 
 SessionRecord ClinicDb::add_session(const SessionRecord& session) {

@@ -26,6 +26,15 @@ struct PatientRecord {
   std::string side = "unspecified";
   std::string notes;
   std::string created_utc;
+  std::string archived_utc;  ///< empty while the patient is active; archived records are kept
+};
+
+/// The calibration step of the protocol: after trying a parameter's HIGH and LOW presets, which
+/// one the patient preferred ("high", "low" or "neither"). The latest per parameter stands;
+/// earlier ones are kept.
+struct CalibrationRecord {
+  Id id = 0, patient_id = 0;
+  std::string parameter, preferred, notes, recorded_utc;
 };
 
 struct SessionRecord {
@@ -93,8 +102,13 @@ class ClinicDb {
   PatientRecord add_patient(const PatientRecord& patient);
   std::vector<PatientRecord> patients();
   std::optional<PatientRecord> patient(Id id);
-  /// Replaces the patient's name, mass, side and notes (the id and creation time stay).
+  /// Replaces the patient's name, mass, side, notes and archived time (the id and creation time
+  /// stay).
   void update_patient(const PatientRecord& patient);
+
+  CalibrationRecord add_calibration(CalibrationRecord record);
+  /// Oldest first.
+  std::vector<CalibrationRecord> calibrations(Id patient_id);
 
   SessionRecord add_session(const SessionRecord& session);
   std::vector<SessionRecord> sessions(Id patient_id);

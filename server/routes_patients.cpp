@@ -3,6 +3,7 @@
 #include "http_error.hpp"
 #include "legtune/control/controller_model.hpp"
 #include "legtune/io/model_file.hpp"
+#include "legtune/tuning/parameters.hpp"
 #include "request_json.hpp"
 #include "routes.hpp"
 #include "tuning_json.hpp"
@@ -30,7 +31,11 @@ json patient_summary(ApiContext& ctx, const PatientRecord& p) {
 /// The fields of `body` that it holds, read into `p`, with the rules of a new patient; `creating`
 /// requires name and mass.
 void read_patient_fields(const json& body, PatientRecord& p, bool creating) {
-  require_known_keys(body, {"name", "mass_kg", "side", "notes"});
+  require_known_keys(body, {"name", "mass_kg", "side", "notes", "archived"});
+  if (creating && body.contains("archived"))
+    throw_bad_request("archived", "a new patient cannot be archived");
+  if (const auto archived = bool_field(body, "archived"); archived && *archived != !p.archived_utc.empty())
+    p.archived_utc = *archived ? io::utc_now_iso8601() : "";
   if (const auto name = text_field(body, kPatientNameRule, creating)) p.name = *name;
   if (const auto mass = number_field(body, "mass_kg", creating)) {
     require_in_range("mass_kg", *mass, control::kMinUserMassKg, control::kMaxUserMassKg);
@@ -68,6 +73,41 @@ json update_patient(ApiContext& ctx, const httplib::Request& req) {
   j["warnings"] = warnings;
   ctx.hub.publish(patient_topic(after.id), "patient", patient_summary(ctx, after));
   return j;
+}
+
+json calibration_json(const CalibrationRecord& r) {
+  return {{"id", r.id},
+          {"parameter", r.parameter},
+          {"preferred", r.preferred},
+          {"notes", r.notes},
+          {"recorded_utc", r.recorded_utc}};
+}
+
+/// The calibration step: the preference between a parameter's HIGH and LOW presets.
+CalibrationRecord calibration_from_body(const json& body, Id patient_id) {
+  require_known_keys(body, {"parameter", "preferred", "notes"});
+  CalibrationRecord r;
+  r.patient_id = patient_id;
+  r.parameter = *word_field(body, "parameter", true, 64);
+  if (tuning::find_parameter(r.parameter) == nullptr)
+    throw_bad_request("parameter", "unknown parameter " + r.parameter + " (known: " +
+                                       std::string(tuning::parameter_keys_text()) + ")");
+  r.preferred = *word_field(body, "preferred", true, 10);
+  if (r.preferred != "high" && r.preferred != "low" && r.preferred != "neither")
+    throw_bad_request("preferred", "preferred must be high, low or neither");
+  r.notes = text_field(body, kCalibrationNotesRule, false).value_or("");
+  return r;
+}
+
+/// Every recorded preference (oldest first) and the standing one per parameter.
+json calibrations_json(ApiContext& ctx, Id patient_id) {
+  json records = json::array();
+  json latest = json::object();
+  for (const CalibrationRecord& r : ctx.db.calibrations(patient_id)) {
+    records.push_back(calibration_json(r));
+    latest[r.parameter] = r.preferred;
+  }
+  return {{"calibrations", records}, {"preferred", latest}};
 }
 
 json session_json(const SessionRecord& s) {
@@ -132,6 +172,17 @@ void register_patient_routes(httplib::Server& http, ApiContext& ctx) {
                send_json(res, e.status, e.body);
              }
            });
+  post_json(http, R"(/api/patients/([^/]+)/calibrations)", [&ctx](const auto& req, auto& res) {
+    const PatientRecord p = require_patient(ctx, req);
+    const CalibrationRecord r = ctx.db.add_calibration(calibration_from_body(parse_body(req.body), p.id));
+    const json j = calibration_json(r);
+    ctx.hub.publish(patient_topic(p.id), "calibration", j);
+    res.status = 201;
+    return j;
+  });
+  get_json(http, R"(/api/patients/([^/]+)/calibrations)", [&ctx](const auto& req, auto&) {
+    return calibrations_json(ctx, require_patient(ctx, req).id);
+  });
   post_json(http, R"(/api/patients/([^/]+)/sessions)", [&ctx](const auto& req, auto& res) {
     const PatientRecord p = require_patient(ctx, req);
     const SessionRecord s = ctx.db.add_session(session_from_body(parse_body(req.body), p.id));

@@ -250,3 +250,24 @@ test('a typed value is recorded at its step and reads the same on the tuning scr
   await page.goto(`${server.url}/#/tune/${patient.id}`);
   await page.waitForSelector('html[data-tuning-complete="true"]', { timeout: 30000 });
 });
+
+test('a patient no longer seen is archived out of the clinic list with every record kept, and restored', async () => {
+  const gone = (await server.api('POST', '/api/patients', { name: 'Gone', mass_kg: 60 })).body;
+  await page.goto(`${server.url}/#/patients/${gone.id}`);
+  await page.waitForSelector('#archive-patient');
+  page.removeAllListeners('dialog');  // an earlier test's accept-everything handler
+  const asked = new Promise((resolve) => page.once('dialog', (d) => { resolve(d.message()); d.accept(); }));
+  await page.click('#archive-patient');
+  assert.match(await asked, /records are kept/);
+  await page.waitForSelector('#archived-tag');
+  assert.equal((await server.api('GET', `/api/patients/${gone.id}`)).body.archived, true);
+  await page.goto(`${server.url}/#/patients`);
+  await page.waitForSelector('#patient-table, #archived-patients');
+  assert.equal(await page.locator(`#patient-table tr[data-patient-id="${gone.id}"]`).count(), 0, 'not in the clinic list');
+  assert.equal(await page.locator(`#archived-table tr[data-patient-id="${gone.id}"]`).count(), 1, 'listed apart');
+  await page.goto(`${server.url}/#/patients/${gone.id}`);
+  await page.click('#archive-patient');
+  await page.waitForFunction(() => /Restored/.test(document.getElementById('patient-status')?.textContent || ''));
+  assert.equal((await server.api('GET', `/api/patients/${gone.id}`)).body.archived, false);
+  assert.deepEqual(page.errors, []);
+});

@@ -38,15 +38,20 @@ export async function renderPatientList(root) {
 async function refreshList(slot, status) {
   try {
     const { patients } = await api.listPatients();
-    fill(slot, patients.length ? patientTable(patients)
-      : h('p', { class: 'st-empty' }, 'No patients yet. Create the first one with the form.'));
+    const active = patients.filter((pt) => !pt.archived);
+    const archived = patients.filter((pt) => pt.archived);
+    fill(slot, active.length ? patientTable(active, 'patient-table')
+      : h('p', { class: 'st-empty' }, archived.length ? 'Every patient is archived.' : 'No patients yet. Create the first one with the form.'),
+    archived.length ? h('details', { class: 'st-archived', id: 'archived-patients' },
+      h('summary', {}, `Archived patients (${archived.length})`),
+      patientTable(archived, 'archived-table')) : null);
   } catch (err) {
     showError(status, err);
   }
 }
 
-function patientTable(patients) {
-  return h('table', { class: 'st-table', id: 'patient-table' },
+function patientTable(patients, id) {
+  return h('table', { class: 'st-table', id },
     h('caption', { class: 'visually-hidden' }, 'Patients of this clinic'),
     h('thead', {}, h('tr', {},
       h('th', { scope: 'col' }, 'Name'), h('th', { scope: 'col', class: 'st-num' }, 'Body mass'),
@@ -135,6 +140,25 @@ function editPatientForm(patient, status, reload) {
   return form;
 }
 
+/// Archiving takes the patient out of the clinic list and keeps every record; it can be undone.
+function archiveForm(patient, status, reload) {
+  const archiving = !patient.archived;
+  const button = h('button', { type: 'button', id: 'archive-patient' }, archiving ? 'Archive patient' : 'Restore patient');
+  button.addEventListener('click', async () => {
+    if (archiving && !confirm(`Archive ${patient.name}? The records are kept, and the patient leaves the clinic list until restored.`)) return;
+    try {
+      await api.updatePatient(patient.id, { archived: archiving });
+      await reload();
+      showOk(document.getElementById('patient-status'), archiving ? 'Archived: every record is kept.' : 'Restored to the clinic list.');
+    } catch (err) {
+      showError(status, err);
+    }
+  });
+  return h('div', { class: 'st-card' }, h('h2', {}, archiving ? 'Archive' : 'Archived'),
+    h('p', { class: 'st-hint' }, archiving ? 'No longer seen? Archive keeps every record out of the clinic list.'
+      : `Archived ${when(patient.archived_utc)}; its records are kept.`), button);
+}
+
 export async function renderPatient(root, { id }) {
   const status = statusLine('patient-status');
   fill(root, h('p', {}, 'Loading patient…'));
@@ -149,7 +173,7 @@ export async function renderPatient(root, { id }) {
   const sessionsSlot = h('div', { class: 'st-table-wrap' });
   fill(root, h('div', { class: 'st-view', 'aria-labelledby': 'patient-title' },
     h('p', { class: 'st-crumbs' }, link('/patients', '← All patients')),
-    h('h1', { id: 'patient-title' }, patient.name),
+    h('h1', { id: 'patient-title' }, patient.name, patient.archived ? h('span', { class: 'st-tag', id: 'archived-tag', style: { marginLeft: '0.5em' } }, 'archived') : null),
     h('dl', { class: 'st-facts' },
       h('dt', {}, 'Body mass'), h('dd', {}, `${patient.mass_kg} kg`),
       h('dt', {}, 'Side'), h('dd', {}, sideText(patient.side)),
@@ -165,7 +189,8 @@ export async function renderPatient(root, { id }) {
     h('div', { class: 'st-columns' },
       h('div', { class: 'st-col-main' }, h('h2', {}, 'Sessions'), sessionsSlot),
       h('div', { class: 'st-col-side' }, newSessionForm(id, sessionsSlot, status),
-        editPatientForm(patient, status, () => renderPatient(root, { id })), status))));
+        editPatientForm(patient, status, () => renderPatient(root, { id })),
+        archiveForm(patient, status, () => renderPatient(root, { id })), status))));
   await refreshSessions(id, sessionsSlot, status);
 }
 

@@ -38,10 +38,11 @@ inline constexpr TextRule kSessionNotesRule{"session.notes", "notes", 0, 10000, 
 inline constexpr TextRule kProfileNameRule{"profile.name", "name", 1, 100, false};
 inline constexpr TextRule kProfileNotesRule{"profile.notes", "notes", 0, 10000, true};
 inline constexpr TextRule kObservationsRule{"trial.observations", "observations", 0, 2000, true};
+inline constexpr TextRule kCalibrationNotesRule{"calibration.notes", "notes", 0, 2000, true};
 
-inline constexpr std::array kTextRules{kPatientNameRule,  kPatientNotesRule, kSessionDateRule,
-                                       kClinicianRule,    kSessionNotesRule, kProfileNameRule,
-                                       kProfileNotesRule, kObservationsRule};
+inline constexpr std::array kTextRules{
+    kPatientNameRule, kPatientNotesRule, kSessionDateRule,  kClinicianRule,       kSessionNotesRule,
+    kProfileNameRule, kProfileNotesRule, kObservationsRule, kCalibrationNotesRule};
 
 /// A text that breaks its rule: the field (as named by the caller), the message (field, the value
 /// quoted with control characters escaped, what is wrong and the bound) and, for a length, the

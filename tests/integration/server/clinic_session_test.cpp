@@ -77,6 +77,53 @@ TEST(ServerClinicSession, PatientNotesAreTheRecordedOnesAndAnEditChangesOnlyWhat
   EXPECT_EQ(c.get(patient_path(id)).body["mass_kg"], 85.5);
 }
 
+// Archiving keeps every record and only marks the patient; restoring clears the mark.
+TEST(ServerClinicSession, AnArchivedPatientIsKeptMarkedAndCanBeRestored) {
+  Client c = shared().client();
+  const Id id = new_patient(c, {{"name", "A.R."}, {"mass_kg", 70}});
+  ASSERT_EQ(c.post(patient_path(id, "/generate"), {{"parameters", {{"push_off_pct", 10}}}}).status,
+            200);
+  EXPECT_EQ(c.get(patient_path(id)).body["archived"], false);
+  const Reply archived = c.patch(patient_path(id), {{"archived", true}});
+  ASSERT_EQ(archived.status, 200) << archived.body.dump();
+  EXPECT_EQ(archived.body["archived"], true);
+  EXPECT_TRUE(archived.body["archived_utc"].is_string());
+  bool listed = false;
+  for (const json& p : c.get("/api/patients").body["patients"])
+    if (p["id"] == id) listed = p["archived"] == true;
+  EXPECT_TRUE(listed) << "an archived patient is listed, marked";
+  EXPECT_EQ(c.get(patient_path(id, "/iterations")).body["iterations"].size(), 1u);
+  const Reply restored = c.patch(patient_path(id), {{"archived", false}});
+  EXPECT_EQ(restored.body["archived"], false);
+  EXPECT_TRUE(restored.body["archived_utc"].is_null());
+  EXPECT_EQ(c.get(patient_path(id)).body["name"], "A.R.");
+  EXPECT_EQ(c.post("/api/patients", {{"name", "X"}, {"mass_kg", 70}, {"archived", true}}).status, 400);
+  EXPECT_EQ(c.patch(patient_path(id), {{"archived", "yes"}}).body["field"], "archived");
+}
+
+// The calibration step records which of a parameter's HIGH and LOW the patient preferred; the
+// latest per parameter stands and every earlier one is kept.
+TEST(ServerClinicSession, CalibrationPreferencesAreRecordedPerParameterTheLatestStanding) {
+  Client c = shared().client();
+  const Id id = new_patient(c, {{"name", "C.P."}, {"mass_kg", 75}});
+  const std::string path = patient_path(id, "/calibrations");
+  EXPECT_EQ(c.post(path, {{"parameter", "push_off_pct"}, {"preferred", "high"}}).status, 201);
+  EXPECT_EQ(c.post(path, {{"parameter", "swing_knee_flexion_deg"}, {"preferred", "neither"}}).status,
+            201);
+  const Reply corrected =
+      c.post(path, {{"parameter", "push_off_pct"}, {"preferred", "low"}, {"notes", "HIGH was abrupt"}});
+  ASSERT_EQ(corrected.status, 201) << corrected.body.dump();
+  EXPECT_EQ(corrected.body["notes"], "HIGH was abrupt");
+  const Reply all = c.get(path);
+  EXPECT_EQ(all.body["calibrations"].size(), 3u);
+  EXPECT_EQ(all.body["preferred"], (json{{"push_off_pct", "low"}, {"swing_knee_flexion_deg", "neither"}}));
+  EXPECT_EQ(c.post(path, {{"parameter", "push_off"}, {"preferred", "low"}}).body["field"], "parameter");
+  EXPECT_EQ(c.post(path, {{"parameter", "push_off_pct"}, {"preferred", "maybe"}}).body["field"],
+            "preferred");
+  EXPECT_EQ(c.post(path, {{"parameter", "push_off_pct"}}).body["field"], "preferred");
+  EXPECT_EQ(c.get(path).body["calibrations"].size(), 3u);  // refusals recorded nothing
+}
+
 TEST(ServerClinicSession, AnEditedMassScalesTheNextExport) {
   Client c = shared().client();
   const Id id = new_patient(c, {{"name", "M.S."}, {"mass_kg", 60}});
