@@ -75,14 +75,6 @@ json update_patient(ApiContext& ctx, const httplib::Request& req) {
   return j;
 }
 
-json calibration_json(const CalibrationRecord& r) {
-  return {{"id", r.id},
-          {"parameter", r.parameter},
-          {"preferred", r.preferred},
-          {"notes", r.notes},
-          {"recorded_utc", r.recorded_utc}};
-}
-
 /// The calibration step: the preference between a parameter's HIGH and LOW presets.
 CalibrationRecord calibration_from_body(const json& body, Id patient_id) {
   require_known_keys(body, {"parameter", "preferred", "notes"});
@@ -97,17 +89,6 @@ CalibrationRecord calibration_from_body(const json& body, Id patient_id) {
     throw_bad_request("preferred", "preferred must be high, low or neither");
   r.notes = text_field(body, kCalibrationNotesRule, false).value_or("");
   return r;
-}
-
-/// Every recorded preference (oldest first) and the standing one per parameter.
-json calibrations_json(ApiContext& ctx, Id patient_id) {
-  json records = json::array();
-  json latest = json::object();
-  for (const CalibrationRecord& r : ctx.db.calibrations(patient_id)) {
-    records.push_back(calibration_json(r));
-    latest[r.parameter] = r.preferred;
-  }
-  return {{"calibrations", records}, {"preferred", latest}};
 }
 
 json session_json(const SessionRecord& s) {
@@ -181,7 +162,7 @@ void register_patient_routes(httplib::Server& http, ApiContext& ctx) {
     return j;
   });
   get_json(http, R"(/api/patients/([^/]+)/calibrations)", [&ctx](const auto& req, auto&) {
-    return calibrations_json(ctx, require_patient(ctx, req).id);
+    return calibrations_json(ctx.db.calibrations(require_patient(ctx, req).id));
   });
   post_json(http, R"(/api/patients/([^/]+)/sessions)", [&ctx](const auto& req, auto& res) {
     const PatientRecord p = require_patient(ctx, req);

@@ -44,6 +44,7 @@ json report_data(ApiContext& ctx, const PatientRecord& patient) {
           {"minutes_per_iteration_by_activity", history["minutes_per_iteration_by_activity"]},
           {"exports", exports},
           {"assessments", assessments_json(ctx, patient.id)},
+          {"calibration", calibrations_json(ctx.db.calibrations(patient.id))},
           {"virtual_leg", virtual_leg_json(ctx, patient, false)},
           {"generated_utc", io::utc_now_iso8601()},
           {"data", ctx.baseline.status_json()["data"]}};

@@ -123,6 +123,24 @@ json export_json(const ExportRecord& r) {
           {"kind", r.kind}};
 }
 
+json calibration_json(const CalibrationRecord& r) {
+  return {{"id", r.id},
+          {"parameter", r.parameter},
+          {"preferred", r.preferred},
+          {"notes", r.notes},
+          {"recorded_utc", r.recorded_utc}};
+}
+
+json calibrations_json(const std::vector<CalibrationRecord>& records) {
+  json all = json::array();
+  json latest = json::object();
+  for (const CalibrationRecord& r : records) {
+    all.push_back(calibration_json(r));
+    latest[r.parameter] = r.preferred;
+  }
+  return {{"calibrations", all}, {"preferred", latest}};
+}
+
 tuning::Profile candidate_profile(const tuning::Profile& current, const json& body) {
   tuning::Profile candidate = current;
   if (const auto split = bool_field(body, "split_sit_stand"))

@@ -49,6 +49,7 @@ export async function renderReport(root, { id }, life = {}) {
     h('article', { class: 'st-report', id: 'report', 'aria-labelledby': 'report-title' },
       header(data),
       finalSection(data, table),
+      calibrationSection(data, table),
       h('section', { class: 'st-report-section' },
         h('h2', {}, 'Figures: baseline and final tuning'),
         figures),
@@ -119,6 +120,23 @@ function finalSection(data, table) {
         h('h3', {}, 'Fit quality (VAF)'),
         GAUGES.map((g) => gauge(g.label, gaugeValue(final, g))),
         h('p', { class: 'st-excluded' }, `Excluded tasks: ${excludedList(final)}.`))));
+}
+
+/// The calibration step: which of each parameter's HIGH and LOW the patient preferred.
+function calibrationSection(data, table) {
+  const preferred = data.calibration?.preferred || {};
+  const rows = table.filter((info) => preferred[info.key]);
+  if (!rows.length) return null;
+  const words = { high: 'HIGH', low: 'LOW', neither: 'neither' };
+  return h('section', { class: 'st-report-section st-keep', id: 'report-calibration' },
+    h('h2', {}, 'Calibration: the patient\'s preference'),
+    h('table', { class: 'st-table' },
+      h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Parameter'), h('th', { scope: 'col' }, 'Preferred'), h('th', { scope: 'col' }, 'Notes'))),
+      h('tbody', {}, rows.map((info) => {
+        const last = [...data.calibration.calibrations].reverse().find((c) => c.parameter === info.key);
+        return h('tr', { dataset: { key: info.key } }, h('th', { scope: 'row' }, info.label),
+          h('td', {}, words[preferred[info.key]] ?? preferred[info.key]), h('td', {}, last?.notes || '—'));
+      }))));
 }
 
 function gauge(label, fraction) {

@@ -11,6 +11,7 @@ import { openPresetPicker, presetLabel } from './preset-picker.js';
 import { renderRealized, renderRealizedBesideControls } from './realized.js';
 import { createVirtualLegPanel } from './virtual-leg.js';
 import { limitText } from './text-rules.js';
+import { createSessionGuide, openCalibration } from './session-guide.js';
 import { parameterValue, parameterNumber, snapToStep, unitText, percent, clock, when, taskText, excludedText } from './format.js';
 
 // At most one preview request in flight, the next at least this long after: a refit takes about a
@@ -124,6 +125,7 @@ function mountTuning(section, patientId) {
       s.patient = patient;
       build();
       adopt(patientState(patient), { quiet: true });
+      refreshGuide();
       cleanups.push(subscribeToPatient());
       performance.mark('legtune-interactive');
       document.documentElement.dataset.tuningReady = 'true';
@@ -224,11 +226,50 @@ function mountTuning(section, patientId) {
     ui.realized = h('div', { class: 'realized', id: 'realized', 'aria-live': 'polite' });
     ui.realizedState = {};
     ui.virtualLeg = createVirtualLegPanel();
-    const main = h('div', { class: 'tune-main' },
+    ui.guide = createSessionGuide({ patientId, table: s.table, presets: s.presets, available, actions: guideActions() });
+    const main = h('div', { class: 'tune-main' }, ui.guide.bar,
       h('div', { class: 'tune-status' }, ui.gauges, h('div', { class: 'tune-notes' }, ui.warnings, ui.fitInfo, ui.realized, ui.virtualLeg.panel)),
       ui.plots);
     section.append(ui.controls, main);
     ui.plotState = {};
+  }
+
+  /// What each step of the guided session does from its button.
+  function guideActions() {
+    const focusFirst = (fieldset) => () => fieldset.querySelector('input[type="range"]:not(:disabled)')?.focus();
+    return {
+      baseline: { label: 'Put the baseline on the leg', run: putBaselineOnLeg },
+      calibrate: { label: 'Calibrate…', run: openCalibrationDialog },
+      walking: { label: 'Adjust walking', run: focusFirst(ui.walkFieldset) },
+      sit_stand: { label: 'Adjust sit-stand', run: focusFirst(ui.sitFieldset) },
+      compare: { label: 'Open the comparison', run: () => go(`/patients/${patientId}/assessment`) },
+      report: { label: 'Open the report', run: () => go(`/patients/${patientId}/report`) },
+    };
+  }
+
+  function putBaselineOnLeg() {
+    loadValues(Object.fromEntries(s.table.map((p) => [p.key, p.normative])), false);
+    return tryOnLeg();
+  }
+
+  /// The calibration step: one click puts a HIGH or LOW preset on the leg (recorded as that
+  /// preset), one click records the patient's preference.
+  function openCalibrationDialog() {
+    openCalibration(section, {
+      table: s.table, presets: s.presets, available, preferred: ui.guide.preferred(),
+      tryPreset: async (name) => {
+        applyPreset(name, { quiet: true });
+        if (!(await generate()) || !(await exportToLeg())) throw new Error('The preset is not on the leg: see the notice.');
+      },
+      prefer: async (key, level) => {
+        await api.post(`${base}/calibrations`, { parameter: key, preferred: level });
+        refreshGuide();
+      },
+    });
+  }
+
+  function refreshGuide() {
+    ui.guide?.refresh().catch(() => {});  // the steps are a guide: a failed read leaves them as they were
   }
 
   function buildHeader() {
@@ -636,7 +677,7 @@ function mountTuning(section, patientId) {
   }
 
   // ---- presets and profiles
-  function applyPreset(name) {
+  function applyPreset(name, { quiet = false } = {}) {
     const preset = s.presets.find((p) => p.name === name);
     if (!preset) return;
     // What the model cannot hold stays normative: the service refuses tuning a missing activity.
@@ -649,7 +690,7 @@ function mountTuning(section, patientId) {
     syncControls();
     const kept = missing.length ? `; ${missing.map((p) => p.label).join(', ')} left at normative (not available)` : '';
     const split = s.split && !wasSplit ? '; sit-to-stand and stand-to-sit are now tuned separately (Advanced…)' : '';
-    toast(`Preset “${preset.label ?? name}” on the controls${kept}${split}. Try it on the leg, or Generate to record it.`, 'info');
+    if (!quiet) toast(`Preset “${preset.label ?? name}” on the controls${kept}${split}. Try it on the leg, or Generate to record it.`, 'info');
   }
 
   function openSave() {
@@ -765,8 +806,10 @@ function mountTuning(section, patientId) {
       const result = await api.post(`${base}/export`, {});
       refreshLeg();
       toast(`Exported: checksum ${crcText(result.crc32)}`, 'info');
+      return true;
     } catch (error) {
       reportError(error);
+      return false;
     } finally {
       ui.exportBtn.disabled = false;
     }
@@ -774,6 +817,7 @@ function mountTuning(section, patientId) {
 
   function refreshLeg() {
     ui.leg.refresh().catch(reportError);
+    refreshGuide();
   }
 
   // ---- live updates from other screens
@@ -792,6 +836,8 @@ function mountTuning(section, patientId) {
       error: () => (ui.conn.textContent = '○ reconnecting', ui.conn.classList.add('off')),
       iteration: onChange,
       export: refreshLeg,
+      calibration: refreshGuide,
+      assessment: refreshGuide,
     });
     return close;
   }

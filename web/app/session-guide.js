@@ -1,0 +1,119 @@
+// The guided session on the tuning screen: the protocol's steps (session-steps.js) as a bar that
+// shows where the session stands, with the one action each step needs and a skip; and the
+// calibration dialog, where one click tries a parameter's HIGH or LOW on the leg and one click
+// records which the patient preferred.
+import { h, errorText } from './ui.js';
+import { request } from './api.js';
+import { sessionSteps, currentStep } from './session-steps.js';
+
+const skipKey = (id) => `legtune.skipped.${id}`;
+const readSkipped = (id) => {
+  try {
+    return JSON.parse(localStorage.getItem(skipKey(id)) || '[]');
+  } catch {
+    return [];
+  }
+};
+
+/// The parameters a calibration covers: those with a HIGH and a LOW preset that the data can tune.
+export function calibratedParameters(table, presets, available) {
+  return table.filter((p) => available(p) && ['high', 'low'].every((level) => presets.some((x) => x.parameter === p.key && x.level === level)));
+}
+
+/// The bar; `actions[stepId]` is what the step's button does. `refresh()` re-reads the records.
+export function createSessionGuide({ patientId, table, presets, available, actions }) {
+  const base = `/api/patients/${encodeURIComponent(patientId)}`;
+  const bar = h('nav', { class: 'session-steps', id: 'session-steps', 'aria-label': 'Session steps' });
+  const state = { preferred: {}, steps: [] };
+  async function refresh() {
+    const [iterations, exports, calibrations, assessments] = await Promise.all([
+      request('GET', `${base}/iterations`), request('GET', `${base}/exports`),
+      request('GET', `${base}/calibrations`), request('GET', `${base}/assessments`),
+    ]);
+    state.preferred = calibrations.preferred || {};
+    state.steps = sessionSteps({
+      iterations: iterations.iterations, exports: exports.exports, preferred: state.preferred,
+      assessments: assessments.assessments, table,
+      calibrated: calibratedParameters(table, presets, available).map((p) => p.key),
+    });
+    render();
+    return state;
+  }
+  function skip(stepId) {
+    localStorage.setItem(skipKey(patientId), JSON.stringify([...new Set([...readSkipped(patientId), stepId])]));
+    render();
+  }
+  function render() {
+    const skipped = readSkipped(patientId);
+    const at = currentStep(state.steps, skipped);
+    bar.dataset.step = at;
+    bar.replaceChildren(h('ol', {}, state.steps.map((step, i) => {
+      const current = step.id === at;
+      const mark = step.done ? '✓' : skipped.includes(step.id) ? '–' : String(i + 1);
+      return h('li', { class: `step${current ? ' current' : ''}${step.done ? ' done' : ''}`, dataset: { step: step.id }, 'aria-current': current ? 'step' : null, title: step.hint },
+        h('span', { class: 'step-mark', 'aria-hidden': 'true' }, mark),
+        h('span', { class: 'step-label' }, step.label),
+        step.detail ? h('span', { class: 'step-detail small' }, step.detail) : null,
+        current && actions[step.id] ? h('button', { type: 'button', class: 'link small step-go', onclick: actions[step.id].run }, actions[step.id].label) : null,
+        current && step.id !== 'report' ? h('button', { type: 'button', class: 'link small step-skip', onclick: () => skip(step.id), 'aria-label': `Skip ${step.label.toLowerCase()}` }, 'Skip') : null);
+    })));
+  }
+  return { bar, refresh, preferred: () => state.preferred };
+}
+
+/// The calibration dialog inside `container`: per parameter, Try LOW / Try HIGH (each puts that
+/// preset on the leg: `tryPreset(name)` resolves once it is there) and the patient's preference
+/// (`prefer(key, level)` records it). The recorded preference is marked.
+export function openCalibration(container, { table, presets, available, preferred, tryPreset, prefer }) {
+  const status = h('p', { class: 'small', id: 'calibration-status', role: 'status', 'aria-live': 'polite' },
+    'Try each preset on the leg, let the patient walk, then record which they preferred.');
+  const rows = calibratedParameters(table, presets, available).map((p) => calibrationRow(p, presets, preferred, status, tryPreset, prefer));
+  const dialog = h('dialog', { class: 'calibration-dialog', id: 'calibration', 'aria-labelledby': 'calibration-title' },
+    h('h2', { id: 'calibration-title' }, 'Calibrate with presets'),
+    h('div', { class: 'calibration-grid', role: 'table', 'aria-label': 'Presets and preferences' }, ...rows),
+    status,
+    h('div', { class: 'actions' }, h('button', { type: 'button', id: 'calibration-done', onclick: () => dialog.close() }, 'Done')));
+  dialog.addEventListener('close', () => dialog.remove());
+  container.append(dialog);
+  dialog.showModal();
+  return dialog;
+}
+
+function calibrationRow(p, presets, preferred, status, tryPreset, prefer) {
+  const of = (level) => presets.find((x) => x.parameter === p.key && x.level === level);
+  const tries = ['low', 'high'].map((level) => {
+    const preset = of(level);
+    const button = h('button', { type: 'button', class: 'try-preset', dataset: { preset: preset.name }, title: preset.description }, `Try ${level.toUpperCase()}`);
+    button.addEventListener('click', () => run(status, `${preset.label} is going on the leg…`, async () => {
+      await tryPreset(preset.name);
+      button.classList.add('tried');
+      return `On the leg: ${preset.label}.`;
+    }));
+    return button;
+  });
+  const choices = ['low', 'high', 'neither'].map((level) => {
+    const button = h('button', { type: 'button', class: 'prefer', 'aria-pressed': String(preferred[p.key] === level), dataset: { parameter: p.key, level } },
+      level === 'neither' ? 'Neither' : level.toUpperCase());
+    button.addEventListener('click', () => run(status, 'Recording…', async () => {
+      await prefer(p.key, level);
+      for (const b of choices) b.setAttribute('aria-pressed', String(b === button));
+      return `${p.label}: the patient preferred ${level === 'neither' ? 'neither' : level.toUpperCase()} (recorded).`;
+    }));
+    return button;
+  });
+  return h('div', { class: 'calibration-row', role: 'row', dataset: { parameter: p.key } },
+    h('span', { class: 'calibration-param', role: 'rowheader' }, p.label),
+    h('span', { role: 'cell', class: 'calibration-tries' }, ...tries),
+    h('span', { role: 'cell', class: 'calibration-prefs', 'aria-label': `${p.label}: the patient preferred` }, h('span', { class: 'small muted' }, 'Preferred'), ...choices));
+}
+
+async function run(status, pending, action) {
+  status.textContent = pending;
+  status.classList.remove('bad');
+  try {
+    status.textContent = await action();
+  } catch (error) {
+    status.textContent = errorText(error);
+    status.classList.add('bad');
+  }
+}
