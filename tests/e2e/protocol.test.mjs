@@ -80,15 +80,20 @@ test('the paper\'s whole session in at most 120 clicks and keys', async () => {
   await page.waitForSelector('#calibration');
   const { parameters: table } = await api('GET', '/api/parameters');
   const preferred = { stance_flexion_resistance_pct: 'high', swing_knee_flexion_deg: 'low', push_off_pct: 'high', sit_to_stand_pct: 'high', stand_to_sit_pct: 'neither' };
+  const statuses = [];
   for (const p of table) {
     for (const level of ['low', 'high']) {
       await you.click(`#calibration .calibration-row[data-parameter="${p.key}"] .try-preset:nth-child(${level === 'low' ? 1 : 2})`);
       await untilText('#calibration-status', /On the leg|not on the leg|must|could/);
-      assert.match(await page.textContent('#calibration-status'), /On the leg/);
+      const said = await page.textContent('#calibration-status');
+      assert.match(said, /On the leg/);
+      statuses.push(said);
     }
     await you.click(`#calibration [data-parameter="${p.key}"][data-level="${preferred[p.key]}"]`);
     await untilText('#calibration-status', /recorded/);
   }
+  // A sit-stand preset that splits the directions says so where the clinician looks.
+  assert.ok(statuses.some((t) => /tuned separately/.test(t)), statuses.join(' | '));
   await you.click('#calibration-done');
   await page.waitForSelector('#session-steps[data-step="walking"]');
 

@@ -50,7 +50,7 @@ export function createSessionGuide({ patientId, table, presets, available, actio
     bar.replaceChildren(h('ol', {}, state.steps.map((step, i) => {
       const current = step.id === at;
       const mark = step.done ? '✓' : skipped.includes(step.id) ? '–' : String(i + 1);
-      return h('li', { class: `step${current ? ' current' : ''}${step.done ? ' done' : ''}`, dataset: { step: step.id }, 'aria-current': current ? 'step' : null, title: step.hint },
+      return h('li', { class: `step${current ? ' current' : ''}${step.done ? ' done' : ''}`, dataset: { step: step.id }, 'aria-current': current ? 'step' : null, title: step.detail ? `${step.hint} (${step.detail})` : step.hint },
         h('span', { class: 'step-mark', 'aria-hidden': 'true' }, mark),
         h('span', { class: 'step-label' }, step.label),
         step.detail ? h('span', { class: 'step-detail small' }, step.detail) : null,
@@ -62,7 +62,8 @@ export function createSessionGuide({ patientId, table, presets, available, actio
 }
 
 /// The calibration dialog inside `container`: per parameter, Try LOW / Try HIGH (each puts that
-/// preset on the leg: `tryPreset(name)` resolves once it is there) and the patient's preference
+/// preset on the leg: `tryPreset(name)` resolves once it is there, with what else it changed) and
+/// the patient's preference
 /// (`prefer(key, level)` records it). The recorded preference is marked.
 export function openCalibration(container, { table, presets, available, preferred, tryPreset, prefer }) {
   const status = h('p', { class: 'small', id: 'calibration-status', role: 'status', 'aria-live': 'polite' },
@@ -85,9 +86,9 @@ function calibrationRow(p, presets, preferred, status, tryPreset, prefer) {
     const preset = of(level);
     const button = h('button', { type: 'button', class: 'try-preset', dataset: { preset: preset.name }, title: preset.description }, `Try ${level.toUpperCase()}`);
     button.addEventListener('click', () => run(status, `${preset.label} is going on the leg…`, async () => {
-      await tryPreset(preset.name);
+      const note = await tryPreset(preset.name);
       button.classList.add('tried');
-      return `On the leg: ${preset.label}.`;
+      return `On the leg: ${preset.label}.${note ? ` ${note[0].toUpperCase()}${note.slice(1)}.` : ''}`;
     }));
     return button;
   });

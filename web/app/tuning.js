@@ -258,8 +258,9 @@ function mountTuning(section, patientId) {
     openCalibration(section, {
       table: s.table, presets: s.presets, available, preferred: ui.guide.preferred(),
       tryPreset: async (name) => {
-        applyPreset(name, { quiet: true });
+        const note = applyPreset(name, { quiet: true });
         if (!(await generate()) || !(await exportToLeg())) throw new Error('The preset is not on the leg: see the notice.');
+        return note;
       },
       prefer: async (key, level) => {
         await api.post(`${base}/calibrations`, { parameter: key, preferred: level });
@@ -690,7 +691,8 @@ function mountTuning(section, patientId) {
     syncControls();
     const kept = missing.length ? `; ${missing.map((p) => p.label).join(', ')} left at normative (not available)` : '';
     const split = s.split && !wasSplit ? '; sit-to-stand and stand-to-sit are now tuned separately (Advanced…)' : '';
-    if (!quiet) toast(`Preset “${preset.label ?? name}” on the controls${kept}${split}. Try it on the leg, or Generate to record it.`, 'info');
+    if (quiet) return `${kept}${split}`.replace(/^; /, '');  // the caller says it where it reports
+    toast(`Preset “${preset.label ?? name}” on the controls${kept}${split}. Try it on the leg, or Generate to record it.`, 'info');
   }
 
   function openSave() {

@@ -103,8 +103,8 @@ TEST(Profile, SetValueRecordsTheNearestStep) {
   for (const auto& [entered, recorded] : entered_recorded) {
     set_value(p, "swing_knee_flexion_deg", std::clamp(entered, -10.0, 30.0));
     set_value(p, "push_off_pct", entered);
-    EXPECT_EQ(p.swing_knee_flexion_deg, std::clamp(recorded, -10.0, 30.0)) << entered;
-    EXPECT_EQ(p.push_off_pct, recorded) << entered;
+    EXPECT_EQ(p.parameters.swing_knee_flexion_deg, std::clamp(recorded, -10.0, 30.0)) << entered;
+    EXPECT_EQ(p.parameters.push_off_pct, recorded) << entered;
   }
   // A value outside the bounds is refused as entered, not as the step it would round to.
   expect_error([&] { set_value(p, "push_off_pct", 60.2); }, {"push_off_pct", "60.2", "60"});
