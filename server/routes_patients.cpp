@@ -91,6 +91,13 @@ CalibrationRecord calibration_from_body(const json& body, Id patient_id) {
   return r;
 }
 
+/// A new record of the patient: 201 with `record`, told to the patient's other clients as `event`.
+json created(ApiContext& ctx, httplib::Response& res, Id patient, const char* event, json record) {
+  ctx.hub.publish(patient_topic(patient), event, record);
+  res.status = 201;
+  return record;
+}
+
 json session_json(const SessionRecord& s) {
   return {{"id", s.id},
           {"patient_id", s.patient_id},
@@ -155,11 +162,9 @@ void register_patient_routes(httplib::Server& http, ApiContext& ctx) {
            });
   post_json(http, R"(/api/patients/([^/]+)/calibrations)", [&ctx](const auto& req, auto& res) {
     const PatientRecord p = require_patient(ctx, req);
-    const CalibrationRecord r = ctx.db.add_calibration(calibration_from_body(parse_body(req.body), p.id));
-    const json j = calibration_json(r);
-    ctx.hub.publish(patient_topic(p.id), "calibration", j);
-    res.status = 201;
-    return j;
+    const CalibrationRecord r =
+        ctx.db.add_calibration(calibration_from_body(parse_body(req.body), p.id));
+    return created(ctx, res, p.id, "calibration", calibration_json(r));
   });
   get_json(http, R"(/api/patients/([^/]+)/calibrations)", [&ctx](const auto& req, auto&) {
     return calibrations_json(ctx.db.calibrations(require_patient(ctx, req).id));
@@ -167,10 +172,7 @@ void register_patient_routes(httplib::Server& http, ApiContext& ctx) {
   post_json(http, R"(/api/patients/([^/]+)/sessions)", [&ctx](const auto& req, auto& res) {
     const PatientRecord p = require_patient(ctx, req);
     const SessionRecord s = ctx.db.add_session(session_from_body(parse_body(req.body), p.id));
-    const json j = session_json(s);
-    ctx.hub.publish(patient_topic(p.id), "session", j);
-    res.status = 201;
-    return j;
+    return created(ctx, res, p.id, "session", session_json(s));
   });
   get_json(http, R"(/api/patients/([^/]+)/sessions)", [&ctx](const auto& req, auto&) {
     const PatientRecord p = require_patient(ctx, req);
