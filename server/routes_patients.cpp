@@ -34,7 +34,8 @@ void read_patient_fields(const json& body, PatientRecord& p, bool creating) {
   require_known_keys(body, {"name", "mass_kg", "side", "notes", "archived"});
   if (creating && body.contains("archived"))
     throw_bad_request("archived", "a new patient cannot be archived");
-  if (const auto archived = bool_field(body, "archived"); archived && *archived != !p.archived_utc.empty())
+  if (const auto archived = bool_field(body, "archived");
+      archived && *archived != !p.archived_utc.empty())
     p.archived_utc = *archived ? io::utc_now_iso8601() : "";
   if (const auto name = text_field(body, kPatientNameRule, creating)) p.name = *name;
   if (const auto mass = number_field(body, "mass_kg", creating)) {

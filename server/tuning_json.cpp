@@ -108,9 +108,15 @@ json iteration_history_json(const std::vector<IterationRecord>& iterations) {
 }
 
 json patient_json(const PatientRecord& p, int revision, int iterations, const json& last_export) {
-  return {{"id", p.id},           {"name", p.name},           {"mass_kg", p.mass_kg},
-          {"side", p.side},       {"notes", p.notes},         {"created_utc", p.created_utc},
-          {"revision", revision}, {"iterations", iterations}, {"last_export", last_export},
+  return {{"id", p.id},
+          {"name", p.name},
+          {"mass_kg", p.mass_kg},
+          {"side", p.side},
+          {"notes", p.notes},
+          {"created_utc", p.created_utc},
+          {"revision", revision},
+          {"iterations", iterations},
+          {"last_export", last_export},
           {"archived", !p.archived_utc.empty()},
           {"archived_utc", p.archived_utc.empty() ? json(nullptr) : json(p.archived_utc)}};
 }

@@ -40,9 +40,9 @@ inline constexpr TextRule kProfileNotesRule{"profile.notes", "notes", 0, 10000, 
 inline constexpr TextRule kObservationsRule{"trial.observations", "observations", 0, 2000, true};
 inline constexpr TextRule kCalibrationNotesRule{"calibration.notes", "notes", 0, 2000, true};
 
-inline constexpr std::array kTextRules{
-    kPatientNameRule, kPatientNotesRule, kSessionDateRule,  kClinicianRule,       kSessionNotesRule,
-    kProfileNameRule, kProfileNotesRule, kObservationsRule, kCalibrationNotesRule};
+inline constexpr std::array kTextRules{kPatientNameRule,  kPatientNotesRule, kSessionDateRule,
+                                       kClinicianRule,    kSessionNotesRule, kProfileNameRule,
+                                       kProfileNotesRule, kObservationsRule, kCalibrationNotesRule};
 
 /// A text that breaks its rule: the field (as named by the caller), the message (field, the value
 /// quoted with control characters escaped, what is wrong and the bound) and, for a length, the

@@ -253,10 +253,12 @@ TEST(ServerApi, AGenerateOfTheRecordedValuesRecordsNothing) {
   Client c = shared().client();
   const Id id = new_patient(c);
   const json values = {{"push_off_pct", 20}, {"swing_knee_flexion_deg", 5}};
-  const Reply first = c.post(patient_path(id, "/generate"), {{"parameters", values}, {"revision", 0}});
+  const Reply first =
+      c.post(patient_path(id, "/generate"), {{"parameters", values}, {"revision", 0}});
   ASSERT_EQ(first.status, 200) << first.body.dump();
   EXPECT_EQ(first.body["recorded"], true);
-  const Reply again = c.post(patient_path(id, "/generate"), {{"parameters", values}, {"revision", 1}});
+  const Reply again =
+      c.post(patient_path(id, "/generate"), {{"parameters", values}, {"revision", 1}});
   ASSERT_EQ(again.status, 200) << again.body.dump();
   EXPECT_EQ(again.body["recorded"], false);
   EXPECT_EQ(again.body["revision"], 1);

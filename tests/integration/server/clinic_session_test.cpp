@@ -97,7 +97,8 @@ TEST(ServerClinicSession, AnArchivedPatientIsKeptMarkedAndCanBeRestored) {
   EXPECT_EQ(restored.body["archived"], false);
   EXPECT_TRUE(restored.body["archived_utc"].is_null());
   EXPECT_EQ(c.get(patient_path(id)).body["name"], "A.R.");
-  EXPECT_EQ(c.post("/api/patients", {{"name", "X"}, {"mass_kg", 70}, {"archived", true}}).status, 400);
+  EXPECT_EQ(c.post("/api/patients", {{"name", "X"}, {"mass_kg", 70}, {"archived", true}}).status,
+            400);
   EXPECT_EQ(c.patch(patient_path(id), {{"archived", "yes"}}).body["field"], "archived");
 }
 
@@ -108,16 +109,19 @@ TEST(ServerClinicSession, CalibrationPreferencesAreRecordedPerParameterTheLatest
   const Id id = new_patient(c, {{"name", "C.P."}, {"mass_kg", 75}});
   const std::string path = patient_path(id, "/calibrations");
   EXPECT_EQ(c.post(path, {{"parameter", "push_off_pct"}, {"preferred", "high"}}).status, 201);
-  EXPECT_EQ(c.post(path, {{"parameter", "swing_knee_flexion_deg"}, {"preferred", "neither"}}).status,
-            201);
-  const Reply corrected =
-      c.post(path, {{"parameter", "push_off_pct"}, {"preferred", "low"}, {"notes", "HIGH was abrupt"}});
+  EXPECT_EQ(
+      c.post(path, {{"parameter", "swing_knee_flexion_deg"}, {"preferred", "neither"}}).status,
+      201);
+  const Reply corrected = c.post(
+      path, {{"parameter", "push_off_pct"}, {"preferred", "low"}, {"notes", "HIGH was abrupt"}});
   ASSERT_EQ(corrected.status, 201) << corrected.body.dump();
   EXPECT_EQ(corrected.body["notes"], "HIGH was abrupt");
   const Reply all = c.get(path);
   EXPECT_EQ(all.body["calibrations"].size(), 3u);
-  EXPECT_EQ(all.body["preferred"], (json{{"push_off_pct", "low"}, {"swing_knee_flexion_deg", "neither"}}));
-  EXPECT_EQ(c.post(path, {{"parameter", "push_off"}, {"preferred", "low"}}).body["field"], "parameter");
+  EXPECT_EQ(all.body["preferred"],
+            (json{{"push_off_pct", "low"}, {"swing_knee_flexion_deg", "neither"}}));
+  EXPECT_EQ(c.post(path, {{"parameter", "push_off"}, {"preferred", "low"}}).body["field"],
+            "parameter");
   EXPECT_EQ(c.post(path, {{"parameter", "push_off_pct"}, {"preferred", "maybe"}}).body["field"],
             "preferred");
   EXPECT_EQ(c.post(path, {{"parameter", "push_off_pct"}}).body["field"], "preferred");

@@ -99,7 +99,8 @@ TEST(Profile, SetValueRecordsTheNearestStep) {
   Profile p;
   p.advanced.split_sit_stand = true;
   const std::vector<std::pair<double, double>> entered_recorded{
-      {2.25, 2.5}, {2.24, 2.0}, {-2.25, -2.5}, {12.5, 12.5}, {12.3, 12.5}, {59.9, 60.0}, {-49.8, -50.0}};
+      {2.25, 2.5},  {2.24, 2.0},  {-2.25, -2.5}, {12.5, 12.5},
+      {12.3, 12.5}, {59.9, 60.0}, {-49.8, -50.0}};
   for (const auto& [entered, recorded] : entered_recorded) {
     set_value(p, "swing_knee_flexion_deg", std::clamp(entered, -10.0, 30.0));
     set_value(p, "push_off_pct", entered);
