@@ -89,7 +89,8 @@ TEST(ServerClinicSession, AnArchivedPatientIsKeptMarkedAndCanBeRestored) {
   EXPECT_EQ(archived.body["archived"], true);
   EXPECT_TRUE(archived.body["archived_utc"].is_string());
   bool listed = false;
-  for (const json& p : c.get("/api/patients").body["patients"])
+  const Reply list = c.get("/api/patients");
+  for (const json& p : list.body["patients"])
     if (p["id"] == id) listed = p["archived"] == true;
   EXPECT_TRUE(listed) << "an archived patient is listed, marked";
   EXPECT_EQ(c.get(patient_path(id, "/iterations")).body["iterations"].size(), 1u);
@@ -299,11 +300,13 @@ TEST(ServerClinicSession, MinutesPerIterationAreReportedPerActivityAsThePaperDoe
   Client c = shared().client();
   const Id id = new_patient(c, {{"name", "M.I."}, {"mass_kg", 70}});
   c.post(patient_path(id, "/sessions"), {{"clinician", "A. Clinician"}});
-  const json steps[] = {{{"push_off_pct", 20}},
-                        {{"sit_to_stand_pct", 20}},
-                        {{"swing_knee_flexion_deg", 5}, {"sit_to_stand_pct", 10}},
-                        {{"push_off_pct", 20}}};  // unchanged: neither activity
-  for (const json& p : steps) ASSERT_EQ(c.post(patient_path(id, "/generate"), {{"parameters", p}}).status, 200);
+  const json steps[] = {
+      {{"parameters", {{"push_off_pct", 20}}}},
+      {{"parameters", {{"sit_to_stand_pct", 20}}}},
+      {{"parameters", {{"swing_knee_flexion_deg", 5}, {"sit_to_stand_pct", 10}}}},
+      {{"split_sit_stand", true}}};  // no value changed: neither activity
+  for (const json& body : steps)
+    ASSERT_EQ(c.post(patient_path(id, "/generate"), body).status, 200);
   const json history = c.get(patient_path(id, "/iterations")).body;
   const json& it = history["iterations"];
   ASSERT_EQ(it.size(), 4u);

@@ -94,7 +94,8 @@ TEST(ServerRecords, EveryTextFieldHasOneRuleCheckedBeforeAnythingIsRecorded) {
       {"patient.name", {200, false}},   {"patient.notes", {10000, true}},
       {"session.date", {40, false}},    {"session.clinician", {200, false}},
       {"session.notes", {10000, true}}, {"profile.name", {100, false}},
-      {"profile.notes", {10000, true}}, {"trial.observations", {2000, true}}};
+      {"profile.notes", {10000, true}}, {"trial.observations", {2000, true}},
+      {"calibration.notes", {2000, true}}};
   ASSERT_EQ(rules.size(), documented.size()) << rules.dump();
   for (const auto& [rule, limit] : documented) {
     EXPECT_EQ(rules[rule]["max_chars"], limit.first) << rule;
@@ -145,11 +146,16 @@ TEST(ServerRecords, EveryTextFieldHasOneRuleCheckedBeforeAnythingIsRecorded) {
        [](const std::string& t) {
          return json{{"preference", "first"}, {"first", {{"observations", t}}}};
        }},
+      {"calibration.notes", patient_path(id, "/calibrations"), "notes",
+       [](const std::string& t) {
+         return json{{"parameter", "push_off_pct"}, {"preferred", "high"}, {"notes", t}};
+       }},
   };
   const auto records = [&] {
     return json{c.get("/api/patients").body, c.get(patient_path(id, "/sessions")).body,
                 c.get(patient_path(id, "/profiles")).body,
-                c.get(trial.substr(0, trial.find("/trials"))).body["trials"]};
+                c.get(trial.substr(0, trial.find("/trials"))).body["trials"],
+                c.get(patient_path(id, "/calibrations")).body};
   };
   const json before = records();
   for (const Probe& p : probes) {
