@@ -10,7 +10,8 @@ endif()
 set(e2e_tests ${CMAKE_CURRENT_SOURCE_DIR}/tuning.test.mjs ${CMAKE_CURRENT_SOURCE_DIR}/sessions.test.mjs
               ${CMAKE_CURRENT_SOURCE_DIR}/activities.test.mjs ${CMAKE_CURRENT_SOURCE_DIR}/clinic-session.test.mjs
               ${CMAKE_CURRENT_SOURCE_DIR}/cross-origin.test.mjs ${CMAKE_CURRENT_SOURCE_DIR}/virtual-leg.test.mjs
-              ${CMAKE_CURRENT_SOURCE_DIR}/protocol.test.mjs)
+              ${CMAKE_CURRENT_SOURCE_DIR}/protocol.test.mjs ${CMAKE_CURRENT_SOURCE_DIR}/colour.test.mjs
+              ${CMAKE_CURRENT_SOURCE_DIR}/layout.test.mjs)
 foreach(file ${e2e_tests})
   get_filename_component(name ${file} NAME_WE)
   add_test(NAME e2e_${name}

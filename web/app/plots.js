@@ -3,6 +3,8 @@
 // tuned-in-colour convention. Charts follow their container's size.
 // uPlot comes from /vendor/uPlot.iife.min.js, a classic script defining window.uPlot. It is loaded
 // on first use (index.html preloads it), so that the controls never wait for the charts.
+import { MARKERS, markerD } from './series-styles.js';
+
 const uPlot = () => window.uPlot;
 let loading = null;
 export function loadUPlot() {
@@ -43,7 +45,8 @@ const axisStyle = () => ({
 /// A line chart in `container`. spec = {
 ///   title, xLabel, yLabel,                     // axis labels carry the unit: "Torque (N·m/kg)"
 ///   x: number[],                               // shared x values
-///   series: [{label, values, colour, dash, width, fill}],
+///   series: [{label, values, colour, dash, width, fill, marker, hollow}],  // marker: a shape of
+///                                              // series-styles.js MARKERS, drawn along the line
 ///   legend: true|false, yRange: [lo, hi] (optional), compact: bool (small multiples) }
 /// Returns {update(spec), destroy()}; update keeps the chart when the series layout is unchanged.
 export function linePlot(container, spec) {
@@ -80,6 +83,7 @@ export function linePlot(container, spec) {
         y: { range: (u, lo, hi) => current.yRange ?? padRange(lo, hi) },
       },
       axes: [xAxis, yAxis],
+      hooks: { draw: [(u) => drawMarkers(u, current.series), (u) => showRange(container, u)] },
       series: [
         { label: current.xLabel || 'x' },
         ...current.series.map((s) => ({
@@ -88,6 +92,8 @@ export function linePlot(container, spec) {
           width: s.width ?? 1.75,
           dash: s.dash,
           fill: s.fill,
+          // Not a uPlot option: the markers are drawn by the draw hook below (uPlot draws circles only).
+          marker: s.marker,
           points: { show: false },
           value: (u, v) => (v == null ? '–' : v.toFixed(2)),
         })),
@@ -98,7 +104,7 @@ export function linePlot(container, spec) {
   };
 
   const data = () => [current.x, ...current.series.map((s) => s.values)];
-  const key = (s) => JSON.stringify([s.title, s.xLabel, s.yLabel, s.x.length, s.series.map((x) => [x.label, x.colour, x.dash])]);
+  const key = (s) => JSON.stringify([s.title, s.xLabel, s.yLabel, s.x.length, s.series.map((x) => [x.label, x.colour, x.dash, x.marker])]);
 
   const observer = new ResizeObserver(() => {
     if (!chart) return;
@@ -130,6 +136,50 @@ export function linePlot(container, spec) {
   };
 }
 
+/// The y range as drawn, on the container (data-y-range="lo,hi"): what a reader of the page, or a
+/// test, can compare across small multiples.
+function showRange(container, u) {
+  container.dataset.yRange = `${u.scales.y.min},${u.scales.y.max}`;
+}
+
+/// Each series' marker, two to five times along the visible x range (about one per 45 px, so a
+/// small plot of ten lines is not covered in them); each shape starts at its own offset so that
+/// markers of different lines do not cover each other.
+function drawMarkers(u, series) {
+  const { ctx } = u;
+  const ratio = window.devicePixelRatio || 1;
+  const { min, max } = u.scales.x;
+  const step = (max - min) / Math.max(2, Math.min(5, Math.round(u.bbox.width / ratio / 45)));
+  ctx.save();
+  ctx.beginPath();
+  ctx.rect(u.bbox.left, u.bbox.top, u.bbox.width, u.bbox.height);
+  ctx.clip();
+  series.forEach((s, k) => {
+    if (!s.marker || !s.values?.length) return;
+    const offset = ((MARKERS.indexOf(s.marker) + 0.5) / MARKERS.length) * step;
+    ctx.fillStyle = s.hollow ? '#fff' : s.colour;
+    ctx.strokeStyle = s.colour;
+    ctx.lineWidth = 1.2 * ratio;
+    for (let x = min + offset; x <= max; x += step) {
+      const y = valueAt(u.data[0], u.data[k + 1], x);
+      if (y == null) continue;
+      const path = new Path2D(markerD(s.marker, u.valToPos(x, 'x', true), u.valToPos(y, 'y', true), 6 * ratio));
+      if (s.marker !== 'cross') ctx.fill(path);
+      ctx.stroke(path);
+    }
+  });
+  ctx.restore();
+}
+
+/// The series' value at x, linearly between samples (xs ascending); null outside or in a gap.
+function valueAt(xs, ys, x) {
+  let i = 1;
+  while (i < xs.length && xs[i] < x) i++;
+  if (i >= xs.length || ys[i] == null || ys[i - 1] == null) return null;
+  const t = (x - xs[i - 1]) / (xs[i] - xs[i - 1] || 1);
+  return ys[i - 1] + t * (ys[i] - ys[i - 1]);
+}
+
 function legendHeight(container) {
   const legend = container.querySelector('.u-legend');
   return legend ? legend.getBoundingClientRect().height : 18;
@@ -139,5 +189,16 @@ function padRange(lo, hi) {
   if (!Number.isFinite(lo) || !Number.isFinite(hi)) return [0, 1];
   if (lo === hi) return [lo - 1, hi + 1];
   const pad = 0.06 * (hi - lo);
+  return [lo - pad, hi + pad];
+}
+
+/// One y range for several charts (small multiples), from all their values, padded 8 %: panels
+/// that share it compare at a glance.
+export function sharedRange(arrays) {
+  let lo = Infinity;
+  let hi = -Infinity;
+  for (const a of arrays) for (const v of a || []) if (v != null) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+  if (!Number.isFinite(lo)) return undefined;
+  const pad = 0.08 * (hi - lo || 1);
   return [lo - pad, hi + pad];
 }

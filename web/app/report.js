@@ -9,7 +9,8 @@ import { registerView } from './router.js';
 import { h, fill, statusLine, showError } from './sessions-util.js';
 import { link } from './sessions-nav.js';
 import { overlayFigures, inclineMultiples, legendKey } from './sessions-plots.js';
-import { baselineColour, tunedColour, loadUPlot } from './plots.js';
+import { loadUPlot } from './plots.js';
+import { baselineStyle, tunedStyle } from './series-styles.js';
 import { GAUGES, gaugeValue, byRevision, changedKeys, excludedList, kindText } from './iterations.js';
 import { summaryTable, orderTable } from './assessment-summary.js';
 import { parameterValue, percent, duration, when, formatTimeOfDay } from './format.js';
@@ -231,8 +232,8 @@ async function drawFigures(id, data, figures, multiples, life, status) {
       loadUPlot(),
       api.preview(id, { parameters: data.final.parameters, split_sit_stand: !!data.final.split_sit_stand }),
     ]);
-    const base = { label: 'Baseline', plots: baseline, colour: baselineColour(), dash: [5, 4] };
-    const tuned = { label: 'Final tuning', plots: final.plots, colour: tunedColour(), width: 2 };
+    const base = { ...baselineStyle(), label: 'Baseline', plots: baseline };
+    const tuned = { ...tunedStyle(), label: 'Final tuning', plots: final.plots };
     figures.before(legendKey([base, tuned]));
     const a = overlayFigures(figures, [base, tuned], { className: 'st-report-figure', legend: false });
     const b = inclineMultiples(multiples, base, tuned);

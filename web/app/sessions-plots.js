@@ -2,8 +2,9 @@
 // overlaid (level-ground knee and ankle torque, the swing knee trajectory, sit-to-stand and
 // stand-to-sit knee torque), and the ankle torque per incline as small multiples. Drawn with the
 // shell's linePlot (uPlot), so axes, units and colours match the tuning screen.
-import { linePlot } from './plots.js';
+import { linePlot, sharedRange } from './plots.js';
 import { h } from './sessions-util.js';
+import { styleKey } from './series-styles.js';
 
 /** The level-ground task at the impedance speed (the tuned task), else the flattest. */
 export function levelTask(plots) {
@@ -26,10 +27,10 @@ function sitStand(plots, activity) {
   return found ? found.knee.torque_Nm_per_kg : undefined;
 }
 
-/** A legend drawn once for a group of figures (the printed report has no live legends). */
+/** A legend drawn once for a group of figures (the printed report has no live legends), each key
+ * drawn as its line is (colour, dash, marker). */
 export function legendKey(models) {
-  return h('p', { class: 'st-legend-key' }, models.map((m) => h('span', { class: 'st-key' },
-    h('span', { class: 'st-key-line', style: { borderTopColor: m.colour, borderTopStyle: m.dash ? 'dashed' : 'solid' } }), m.label)));
+  return h('p', { class: 'st-legend-key' }, models.map((m) => styleKey(m, m.label)));
 }
 
 /**
@@ -40,7 +41,7 @@ export function overlayFigures(container, models, { className = 'st-figure', leg
   const charts = [];
   const phase = models[0].plots.phase_pct;
   for (const fig of FIGURES) {
-    const series = models.map((m) => ({ label: m.label, values: fig.pick(m.plots) || [], colour: m.colour, dash: m.dash, width: m.width }));
+    const series = models.map((m) => ({ ...m, values: fig.pick(m.plots) || [] }));
     if (series.every((s) => !s.values.length)) continue;
     const box = h('div', { class: `plot ${className}-plot` });
     const figure = h('figure', { class: className, dataset: { figure: fig.id } }, h('figcaption', {}, fig.title), box);
@@ -50,22 +51,25 @@ export function overlayFigures(container, models, { className = 'st-figure', leg
   return () => charts.forEach((c) => c.destroy());
 }
 
-/** Ankle torque per incline at the impedance speed: baseline against tuned, one small chart per slope. */
+/** Ankle torque per incline at the impedance speed: baseline against tuned, one small chart per
+ * slope, all on one y scale so that the slopes compare at a glance. */
 export function inclineMultiples(container, baseline, tuned) {
   const charts = [];
   const tasks = (tuned.plots.walking || []).filter((t) => t.speed_mps === tuned.plots.impedance_speed_mps)
     .sort((a, b) => a.incline_deg - b.incline_deg);
+  const baseOf = (task) => (baseline.plots.walking || []).find((t) => t.speed_mps === task.speed_mps && t.incline_deg === task.incline_deg);
+  const yRange = sharedRange(tasks.flatMap((t) => [t.ankle.torque_Nm_per_kg, baseOf(t)?.ankle.torque_Nm_per_kg]));
   for (const task of tasks) {
-    const base = (baseline.plots.walking || []).find((t) => t.speed_mps === task.speed_mps && t.incline_deg === task.incline_deg);
+    const base = baseOf(task);
     const box = h('div', { class: 'plot st-multiple-plot' });
     const slope = task.incline_deg > 0 ? `+${task.incline_deg}°` : `${task.incline_deg}°`;
     container.append(h('figure', { class: 'st-multiple', dataset: { incline: task.incline_deg } },
       h('figcaption', {}, `Ankle torque, ${slope}`), box));
     charts.push(linePlot(box, {
-      x: tuned.plots.phase_pct, xLabel: 'Cycle (%)', yLabel: 'N·m/kg', compact: true, legend: false,
+      x: tuned.plots.phase_pct, xLabel: 'Cycle (%)', yLabel: 'N·m/kg', compact: true, legend: false, yRange,
       series: [
-        { label: baseline.label, values: base ? base.ankle.torque_Nm_per_kg : [], colour: baseline.colour, dash: baseline.dash },
-        { label: tuned.label, values: task.ankle.torque_Nm_per_kg, colour: tuned.colour },
+        { ...baseline, values: base ? base.ankle.torque_Nm_per_kg : [] },
+        { ...tuned, values: task.ankle.torque_Nm_per_kg },
       ],
     }));
   }

@@ -1,6 +1,7 @@
 // The tuning screen's plots, from the plot data of docs/api.md (baseline: GET /api/plots/baseline;
-// tuned: the plots of the last preview or generate). Baseline grey, tuned in colour; every axis
-// names its unit. Four panels:
+// tuned: the plots of the last preview or generate). Baseline grey and dashed, tuned in colour;
+// each incline and each sit-stand motion has its own colour, dash pattern and marker
+// (series-styles.js); every axis names its unit. Four panels:
 //   commanded torque per task — small multiples over every incline (columns) for ankle and knee
 //                               (rows) at one speed: the automatic carry-over made visible;
 //   impedance over stance      — stiffness, equilibrium, damping per incline for one joint;
@@ -8,15 +9,8 @@
 //   sit-stand knee torque      — sit-to-stand and stand-to-sit.
 import { h } from './ui.js';
 import { inclineText } from './format.js';
-import { linePlot, baselineColour, tunedColour } from './plots.js';
-
-const css = (name) => getComputedStyle(document.documentElement).getPropertyValue(name).trim();
-
-/// Colours per incline, decline → incline, from the Okabe–Ito palette.
-function inclineColours() {
-  return { '-10': css('--oi-blue'), '-5': css('--oi-sky'), 0: css('--oi-black'), 5: css('--oi-orange'), 10: css('--oi-vermillion') };
-}
-const colourOf = (incline, i) => inclineColours()[String(incline)] ?? [css('--oi-green'), css('--oi-purple')][i % 2];
+import { linePlot, sharedRange } from './plots.js';
+import { baselineStyle, tunedStyle, inclineStyle, motionStyle, styleKey } from './series-styles.js';
 
 const JOINTS = [
   ['ankle', 'Ankle'],
@@ -55,11 +49,11 @@ function build(container, store, baseline) {
   }, 'joint');
   store.badge = h('span', { class: 'badge preview-badge', id: 'preview-badge', hidden: true }, 'Preview — not recorded');
 
-  const legend = h('div', { class: 'plot-legend small', 'aria-label': 'Legend' },
-    key(baselineColour(), 'baseline (untuned)', 'dash'),
-    key(tunedColour(), 'tuned'),
+  const legend = h('div', { class: 'plot-legend small', 'aria-label': 'Legend', id: 'plots-legend' },
+    styleKey(baselineStyle(), 'baseline (untuned)'),
+    styleKey(tunedStyle(), 'tuned'),
     h('span', { class: 'legend-sep' }),
-    ...store.inclines.map((d, i) => key(colourOf(d, i), inclineText(d))));
+    ...store.inclines.map((d, i) => styleKey(inclineStyle(d, i), inclineText(d))));
 
   // Torque small multiples.
   const torqueGrid = h('div', { class: 'multiples', style: { '--cols': store.inclines.length } });
@@ -83,7 +77,7 @@ function build(container, store, baseline) {
     store.charts[`imp:${field}`] = { cell };
   }
   const impedancePanel = h('section', { class: 'plot-panel impedance-panel', 'aria-labelledby': 'imp-title' },
-    h('header', {}, h('h2', { id: 'imp-title' }, 'Impedance over stance'), h('span', { class: 'small muted' }, `per incline at ${baseline.impedance_speed_mps ?? store.speed} m/s`), jointPicker),
+    h('header', {}, h('h2', { id: 'imp-title' }, 'Impedance over stance'), speedNote(baseline.impedance_speed_mps ?? store.speed), jointPicker),
     impedanceRow, unavailableNote('walking'));
 
   const swingCell = h('div', { class: 'plot' });
@@ -110,7 +104,7 @@ function draw(store) {
   // Torque: one y range per joint across all inclines, so the panels compare at a glance.
   for (const [joint] of JOINTS) {
     const pairs = store.inclines.map((incline) => [incline, task(baseline, incline), task(tuned, incline)]);
-    const range = rangeOf(pairs.flatMap(([, b, t]) => [b?.[joint]?.torque_Nm_per_kg, t?.[joint]?.torque_Nm_per_kg]));
+    const range = sharedRange(pairs.flatMap(([, b, t]) => [b?.[joint]?.torque_Nm_per_kg, t?.[joint]?.torque_Nm_per_kg]));
     for (const [incline, b, t] of pairs) {
       const entry = store.charts[`torque:${joint}:${incline}`];
       plot(entry, {
@@ -121,8 +115,8 @@ function draw(store) {
         legend: false,
         yRange: range,
         series: [
-          { label: 'baseline', values: b?.[joint]?.torque_Nm_per_kg ?? [], colour: baselineColour(), width: 1.5, dash: [4, 3] },
-          { label: 'tuned', values: t?.[joint]?.torque_Nm_per_kg ?? [], colour: tunedColour(), width: 2 },
+          { ...baselineStyle(), width: 1.5, label: 'baseline', values: b?.[joint]?.torque_Nm_per_kg ?? [] },
+          { ...tunedStyle(), label: 'tuned', values: t?.[joint]?.torque_Nm_per_kg ?? [] },
         ],
       });
     }
@@ -134,15 +128,7 @@ function draw(store) {
   const toeOffs = baseline.walking.map((t) => t.toe_off_pct).filter(Number.isFinite);
   const stanceEnd = toeOffs.length ? Math.min(100, 10 * Math.ceil(Math.max(...toeOffs) / 10)) : 100;
   for (const [field, label, unit] of IMPEDANCE) {
-    const series = [];
-    store.inclines.forEach((incline, i) => {
-      const b = task(baseline, incline, impSpeed)?.[store.joint]?.[field];
-      if (b) series.push({ label: `baseline ${inclineText(incline)}`, values: b, colour: baselineColour(), width: 1.25, dash: [4, 3] });
-    });
-    store.inclines.forEach((incline, i) => {
-      const t = task(tuned, incline, impSpeed)?.[store.joint]?.[field];
-      if (t) series.push({ label: `tuned ${inclineText(incline)}`, values: t, colour: colourOf(incline, i), width: 1.75 });
-    });
+    const series = perIncline(store, (plots, incline) => task(plots, incline, impSpeed)?.[store.joint]?.[field]);
     plot(store.charts[`imp:${field}`], {
       title: `${store.joint === 'ankle' ? 'Ankle' : 'Knee'} ${label.toLowerCase()}`,
       x, xRange: [0, stanceEnd], xLabel: 'Gait cycle (%)', yLabel: unit, legend: false, compact: true, series,
@@ -150,36 +136,33 @@ function draw(store) {
   }
 
   // Swing knee angle per incline at the chosen speed.
-  const swing = [];
-  store.inclines.forEach((incline) => {
-    const b = task(baseline, incline)?.knee?.swing_reference_deg;
-    if (b) swing.push({ label: `baseline ${inclineText(incline)}`, values: b, colour: baselineColour(), width: 1.25, dash: [4, 3] });
-  });
-  store.inclines.forEach((incline, i) => {
-    const t = task(tuned, incline)?.knee?.swing_reference_deg;
-    if (t) swing.push({ label: `tuned ${inclineText(incline)}`, values: t, colour: colourOf(incline, i), width: 1.75 });
-  });
+  const swing = perIncline(store, (plots, incline) => task(plots, incline)?.knee?.swing_reference_deg);
   plot(store.charts.swing, { title: `Knee flexion at ${store.speed} m/s`, x, xRange: [0, 100], xLabel: 'Gait cycle (%)', yLabel: 'Flexion (°)', legend: false, compact: true, series: swing });
 
   // Sit-stand knee torque, both motions.
   const sitSeries = [];
-  const motions = [
-    ['sit_to_stand', 'sit-to-stand', css('--oi-blue')],
-    ['stand_to_sit', 'stand-to-sit', css('--oi-vermillion')],
-  ];
-  for (const [activity, label] of motions) {
-    const b = baseline.sit_stand?.find((m) => m.activity === activity)?.knee?.torque_Nm_per_kg;
-    if (b) sitSeries.push({ label: `baseline ${label}`, values: b, colour: baselineColour(), width: 1.25, dash: [4, 3] });
+  const motions = ['sit_to_stand', 'stand_to_sit'].map((activity) => [activity, motionStyle(activity)]);
+  const motionTorque = (plots, activity) => plots.sit_stand?.find((m) => m.activity === activity)?.knee?.torque_Nm_per_kg;
+  for (const [activity, style] of motions) {
+    const b = motionTorque(baseline, activity);
+    if (b) sitSeries.push({ ...baselineStyle(style.marker), label: `baseline ${style.label}`, values: b });
   }
-  for (const [activity, label, colour] of motions) {
-    const t = tuned.sit_stand?.find((m) => m.activity === activity)?.knee?.torque_Nm_per_kg;
-    if (t) sitSeries.push({ label: `tuned ${label}`, values: t, colour, width: 1.75 });
+  for (const [activity, style] of motions) {
+    const t = motionTorque(tuned, activity);
+    if (t) sitSeries.push({ ...style, label: `tuned ${style.label}`, values: t });
   }
   plot(store.charts.sit, { title: 'Knee torque', x, xRange: [0, 100], xLabel: 'Motion (%)', yLabel: 'N·m/kg', legend: false, compact: true, series: sitSeries });
   if (!store.sitLegend) {
-    store.sitLegend = h('div', { class: 'plot-legend small inline' }, ...motions.map(([, label, colour]) => key(colour, label)));
+    store.sitLegend = h('div', { class: 'plot-legend small inline', id: 'sit-legend' }, ...motions.map(([, style]) => styleKey(style, style.label)));
     store.charts.sit.cell.before(store.sitLegend);
   }
+}
+
+/// The impedance panel's speed, which need not be the torque panel's: on a narrow screen only
+/// "at 1 m/s" stays, never hidden.
+function speedNote(speed) {
+  return h('span', { class: 'small muted speed-note', id: 'impedance-speed-note' },
+    h('span', { class: 'speed-note-extra' }, 'per incline '), `at ${speed} m/s`);
 }
 
 /// Shown in place of a panel's plots (by the .plots element's no-walking / no-sit-stand class)
@@ -193,18 +176,19 @@ function plot(entry, spec) {
   else entry.chart = linePlot(entry.cell, spec);
 }
 
-function rangeOf(arrays) {
-  let lo = Infinity;
-  let hi = -Infinity;
-  for (const a of arrays) for (const v of a || []) if (v != null) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
-  if (!Number.isFinite(lo)) return undefined;
-  const pad = 0.08 * (hi - lo || 1);
-  return [lo - pad, hi + pad];
-}
-
-function key(colour, label, style) {
-  return h('span', { class: 'legend-key' },
-    h('span', { class: `swatch ${style || ''}`, style: { '--c': colour }, 'aria-hidden': 'true' }), label);
+/// The baseline lines (grey, with each incline's marker hollow) then the tuned lines (in each
+/// incline's style) of one quantity; `pick(plots, incline)` finds its values.
+function perIncline({ inclines, baseline, tuned }, pick) {
+  const series = [];
+  inclines.forEach((incline, i) => {
+    const b = pick(baseline, incline);
+    if (b) series.push({ ...baselineStyle(inclineStyle(incline, i).marker), label: `baseline ${inclineText(incline)}`, values: b });
+  });
+  inclines.forEach((incline, i) => {
+    const t = pick(tuned, incline);
+    if (t) series.push({ ...inclineStyle(incline, i), label: `tuned ${inclineText(incline)}`, values: t });
+  });
+  return series;
 }
 
 /// A row of toggle buttons (one pressed), keyboard-reachable, labelled.
