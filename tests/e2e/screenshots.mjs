@@ -1,13 +1,15 @@
 // Screenshots of the tuning screen for docs/screenshots/ (the clinician's guide shows them):
 //   node tests/e2e/screenshots.mjs [--legtune build/test/legtune] [--out docs/screenshots]
 // Starts its own `legtune serve`, records the paper's final tuning (preset case-study-TF01) for a
-// patient so the plots show baseline against tuned, and captures the screens at 1366×768 and
-// 1024×768.
+// patient so the plots show baseline against tuned, and captures the tuning screen (as opened, a
+// preview, the advanced dialog, the separation rule) and the help at 1366×768 and 1024×768.
 import { join } from 'node:path';
 import { mkdirSync } from 'node:fs';
 import { SOURCE_DIR, skipUnlessRunnable, startServer, launchBrowser, openPage } from './lib.mjs';
 
 skipUnlessRunnable();
+/// Every screen at the common laptop size and at the smallest the screens are laid out for.
+const SIZES = [[1366, 768], [1024, 768]];
 const outIndex = process.argv.indexOf('--out');
 const out = outIndex > 0 ? process.argv[outIndex + 1] : join(SOURCE_DIR, 'docs', 'screenshots');
 mkdirSync(out, { recursive: true });
@@ -22,7 +24,7 @@ try {
   if (gen.status !== 200) throw new Error(`generate: ${JSON.stringify(gen.body)}`);
   await server.api('POST', `/api/patients/${patient.id}/export`, {});
 
-  for (const [width, height] of [[1366, 768], [1024, 768]]) {
+  for (const [width, height] of SIZES) {
     const page = await openPage(browser, server, { width, height });
     await page.goto(`${server.url}/#/tune/${patient.id}`);
     await page.waitForSelector('html[data-tuning-complete="true"]', { timeout: 30000 });
@@ -50,10 +52,13 @@ try {
     if (page.errors.length) throw new Error(page.errors.join('\n'));
     await page.close();
   }
-  const help = await openPage(browser, server, { width: 1366, height: 768 });
-  await help.goto(`${server.url}/#/help`);
-  await help.waitForSelector('.prose h2');
-  await help.screenshot({ path: join(out, 'help-1366x768.png') });
+  for (const [width, height] of SIZES) {
+    const help = await openPage(browser, server, { width, height });
+    await help.goto(`${server.url}/#/help`);
+    await help.waitForSelector('.prose h2');
+    await help.screenshot({ path: join(out, `help-${width}x${height}.png`) });
+    await help.close();
+  }
   console.log(`screenshots written to ${out}`);
 } finally {
   await browser.close();

@@ -220,8 +220,15 @@ export async function run(page, base, { shot = async () => {}, pdfPath = null, l
   assert.equal((await page.$$('#report-iterations tbody tr')).length, 3);
   assert.ok((await page.$$('#report-figures figure canvas')).length >= 4, 'report figures drawn');
   assert.equal((await page.$$('#report-multiples figure')).length >= 3, true, 'incline small multiples');
+  // The small multiples share one y scale (as drawn: each chart's data-y-range), so slopes compare.
+  const ranges = await page.$$eval('#report-multiples .plot', (els) => els.map((e) => e.dataset.yRange));
+  assert.ok(ranges.every((r) => r && r === ranges[0]), `one y range for every incline: ${ranges.join(' | ')}`);
+  const [lo, hi] = ranges[0].split(',').map(Number);
+  assert.ok(lo < -1 && hi > 0, `the shared range holds the ankle's plantarflexion torque: ${ranges[0]}`);
   await assertLabelled(page, 'the report');
   await shot('report');
+  await page.locator('#report-multiples').scrollIntoViewIfNeeded();
+  await shot('report-multiples');
   if (pdfPath) {
     await page.emulateMedia({ media: 'print' });
     await page.pdf({ path: pdfPath, format: 'A4', printBackground: true });

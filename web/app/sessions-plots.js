@@ -64,7 +64,7 @@ export function inclineMultiples(container, baseline, tuned) {
     const box = h('div', { class: 'plot st-multiple-plot' });
     const slope = task.incline_deg > 0 ? `+${task.incline_deg}°` : `${task.incline_deg}°`;
     container.append(h('figure', { class: 'st-multiple', dataset: { incline: task.incline_deg } },
-      h('figcaption', {}, `Ankle torque, ${slope}`), box));
+      h('figcaption', {}, slope), box));
     charts.push(linePlot(box, {
       x: tuned.plots.phase_pct, xLabel: 'Cycle (%)', yLabel: 'N·m/kg', compact: true, legend: false, yRange,
       series: [
