@@ -76,7 +76,8 @@ export function linePlot(container, spec) {
       width,
       height,
       cursor: { drag: { x: false, y: false }, points: { size: 5 } },
-      legend: { show: current.legend !== false, live: !compact },
+      // The live legend's key is a line, dashed where its series is (style.css draws it as a line).
+      legend: { show: current.legend !== false, live: !compact, markers: { dash: (u, i) => (current.series[i - 1]?.dash?.length ? 'dashed' : 'solid') } },
       scales: {
         // Functions, so that update() with new ranges takes effect without rebuilding the chart.
         x: { time: false, range: (u, lo, hi) => current.xRange ?? [lo, hi] },
