@@ -77,18 +77,13 @@ for (const [width, height] of [[1024, 768], [1366, 768]]) {
     await page.click('#seg-speed button[data-value="1.2"]');
     await page.waitForTimeout(200);
     const viewport = { left: 0, top: 0, right: width, bottom: height };
-    const note = '.impedance-panel > header .muted';
-    const sels = ['.realized-tasks > summary', '#left-out-trajectories', '#left-out-trajectories strong',
-      '#deviation-response-plot', note, '#imp-title', '#seg-joint'];
-    const m = await measure(page, sels);
-    const problems = ['.realized-tasks > summary', '#left-out-trajectories', '#left-out-trajectories strong', note]
-      .flatMap((sel) => shownProblems(m, sel, viewport));
-    if (m['.realized-tasks > summary'].lines !== 1) problems.push(`the toggle takes ${m['.realized-tasks > summary'].lines} lines`);
-    if (m[note]?.visible && !/at 1 m\/s/.test(m[note].text)) problems.push(`the impedance note does not say its speed: ${m[note].text}`);
-    const apart = [['.realized-tasks > summary', '#left-out-trajectories'], ['.realized-tasks > summary', '#deviation-response-plot'],
-      ['#left-out-trajectories', '#deviation-response-plot'], [note, '#imp-title'], [note, '#seg-joint']];
-    for (const [a, b] of apart) if (m[a]?.visible && overlap(m[a].box, m[b].box)) problems.push(`${a} and ${b} overlap: ${JSON.stringify([m[a].box, m[b].box])}`);
-    assert.deepEqual(problems, []);
+    assert.deepEqual(await smallPrintProblems(page, viewport), [], 'as opened');
+    // A preview adds a line above the panel ("Preview · regenerated …"): still nothing clipped.
+    await page.locator('#p-swing_knee_flexion_deg').focus();
+    for (let i = 0; i < 5; i++) await page.keyboard.press('ArrowRight');
+    await page.waitForSelector('#preview-badge:not([hidden])');
+    await page.waitForTimeout(200);
+    assert.deepEqual(await smallPrintProblems(page, viewport), [], 'during a preview');
     assert.equal(await page.getAttribute('#seg-speed button[aria-pressed="true"]', 'data-value'), '1.2');
     // The whole left-out list can be read: it scrolls inside its box when longer.
     const list = await page.$eval('#left-out-trajectories', (el) => ({ scroll: el.scrollHeight, client: el.clientHeight, overflow: getComputedStyle(el).overflowY }));
@@ -96,4 +91,20 @@ for (const [width, height] of [[1024, 768], [1366, 768]]) {
     assert.deepEqual(page.errors, []);
     await page.close();
   });
+}
+
+/// The toggle, the left-out box and the impedance speed note: shown whole, one line, apart.
+async function smallPrintProblems(page, viewport) {
+  const note = '.impedance-panel > header .muted';
+  const sels = ['.realized-tasks > summary', '#left-out-trajectories', '#left-out-trajectories strong',
+    '#deviation-response-plot', note, '#imp-title', '#seg-joint'];
+  const m = await measure(page, sels);
+  const problems = ['.realized-tasks > summary', '#left-out-trajectories', '#left-out-trajectories strong', note]
+    .flatMap((sel) => shownProblems(m, sel, viewport));
+  if (m['.realized-tasks > summary'].lines !== 1) problems.push(`the toggle takes ${m['.realized-tasks > summary'].lines} lines`);
+  if (m[note]?.visible && !/at 1 m\/s/.test(m[note].text)) problems.push(`the impedance note does not say its speed: ${m[note].text}`);
+  const apart = [['.realized-tasks > summary', '#left-out-trajectories'], ['.realized-tasks > summary', '#deviation-response-plot'],
+    ['#left-out-trajectories', '#deviation-response-plot'], [note, '#imp-title'], [note, '#seg-joint']];
+  for (const [a, b] of apart) if (m[a]?.visible && overlap(m[a].box, m[b].box)) problems.push(`${a} and ${b} overlap: ${JSON.stringify([m[a].box, m[b].box])}`);
+  return problems;
 }
