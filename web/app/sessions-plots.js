@@ -5,6 +5,7 @@
 import { linePlot, sharedRange } from './plots.js';
 import { h } from './sessions-util.js';
 import { styleKey } from './series-styles.js';
+import { inclineText } from './format.js';
 
 /** The level-ground task at the impedance speed (the tuned task), else the flattest. */
 export function levelTask(plots) {
@@ -62,9 +63,8 @@ export function inclineMultiples(container, baseline, tuned) {
   for (const task of tasks) {
     const base = baseOf(task);
     const box = h('div', { class: 'plot st-multiple-plot' });
-    const slope = task.incline_deg > 0 ? `+${task.incline_deg}°` : `${task.incline_deg}°`;
     container.append(h('figure', { class: 'st-multiple', dataset: { incline: task.incline_deg } },
-      h('figcaption', {}, slope), box));
+      h('figcaption', {}, inclineText(task.incline_deg)), box));
     charts.push(linePlot(box, {
       x: tuned.plots.phase_pct, xLabel: 'Cycle (%)', yLabel: 'N·m/kg', compact: true, legend: false, yRange,
       series: [
