@@ -2,7 +2,8 @@
 // laptop (1366×768): the "Push-off per task" toggle on one line, "Left out of the fit" and its list
 // inside their panel, and the impedance panel's speed note shown while the torque panel shows
 // another speed. Each is checked by its box: inside the viewport and every clipping ancestor, not
-// cut short by an ellipsis, not overlapping its neighbours.
+// cut short by an ellipsis, not overlapping its neighbours; the plots' legend on one line beside
+// the preview badge.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { skipUnlessRunnable, startServer, launchBrowser, openPage } from './lib.mjs';
@@ -93,15 +94,17 @@ for (const [width, height] of [[1024, 768], [1366, 768]]) {
   });
 }
 
-/// The toggle, the left-out box and the impedance speed note: shown whole, one line, apart.
+/// The toggle, the left-out box, the impedance speed note and the plots' legend: shown whole, on
+/// one line where they are one line, apart.
 async function smallPrintProblems(page, viewport) {
   const note = '.impedance-panel > header .muted';
   const sels = ['.realized-tasks > summary', '#left-out-trajectories', '#left-out-trajectories strong',
-    '#deviation-response-plot', note, '#imp-title', '#seg-joint'];
+    '#deviation-response-plot', note, '#imp-title', '#seg-joint', '#plots-legend'];
   const m = await measure(page, sels);
   const problems = ['.realized-tasks > summary', '#left-out-trajectories', '#left-out-trajectories strong', note]
     .flatMap((sel) => shownProblems(m, sel, viewport));
   if (m['.realized-tasks > summary'].lines !== 1) problems.push(`the toggle takes ${m['.realized-tasks > summary'].lines} lines`);
+  if (m['#plots-legend'].lines > 1) problems.push(`the plots' legend takes ${m['#plots-legend'].lines} lines`);
   if (m[note]?.visible && !/at 1 m\/s/.test(m[note].text)) problems.push(`the impedance note does not say its speed: ${m[note].text}`);
   const apart = [['.realized-tasks > summary', '#left-out-trajectories'], ['.realized-tasks > summary', '#deviation-response-plot'],
     ['#left-out-trajectories', '#deviation-response-plot'], [note, '#imp-title'], [note, '#seg-joint']];
