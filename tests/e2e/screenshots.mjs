@@ -52,6 +52,23 @@ try {
     if (page.errors.length) throw new Error(page.errors.join('\n'));
     await page.close();
   }
+  // The calibration step of a new patient: the baseline on the leg, one preset tried, one
+  // preference recorded.
+  for (const [width, height] of SIZES) {
+    const { body: fresh } = await server.api('POST', '/api/patients', { name: 'C.S.', mass_kg: 80, side: 'left' });
+    await server.api('POST', `/api/patients/${fresh.id}/export`, {});
+    const page = await openPage(browser, server, { width, height });
+    await page.goto(`${server.url}/#/tune/${fresh.id}`);
+    await page.waitForSelector('#session-steps[data-step="calibrate"]', { timeout: 30000 });
+    await page.click('#session-steps .step-go');
+    await page.click('#calibration .calibration-row[data-parameter="push_off_pct"] .try-preset:nth-child(2)');
+    await page.waitForFunction(() => /On the leg/.test(document.getElementById('calibration-status').textContent));
+    await page.click('#calibration [data-parameter="push_off_pct"][data-level="high"]');
+    await page.waitForFunction(() => /recorded/.test(document.getElementById('calibration-status').textContent));
+    await page.screenshot({ path: join(out, `calibration-${width}x${height}.png`) });
+    if (page.errors.length) throw new Error(page.errors.join('\n'));
+    await page.close();
+  }
   for (const [width, height] of SIZES) {
     const help = await openPage(browser, server, { width, height });
     await help.goto(`${server.url}/#/help`);
