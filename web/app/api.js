@@ -32,11 +32,6 @@ export function token() {
   return sessionStorage.getItem(TOKEN_KEY) || '';
 }
 
-export function setToken(value) {
-  if (value) sessionStorage.setItem(TOKEN_KEY, value);
-  else sessionStorage.removeItem(TOKEN_KEY);
-}
-
 function headers(hasBody) {
   const h = { Accept: 'application/json' };
   if (hasBody) h['Content-Type'] = 'application/json';
@@ -73,8 +68,6 @@ export async function request(method, path, body, { signal } = {}) {
 export const api = {
   get: (path, options) => request('GET', path, undefined, options),
   post: (path, body = {}, options) => request('POST', path, body, options),
-  put: (path, body = {}, options) => request('PUT', path, body, options),
-  del: (path, options) => request('DELETE', path, undefined, options),
 };
 
 /// Subscribes to a Server-Sent Events stream. `handlers` maps event names to functions of the

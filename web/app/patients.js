@@ -82,7 +82,9 @@ function patientControls(patient = null) {
   return { name, mass, side, notes };
 }
 
-function newPatientForm(status) {
+/// The new-patient form; `opened(created)` is where the clinician goes next (the patient's page,
+/// or the tuning screen when the form is on the tuning screen's patient picker).
+export function newPatientForm(status, opened = (created) => { location.hash = `#/patients/${created.id}`; }) {
   const { name, mass, side, notes } = patientControls();
   const form = h('form', { class: 'st-card st-form', id: 'new-patient', 'aria-labelledby': 'new-patient-title' },
     h('h2', { id: 'new-patient-title' }, 'New patient'),
@@ -98,7 +100,7 @@ function newPatientForm(status) {
         name: name.value.trim(), mass_kg: Number(mass.value), side: side.value, notes: notes.value,
       });
       showOk(status, `Created ${created.name || name.value}.`);
-      location.hash = `#/patients/${created.id}`;
+      opened(created);
     } catch (err) {
       showError(status, err);
       const target = err.body && err.body.field && form.querySelector(`[name="${err.body.field}"]`);

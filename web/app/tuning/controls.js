@@ -3,6 +3,7 @@
 // is off; within the separation while on).
 import { go } from '../router.js';
 import { h } from '../ui.js';
+import { setSitStandAware } from './sit-stand-rules.js';
 import { legStateView } from '../leg-state.js';
 import { openPresetPicker, presetLabel } from '../preset-picker.js';
 import { createVirtualLegPanel } from '../virtual-leg.js';
@@ -183,29 +184,12 @@ export const controlsMethods = {
   setValue(key, value, source) {
     const t = this;
     const { s } = this;
-    const [sts, sts2] = t.sitKeys();
-    s.values[key] = value;
-    if (!s.split && key === sts) s.values[sts2] = value;
-    if (s.split && (key === sts || key === sts2)) t.enforceSeparation(key);
+    const { values, bite } = setSitStandAware(s.values, key, value,
+      { keys: t.sitKeys(), split: s.split, separation: s.separation });
+    s.values = values;
+    if (s.split && t.sitKeys().includes(key)) s.bitesAt = bite;
     t.syncControls();
     if (source === 'slider' || source === 'typed') t.preview(t.snapshot());
-  },
-
-  enforceSeparation(movedKey) {
-    const t = this;
-    const { s } = this;
-    const [a, b] = t.sitKeys();
-    const limit = s.separation;
-    if (!limit) return;
-    const other = movedKey === a ? b : a;
-    const gap = s.values[movedKey] - s.values[other];
-    if (Math.abs(gap) <= limit) {
-      s.bitesAt = null;
-      return;
-    }
-    const held = s.values[other] + Math.sign(gap) * limit;
-    s.values[movedKey] = held;
-    s.bitesAt = { moved: movedKey, other, held };
   },
 
   syncControls() {

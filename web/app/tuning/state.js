@@ -90,7 +90,7 @@ export const stateMethods = {
 
   // ---- controls
   isSitStand(p) {
-    return (p.group ? p.group === 'sit_stand' : /sit/.test(p.key));
+    return p.group === 'sit_stand';  // the table's group (GET /api/parameters)
   },
 
   info(key) {
