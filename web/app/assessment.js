@@ -5,7 +5,7 @@
 // trial the clinician records the preferred presentation and, optionally, the five-times
 // sit-to-stand time and a timed walk (built-in stopwatches) and observations. At the end the
 // service reveals the order and summarizes per condition; this page shows it.
-import * as api from './sessions-api.js';
+import * as api from './endpoints.js';
 import { registerView } from './router.js';
 
 import { h, fill, field, statusLine, showError, showOk } from './sessions-util.js';

@@ -3,7 +3,7 @@
 // iteration: the history is never rewritten), and the comparison of any two: the parameter diff,
 // the changed quantities, and both models' figures overlaid (each a real refit of that
 // iteration's parameters, via preview, which records nothing).
-import * as api from './sessions-api.js';
+import * as api from './endpoints.js';
 import { registerView } from './router.js';
 
 import { h, fill, field, statusLine, showError, showOk } from './sessions-util.js';

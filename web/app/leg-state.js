@@ -2,7 +2,7 @@
 // leg (a revision with its checksum, or a blinded trial condition), whether the current revision
 // is generated but not on the leg, and the one action that puts it there. The service is the one
 // source of this state; every export, generate and trial refreshes it.
-import { api } from './api.js';
+import { legState } from './endpoints.js';
 import { h } from './ui.js';
 import { when, whenShort } from './format.js';
 
@@ -39,7 +39,7 @@ function notOnLegLine(state, exportCurrent) {
 
 /// Renders the leg's state into `container`; `refresh()` asks the service again (the latest
 /// answer wins when several are in flight).
-export function legStateView(container, base, exportCurrent) {
+export function legStateView(container, patientId, exportCurrent) {
   let asked = 0;
   function render(state) {
     container.replaceChildren(h('div', {}, ...onLegLine(state.on_leg)),
@@ -50,7 +50,7 @@ export function legStateView(container, base, exportCurrent) {
   }
   async function refresh() {
     const ticket = ++asked;
-    const state = await api.get(`${base}/leg`);
+    const state = await legState(patientId);
     if (ticket === asked) render(state);
     return state;
   }

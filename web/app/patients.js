@@ -1,7 +1,7 @@
 // Patients: the clinic's list, a new patient (name or initials, body mass, side, notes), and one
 // patient's page with the sessions (date, clinician) and the ways into tuning, history, the
 // report and the blinded assessment.
-import * as api from './sessions-api.js';
+import * as api from './endpoints.js';
 
 import { h, fill, field, statusLine, showError, showOk } from './sessions-util.js';
 import { link } from './sessions-nav.js';

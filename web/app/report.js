@@ -3,14 +3,14 @@
 // previous one (the paper's minutes-per-iteration figure), what went to the leg, and the revealed
 // blinded comparisons. Laid out as a sheet of paper: the print stylesheet (sessions.css) hides
 // the app around it and keeps tables and figures whole across page breaks.
-import * as api from './sessions-api.js';
+import * as api from './endpoints.js';
+import { baselineStyle, tunedStyle } from './series-styles.js';
 import { registerView } from './router.js';
 
 import { h, fill, statusLine, showError } from './sessions-util.js';
 import { link } from './sessions-nav.js';
 import { overlayFigures, inclineMultiples, legendKey } from './sessions-plots.js';
 import { loadUPlot } from './plots.js';
-import { baselineStyle, tunedStyle } from './series-styles.js';
 import { GAUGES, gaugeValue, byRevision, changedKeys, excludedList, kindText } from './iterations.js';
 import { summaryTable, orderTable } from './assessment-summary.js';
 import { parameterValue, percent, duration, when, formatTimeOfDay } from './format.js';

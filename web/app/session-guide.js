@@ -3,7 +3,7 @@
 // calibration dialog, where one click tries a parameter's HIGH or LOW on the leg and one click
 // records which the patient preferred.
 import { h, errorText } from './ui.js';
-import { request } from './api.js';
+import * as endpoints from './endpoints.js';
 import { sessionSteps, currentStep } from './session-steps.js';
 
 const skipKey = (id) => `legtune.skipped.${id}`;
@@ -22,13 +22,12 @@ export function calibratedParameters(table, presets, available) {
 
 /// The bar; `actions[stepId]` is what the step's button does. `refresh()` re-reads the records.
 export function createSessionGuide({ patientId, table, presets, available, actions }) {
-  const base = `/api/patients/${encodeURIComponent(patientId)}`;
   const bar = h('nav', { class: 'session-steps', id: 'session-steps', 'aria-label': 'Session steps' });
   const state = { preferred: {}, steps: [] };
   async function refresh() {
     const [iterations, exports, calibrations, assessments] = await Promise.all([
-      request('GET', `${base}/iterations`), request('GET', `${base}/exports`),
-      request('GET', `${base}/calibrations`), request('GET', `${base}/assessments`),
+      endpoints.listIterations(patientId), endpoints.listExports(patientId),
+      endpoints.listCalibrations(patientId), endpoints.listAssessments(patientId),
     ]);
     state.preferred = calibrations.preferred || {};
     state.steps = sessionSteps({

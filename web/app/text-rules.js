@@ -2,7 +2,7 @@
 // input takes the length the service checks, so no limit is typed into the page. maxlength counts
 // UTF-16 units, the service characters, so the page is never the looser of the two; control
 // characters are the service's to refuse (its answer names the field, the value and the rule).
-import { parameters } from './sessions-api.js';
+import { parameters } from './endpoints.js';
 
 let rules = null;
 

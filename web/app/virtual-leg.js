@@ -2,7 +2,7 @@
 // and the baseline run on the simulated Open-Source Leg (POST /api/patients/{id}/virtual-leg,
 // docs/api.md): the realized swing knee angle against the reference, toe clearance, the knee's
 // yield at loading, baseline against tuned, and the result in clinical words.
-import { api } from './api.js';
+import { virtualLeg } from './endpoints.js';
 import { h, errorText } from './ui.js';
 
 const SVG = 'http://www.w3.org/2000/svg';
@@ -78,11 +78,11 @@ export function createVirtualLegPanel() {
   const panel = h('details', { class: 'virtual-leg small', id: 'virtual-leg', 'aria-live': 'polite' },
     h('summary', {}, h('strong', {}, 'Virtual leg: '), line), body);
   let latest = 0;
-  async function refresh(base) {
+  async function refresh(patientId) {
     const mine = ++latest;
     body.classList.add('busy');
     try {
-      const r = await api.post(`${base}/virtual-leg`, {});
+      const r = await virtualLeg(patientId);
       if (mine === latest) {
         render(body, r);
         const level = r.summary.find((text) => text.includes('1.0 m/s +0')) ?? r.summary[0] ?? '';

@@ -82,7 +82,7 @@ export const controlsMethods = {
 
   buildControls() {
     const t = this;
-    const { s, ui, base, section } = this;
+    const { s, ui, patientId, section } = this;
     ui.rows = {};
     const walking = s.table.filter((p) => !t.isSitStand(p));
     const sit = s.table.filter(t.isSitStand);
@@ -101,7 +101,7 @@ export const controlsMethods = {
     ui.tryBtn = h('button', { type: 'button', id: 'try-on-leg', class: 'grow', onclick: t.tryOnLeg,
       title: 'Generate the values shown (if changed) and put the model on the leg' }, 'Try on leg');
     ui.exportInfo = h('div', { class: 'small num export-info', id: 'export-info', 'aria-live': 'polite' }, 'Not exported yet');
-    ui.leg = legStateView(ui.exportInfo, base, t.exportToLeg);
+    ui.leg = legStateView(ui.exportInfo, patientId, t.exportToLeg);
     ui.walkFieldset = h('fieldset', { class: 'group' }, h('legend', {}, 'Walking'), ...walking.map((p) => t.parameterRow(p)));
     return h('aside', { class: 'controls', 'aria-label': 'Tuning parameters' },
       h('div', { class: 'controls-params' }, ui.walkFieldset, ui.sitFieldset),

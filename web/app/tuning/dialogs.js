@@ -1,17 +1,18 @@
 // The tuning screen's dialogs: presets, calibration, save and load a profile, the advanced
 // sit-stand options.
-import { api, ApiError } from '../api.js';
+import { ApiError } from '../api.js';
 import { h, toast, errorText } from '../ui.js';
 import { limitText } from '../text-rules.js';
 import { openCalibration } from '../session-guide.js';
 import { parameterValue, when } from '../format.js';
+import * as endpoints from '../endpoints.js';
 
 export const dialogsMethods = {
   /// The calibration step: one click puts a HIGH or LOW preset on the leg (recorded as that
   /// preset), one click records the patient's preference.
   openCalibrationDialog() {
     const t = this;
-    const { s, ui, base, section } = this;
+    const { s, ui, patientId, section } = this;
     openCalibration(section, {
       table: s.table, presets: s.presets, available: t.available, preferred: ui.guide.preferred(),
       tryPreset: async (name) => {
@@ -20,7 +21,7 @@ export const dialogsMethods = {
         return note;
       },
       prefer: async (key, level) => {
-        await api.post(`${base}/calibrations`, { parameter: key, preferred: level });
+        await endpoints.recordCalibration(patientId, { parameter: key, preferred: level });
         t.refreshGuide();
       },
     });
@@ -48,7 +49,7 @@ export const dialogsMethods = {
 
   openSave() {
     const t = this;
-    const { s, base } = this;
+    const { s, patientId } = this;
     const name = limitText(h('input', { type: 'text', id: 'profile-name', required: true, autocomplete: 'off' }), 'profile.name');
     const notes = limitText(h('textarea', { id: 'profile-notes', rows: 3 }), 'profile.notes');
     const dialog = t.modal('Save profile', [
@@ -59,11 +60,11 @@ export const dialogsMethods = {
     ], 'Save', async () => {
       const body = { name: name.value.trim(), notes: notes.value, parameters: t.snapshot(), split_sit_stand: s.split };
       try {
-        await api.post(`${base}/profiles`, body);
+        await endpoints.saveProfile(patientId, body);
       } catch (error) {
         if (!(error instanceof ApiError && error.status === 409)) throw error;
         if (!confirm(`A profile named “${body.name}” exists. Replace it?`)) throw new Error('Not saved: choose another name.');
-        await api.post(`${base}/profiles`, { ...body, replace: true });
+        await endpoints.saveProfile(patientId, { ...body, replace: true });
       }
       toast(`Profile “${body.name}” saved`, 'info');
     });
@@ -73,10 +74,10 @@ export const dialogsMethods = {
 
   async openLoad() {
     const t = this;
-    const { s, base } = this;
+    const { s, patientId } = this;
     let profiles = [];
     try {
-      profiles = (await api.get(`${base}/profiles`)).profiles || [];
+      profiles = (await endpoints.listProfiles(patientId)).profiles || [];
     } catch (error) {
       return t.reportError(error);
     }
@@ -92,7 +93,7 @@ export const dialogsMethods = {
       const p = profiles[Number(picked.value)];
       t.preview.cancel();
       try {
-        await t.recording(async () => t.recorded(await api.post(`${base}/profiles/load`, { name: p.name, revision: s.generated?.revision ?? 0 })));
+        await t.recording(async () => t.recorded(await endpoints.loadProfile(patientId, { name: p.name, revision: s.generated?.revision ?? 0 })));
         toast(`Profile “${p.name}” loaded and recorded as iteration ${s.iterations}`, 'info');
       } catch (error) {
         if (!(error instanceof ApiError && error.status === 409)) throw error;

@@ -1,12 +1,13 @@
 // Live updates from the patient's other screens (SSE), and errors shown where they belong.
 import { subscribe, ApiError } from '../api.js';
 import { toast, errorText } from '../ui.js';
+import * as endpoints from '../endpoints.js';
 
 export const liveMethods = {
   // ---- live updates from other screens
   subscribeToPatient() {
     const t = this;
-    const { s, ui, base } = this;
+    const { s, ui, patientId } = this;
     const onChange = async (data) => {
       if (s.inFlight) await s.inFlight.catch(() => {});
       const revision = data?.revision;
@@ -16,7 +17,7 @@ export const liveMethods = {
       if (wasDirty) t.staleRevision(mine);
       else t.loadState().then((state) => t.adopt(state, { quiet: false })).catch(t.reportError);
     };
-    const close = subscribe(`${base}/events`, {
+    const close = subscribe(endpoints.patientEventsPath(patientId), {
       open: () => (ui.conn.textContent = '● live', ui.conn.classList.remove('off')),
       error: () => (ui.conn.textContent = '○ reconnecting', ui.conn.classList.add('off')),
       iteration: onChange,

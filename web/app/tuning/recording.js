@@ -1,8 +1,9 @@
 // What records and what goes to the leg: preview, Generate, Try on leg, a stale revision, Export.
-import { api, ApiError } from '../api.js';
+import { ApiError } from '../api.js';
 import { h, toast } from '../ui.js';
 import { crcText } from '../leg-state.js';
 import { parameterValue } from '../format.js';
+import * as endpoints from '../endpoints.js';
 
 export const recordingMethods = {
   /// Runs one recording request (generate, profile load) and remembers it while in flight: this
@@ -24,13 +25,13 @@ export const recordingMethods = {
 
   async generateNow() {
     const t = this;
-    const { s, ui, base } = this;
+    const { s, ui, patientId } = this;
     t.preview.cancel();
     ui.generate.disabled = true;
     ui.generate.textContent = 'Generating…';
     try {
       const preset = t.activePreset();
-      const result = await api.post(`${base}/generate`, {
+      const result = await endpoints.generate(patientId, {
         parameters: t.snapshot(),
         split_sit_stand: s.split,
         revision: s.generated?.revision ?? 0,
@@ -45,7 +46,7 @@ export const recordingMethods = {
       }
       t.recorded(result);
       toast(`Iteration ${s.iterations} recorded`, 'info', 2500);
-      ui.virtualLeg.refresh(base);
+      ui.virtualLeg.refresh(patientId);
       return true;
     } catch (error) {
       if (error instanceof ApiError && error.status === 409) await t.staleRevision(t.snapshot());
@@ -141,10 +142,10 @@ export const recordingMethods = {
   // ---- export
   async exportToLeg() {
     const t = this;
-    const { ui, base } = this;
+    const { ui, patientId } = this;
     ui.exportBtn.disabled = true;
     try {
-      const result = await api.post(`${base}/export`, {});
+      const result = await endpoints.exportToLeg(patientId);
       t.refreshLeg();
       toast(`Exported: checksum ${crcText(result.crc32)}`, 'info');
       return true;

@@ -1,8 +1,8 @@
 // The main tuning screen of one patient (the paper's Clinical Tuning Interface, Fig. 5): one
 // TuningScreen holds the state (`s`: what the controls show, what was generated, what is shown),
-// the elements (`ui`) and the patient's API path (`base`); its methods come from the files beside
-// this one, each a part of the screen, and are bound to it so they can be passed as callbacks.
-import { api, throttleLatest } from '../api.js';
+// the elements (`ui`) and the patient's id; its methods come from the files beside this one, each
+// a part of the screen, and are bound to it so they can be passed as callbacks.
+import { throttleLatest } from '../api.js';
 import { h, errorText } from '../ui.js';
 import { stateMethods } from './state.js';
 import { controlsMethods } from './controls.js';
@@ -10,6 +10,7 @@ import { recordingMethods } from './recording.js';
 import { resultsMethods } from './results.js';
 import { dialogsMethods } from './dialogs.js';
 import { liveMethods } from './live.js';
+import * as endpoints from '../endpoints.js';
 
 // At most one preview request in flight, the next at least this long after: a refit takes about a
 // millisecond and the round trip a few, so a dragged slider updates the screen ~15 times a second.
@@ -20,7 +21,6 @@ export class TuningScreen {
     for (const name of Object.keys(TuningScreen.parts)) this[name] = TuningScreen.parts[name].bind(this);
     this.section = section;
     this.patientId = patientId;
-    this.base = `/api/patients/${encodeURIComponent(patientId)}`;
     this.s = {
       table: [],          // GET /api/parameters .parameters
       presets: [],
@@ -48,11 +48,11 @@ export class TuningScreen {
 
   /// A refit of the values on the controls, shown unless a newer change is on its way.
   throttledPreview() {
-    const { s, base } = this;
+    const { s, patientId } = this;
     return throttleLatest(async (values) => {
       if (s.disposed) return;
       try {
-        const result = await api.post(`${base}/preview`, { parameters: values, split_sit_stand: s.split });
+        const result = await endpoints.preview(patientId, { parameters: values, split_sit_stand: s.split });
         if (s.disposed || !this.sameValues(values, s.values)) return;
         this.show(result, { preview: !this.sameValues(values, s.generated?.parameters) });
       } catch (error) {
@@ -64,14 +64,14 @@ export class TuningScreen {
   /// Interactive first: the controls and gauges need only the patient's record; the plots (and
   /// the baseline's VAF ticks) follow as their refits arrive.
   async open() {
-    const { s, section, base } = this;
+    const { s, section, patientId } = this;
     try {
-      const [params] = await Promise.all([api.get('/api/parameters'), this.waitUntilReady()]);
+      const [params] = await Promise.all([endpoints.parameters(), this.waitUntilReady()]);
       s.table = params.parameters;
       s.presets = params.presets || [];
       s.separation = params.max_sit_stand_separation_pct ?? null;
       if (s.disposed) return;
-      const patient = await api.get(base);
+      const patient = await endpoints.patient(patientId);
       if (s.disposed) return;
       s.patient = patient;
       this.build();

@@ -1,17 +1,18 @@
 // The tuning screen's state: what it loads, and the questions every part asks of it (which
 // parameters are sit-stand, which activities the model holds, whether two value sets are the same).
-import { api, subscribe } from '../api.js';
+import { subscribe } from '../api.js';
 import { loadUPlot } from '../plots.js';
+import * as endpoints from '../endpoints.js';
 
 export const stateMethods = {
   /// The patient's current state: the parameters and revision of the last generated model, and
   /// its fit summary and plot data (a preview of the current values: a refit of a millisecond).
   async loadState() {
     const t = this;
-    const { s, base } = this;
-    const patient = await api.get(base);
+    const { s, patientId } = this;
+    const patient = await endpoints.patient(patientId);
     s.patient = patient;
-    const fitted = await api.post(`${base}/preview`, { parameters: patient.parameters, split_sit_stand: patient.split_sit_stand });
+    const fitted = await endpoints.preview(patientId, { parameters: patient.parameters, split_sit_stand: patient.split_sit_stand });
     return { ...t.patientState(patient), ...fitted, revision: patient.revision, parameters: patient.parameters, split_sit_stand: patient.split_sit_stand };
   },
 
@@ -30,15 +31,15 @@ export const stateMethods = {
   /// model's plot data, and the session's start for the clock.
   async loadFigures(patient) {
     const t = this;
-    const { s, ui, base } = this;
+    const { s, ui, patientId } = this;
     const normative = Object.fromEntries(s.table.map((p) => [p.key, p.normative]));
     const values = { ...patient.parameters };
     const [, baseline, current, baselineFit] = await Promise.all([
       loadUPlot(),
-      api.get('/api/plots/baseline'),
-      api.post(`${base}/preview`, { parameters: values, split_sit_stand: patient.split_sit_stand }),
-      api.post(`${base}/preview`, { parameters: normative, split_sit_stand: false }),
-      api.get(`${base}/sessions`).then((r) => (s.sessionStart = t.sessionStart(r.sessions) ?? s.sessionStart), () => {}),
+      endpoints.baselinePlots(),
+      endpoints.preview(patientId, { parameters: values, split_sit_stand: patient.split_sit_stand }),
+      endpoints.preview(patientId, { parameters: normative, split_sit_stand: false }),
+      endpoints.listSessions(patientId).then((r) => (s.sessionStart = t.sessionStart(r.sessions) ?? s.sessionStart), () => {}),
     ]);
     if (s.disposed) return;
     s.baselinePlots = baseline;
@@ -51,18 +52,18 @@ export const stateMethods = {
     performance.mark('legtune-complete');
     document.documentElement.dataset.tuningComplete = 'true';
     // A patient with a recorded model sees it on the virtual leg without generating again.
-    if (s.generated?.revision) ui.virtualLeg.refresh(base);
+    if (s.generated?.revision) ui.virtualLeg.refresh(patientId);
   },
 
   /// While the service loads the data set and fits the baseline (503), show its progress.
   async waitUntilReady() {
     const t = this;
     const { cleanups } = this;
-    const status = await api.get('/api/status');
+    const status = await endpoints.status();
     if (status.state === 'ready') return;
     if (status.state === 'failed') throw new Error(`The baseline model could not be fitted: ${status.message}`);
     await new Promise((resolve, reject) => {
-      const close = subscribe('/api/events', {
+      const close = subscribe(endpoints.serviceEventsPath, {
         status: (st) => {
           t.showProgress(st);
           if (st.state === 'ready') { close(); resolve(); }

@@ -1,5 +1,5 @@
-// The endpoints of docs/api.md that the patient, history, report and assessment views use, in
-// one place, so the views read as clinical steps and each path is written once.
+// The one client of docs/api.md: every endpoint the page calls, each path written once, so the
+// views read as clinical steps. (api.js does the HTTP: tokens, JSON, errors, events.)
 import { request } from './api.js';
 
 const p = (id) => `/api/patients/${encodeURIComponent(id)}`;
@@ -7,6 +7,11 @@ const a = (id, aid) => `${p(id)}/assessments/${encodeURIComponent(aid)}`;
 
 export const parameters = () => request('GET', '/api/parameters');
 export const baselinePlots = () => request('GET', '/api/plots/baseline');
+/** The service's state: fitting the baseline, ready, or failed (`GET /api/status`). */
+export const status = () => request('GET', '/api/status');
+/** The event streams (Server-Sent Events): the service's, and one patient's. */
+export const serviceEventsPath = '/api/events';
+export const patientEventsPath = (id) => `${p(id)}/events`;
 
 export const listPatients = () => request('GET', '/api/patients');
 /** The patient with its tuning state; waits while the service fits the baseline (503). */
@@ -20,6 +25,8 @@ export async function getPatient(id, { attempts = 120, waitMs = 500 } = {}) {
     }
   }
 }
+/** The patient with its tuning state, once the baseline is ready. */
+export const patient = (id) => request('GET', p(id));
 export const createPatient = (body) => request('POST', '/api/patients', body);
 /** Changes the fields given (name, mass_kg, side, notes); the answer carries `warnings`. */
 export const updatePatient = (id, body) => request('PATCH', p(id), body);
@@ -38,7 +45,15 @@ export const revert = (id, toRevision, revision) =>
 
 export const listProfiles = (id) => request('GET', `${p(id)}/profiles`);
 export const saveProfile = (id, body) => request('POST', `${p(id)}/profiles`, body);
+/** Makes a saved profile (or a preset) current, as a new iteration. */
+export const loadProfile = (id, body) => request('POST', `${p(id)}/profiles/load`, body);
 export const exportToLeg = (id) => request('POST', `${p(id)}/export`, {});
+export const listExports = (id) => request('GET', `${p(id)}/exports`);
+/** The calibration step: the HIGH/LOW preference per parameter. */
+export const recordCalibration = (id, body) => request('POST', `${p(id)}/calibrations`, body);
+export const listCalibrations = (id) => request('GET', `${p(id)}/calibrations`);
+/** The generated model on the simulated Open-Source Leg against the baseline. */
+export const virtualLeg = (id) => request('POST', `${p(id)}/virtual-leg`, {});
 export const report = (id) => request('GET', `${p(id)}/report`);
 
 export const listAssessments = (id) => request('GET', `${p(id)}/assessments`);
