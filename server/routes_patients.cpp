@@ -3,6 +3,7 @@
 #include "http_error.hpp"
 #include "legtune/control/controller_model.hpp"
 #include "legtune/io/model_file.hpp"
+#include "legtune/tuning/parameters.hpp"
 #include "request_json.hpp"
 #include "routes.hpp"
 #include "tuning_json.hpp"
@@ -30,7 +31,12 @@ json patient_summary(ApiContext& ctx, const PatientRecord& p) {
 /// The fields of `body` that it holds, read into `p`, with the rules of a new patient; `creating`
 /// requires name and mass.
 void read_patient_fields(const json& body, PatientRecord& p, bool creating) {
-  require_known_keys(body, {"name", "mass_kg", "side", "notes"});
+  require_known_keys(body, {"name", "mass_kg", "side", "notes", "archived"});
+  if (creating && body.contains("archived"))
+    throw_bad_request("archived", "a new patient cannot be archived");
+  if (const auto archived = bool_field(body, "archived");
+      archived && *archived != !p.archived_utc.empty())
+    p.archived_utc = *archived ? io::utc_now_iso8601() : "";
   if (const auto name = text_field(body, kPatientNameRule, creating)) p.name = *name;
   if (const auto mass = number_field(body, "mass_kg", creating)) {
     require_in_range("mass_kg", *mass, control::kMinUserMassKg, control::kMaxUserMassKg);
@@ -68,6 +74,29 @@ json update_patient(ApiContext& ctx, const httplib::Request& req) {
   j["warnings"] = warnings;
   ctx.hub.publish(patient_topic(after.id), "patient", patient_summary(ctx, after));
   return j;
+}
+
+/// The calibration step: the preference between a parameter's HIGH and LOW presets.
+CalibrationRecord calibration_from_body(const json& body, Id patient_id) {
+  require_known_keys(body, {"parameter", "preferred", "notes"});
+  CalibrationRecord r;
+  r.patient_id = patient_id;
+  r.parameter = *word_field(body, "parameter", true, 64);
+  if (tuning::find_parameter(r.parameter) == nullptr)
+    throw_bad_request("parameter", "unknown parameter " + r.parameter + " (known: " +
+                                       std::string(tuning::parameter_keys_text()) + ")");
+  r.preferred = *word_field(body, "preferred", true, 10);
+  if (r.preferred != "high" && r.preferred != "low" && r.preferred != "neither")
+    throw_bad_request("preferred", "preferred must be high, low or neither");
+  r.notes = text_field(body, kCalibrationNotesRule, false).value_or("");
+  return r;
+}
+
+/// A new record of the patient: 201 with `record`, told to the patient's other clients as `event`.
+json created(ApiContext& ctx, httplib::Response& res, Id patient, const char* event, json record) {
+  ctx.hub.publish(patient_topic(patient), event, record);
+  res.status = 201;
+  return record;
 }
 
 json session_json(const SessionRecord& s) {
@@ -132,13 +161,19 @@ void register_patient_routes(httplib::Server& http, ApiContext& ctx) {
                send_json(res, e.status, e.body);
              }
            });
+  post_json(http, R"(/api/patients/([^/]+)/calibrations)", [&ctx](const auto& req, auto& res) {
+    const PatientRecord p = require_patient(ctx, req);
+    const CalibrationRecord r =
+        ctx.db.add_calibration(calibration_from_body(parse_body(req.body), p.id));
+    return created(ctx, res, p.id, "calibration", calibration_json(r));
+  });
+  get_json(http, R"(/api/patients/([^/]+)/calibrations)", [&ctx](const auto& req, auto&) {
+    return calibrations_json(ctx.db.calibrations(require_patient(ctx, req).id));
+  });
   post_json(http, R"(/api/patients/([^/]+)/sessions)", [&ctx](const auto& req, auto& res) {
     const PatientRecord p = require_patient(ctx, req);
     const SessionRecord s = ctx.db.add_session(session_from_body(parse_body(req.body), p.id));
-    const json j = session_json(s);
-    ctx.hub.publish(patient_topic(p.id), "session", j);
-    res.status = 201;
-    return j;
+    return created(ctx, res, p.id, "session", session_json(s));
   });
   get_json(http, R"(/api/patients/([^/]+)/sessions)", [&ctx](const auto& req, auto&) {
     const PatientRecord p = require_patient(ctx, req);

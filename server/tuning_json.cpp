@@ -109,9 +109,17 @@ json iteration_history_json(const std::vector<IterationRecord>& iterations) {
 }
 
 json patient_json(const PatientRecord& p, int revision, int iterations, const json& last_export) {
-  return {{"id", p.id},           {"name", p.name},           {"mass_kg", p.mass_kg},
-          {"side", p.side},       {"notes", p.notes},         {"created_utc", p.created_utc},
-          {"revision", revision}, {"iterations", iterations}, {"last_export", last_export}};
+  return {{"id", p.id},
+          {"name", p.name},
+          {"mass_kg", p.mass_kg},
+          {"side", p.side},
+          {"notes", p.notes},
+          {"created_utc", p.created_utc},
+          {"revision", revision},
+          {"iterations", iterations},
+          {"last_export", last_export},
+          {"archived", !p.archived_utc.empty()},
+          {"archived_utc", p.archived_utc.empty() ? json(nullptr) : json(p.archived_utc)}};
 }
 
 json export_json(const ExportRecord& r) {
@@ -120,6 +128,24 @@ json export_json(const ExportRecord& r) {
           {"created_utc", r.created_utc},
           {"revision", r.revision},
           {"kind", r.kind}};
+}
+
+json calibration_json(const CalibrationRecord& r) {
+  return {{"id", r.id},
+          {"parameter", r.parameter},
+          {"preferred", r.preferred},
+          {"notes", r.notes},
+          {"recorded_utc", r.recorded_utc}};
+}
+
+json calibrations_json(const std::vector<CalibrationRecord>& records) {
+  json all = json::array();
+  json latest = json::object();
+  for (const CalibrationRecord& r : records) {
+    all.push_back(calibration_json(r));
+    latest[r.parameter] = r.preferred;
+  }
+  return {{"calibrations", all}, {"preferred", latest}};
 }
 
 tuning::Profile candidate_profile(const tuning::Profile& current, const json& body) {

@@ -24,6 +24,9 @@ nlohmann::json iteration_history_json(const std::vector<IterationRecord>& iterat
 nlohmann::json patient_json(const PatientRecord& patient, int revision, int iterations,
                             const nlohmann::json& last_export);
 nlohmann::json export_json(const ExportRecord& record);
+nlohmann::json calibration_json(const CalibrationRecord& record);
+/// {"calibrations": [every record, oldest first], "preferred": {parameter: the latest preference}}.
+nlohmann::json calibrations_json(const std::vector<CalibrationRecord>& records);
 
 /// A new candidate profile: `current` with the request's "parameters" and "split_sit_stand"
 /// applied by tuning::apply_changes, the library's rules (400 for non-numbers and unknown keys,

@@ -1,12 +1,13 @@
 // Patients: the clinic's list, a new patient (name or initials, body mass, side, notes), and one
 // patient's page with the sessions (date, clinician) and the ways into tuning, history, the
 // report and the blinded assessment.
-import * as api from './sessions-api.js';
-import { when } from './ui.js';
-import { h, fill, field, statusLine, showError, showOk, todayIso } from './sessions-util.js';
+import * as api from './endpoints.js';
+
+import { h, fill, field, statusLine, showError, showOk } from './sessions-util.js';
 import { link } from './sessions-nav.js';
 import { registerView } from './router.js';
 import { limitText } from './text-rules.js';
+import { when, todayIso } from './format.js';
 
 registerView({
   path: '/patients',
@@ -37,15 +38,20 @@ export async function renderPatientList(root) {
 async function refreshList(slot, status) {
   try {
     const { patients } = await api.listPatients();
-    fill(slot, patients.length ? patientTable(patients)
-      : h('p', { class: 'st-empty' }, 'No patients yet. Create the first one with the form.'));
+    const active = patients.filter((pt) => !pt.archived);
+    const archived = patients.filter((pt) => pt.archived);
+    fill(slot, active.length ? patientTable(active, 'patient-table')
+      : h('p', { class: 'st-empty' }, archived.length ? 'Every patient is archived.' : 'No patients yet. Create the first one with the form.'),
+    archived.length ? h('details', { class: 'st-archived', id: 'archived-patients' },
+      h('summary', {}, `Archived patients (${archived.length})`),
+      patientTable(archived, 'archived-table')) : null);
   } catch (err) {
     showError(status, err);
   }
 }
 
-function patientTable(patients) {
-  return h('table', { class: 'st-table', id: 'patient-table' },
+function patientTable(patients, id) {
+  return h('table', { class: 'st-table', id },
     h('caption', { class: 'visually-hidden' }, 'Patients of this clinic'),
     h('thead', {}, h('tr', {},
       h('th', { scope: 'col' }, 'Name'), h('th', { scope: 'col', class: 'st-num' }, 'Body mass'),
@@ -76,7 +82,9 @@ function patientControls(patient = null) {
   return { name, mass, side, notes };
 }
 
-function newPatientForm(status) {
+/// The new-patient form; `opened(created)` is where the clinician goes next (the patient's page,
+/// or the tuning screen when the form is on the tuning screen's patient picker).
+export function newPatientForm(status, opened = (created) => { location.hash = `#/patients/${created.id}`; }) {
   const { name, mass, side, notes } = patientControls();
   const form = h('form', { class: 'st-card st-form', id: 'new-patient', 'aria-labelledby': 'new-patient-title' },
     h('h2', { id: 'new-patient-title' }, 'New patient'),
@@ -92,7 +100,7 @@ function newPatientForm(status) {
         name: name.value.trim(), mass_kg: Number(mass.value), side: side.value, notes: notes.value,
       });
       showOk(status, `Created ${created.name || name.value}.`);
-      location.hash = `#/patients/${created.id}`;
+      opened(created);
     } catch (err) {
       showError(status, err);
       const target = err.body && err.body.field && form.querySelector(`[name="${err.body.field}"]`);
@@ -134,6 +142,25 @@ function editPatientForm(patient, status, reload) {
   return form;
 }
 
+/// Archiving takes the patient out of the clinic list and keeps every record; it can be undone.
+function archiveForm(patient, status, reload) {
+  const archiving = !patient.archived;
+  const button = h('button', { type: 'button', id: 'archive-patient' }, archiving ? 'Archive patient' : 'Restore patient');
+  button.addEventListener('click', async () => {
+    if (archiving && !confirm(`Archive ${patient.name}? The records are kept, and the patient leaves the clinic list until restored.`)) return;
+    try {
+      await api.updatePatient(patient.id, { archived: archiving });
+      await reload();
+      showOk(document.getElementById('patient-status'), archiving ? 'Archived: every record is kept.' : 'Restored to the clinic list.');
+    } catch (err) {
+      showError(status, err);
+    }
+  });
+  return h('div', { class: 'st-card' }, h('h2', {}, archiving ? 'Archive' : 'Archived'),
+    h('p', { class: 'st-hint' }, archiving ? 'No longer seen? Archive keeps every record out of the clinic list.'
+      : `Archived ${when(patient.archived_utc)}; its records are kept.`), button);
+}
+
 export async function renderPatient(root, { id }) {
   const status = statusLine('patient-status');
   fill(root, h('p', {}, 'Loading patient…'));
@@ -148,7 +175,7 @@ export async function renderPatient(root, { id }) {
   const sessionsSlot = h('div', { class: 'st-table-wrap' });
   fill(root, h('div', { class: 'st-view', 'aria-labelledby': 'patient-title' },
     h('p', { class: 'st-crumbs' }, link('/patients', '← All patients')),
-    h('h1', { id: 'patient-title' }, patient.name),
+    h('h1', { id: 'patient-title' }, patient.name, patient.archived ? h('span', { class: 'st-tag', id: 'archived-tag', style: { marginLeft: '0.5em' } }, 'archived') : null),
     h('dl', { class: 'st-facts' },
       h('dt', {}, 'Body mass'), h('dd', {}, `${patient.mass_kg} kg`),
       h('dt', {}, 'Side'), h('dd', {}, sideText(patient.side)),
@@ -164,7 +191,8 @@ export async function renderPatient(root, { id }) {
     h('div', { class: 'st-columns' },
       h('div', { class: 'st-col-main' }, h('h2', {}, 'Sessions'), sessionsSlot),
       h('div', { class: 'st-col-side' }, newSessionForm(id, sessionsSlot, status),
-        editPatientForm(patient, status, () => renderPatient(root, { id })), status))));
+        editPatientForm(patient, status, () => renderPatient(root, { id })),
+        archiveForm(patient, status, () => renderPatient(root, { id })), status))));
   await refreshSessions(id, sessionsSlot, status);
 }
 

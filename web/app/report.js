@@ -3,15 +3,17 @@
 // previous one (the paper's minutes-per-iteration figure), what went to the leg, and the revealed
 // blinded comparisons. Laid out as a sheet of paper: the print stylesheet (sessions.css) hides
 // the app around it and keeps tables and figures whole across page breaks.
-import * as api from './sessions-api.js';
+import * as api from './endpoints.js';
+import { baselineStyle, tunedStyle } from './series-styles.js';
 import { registerView } from './router.js';
-import { when, percent, signed, duration } from './ui.js';
-import { h, fill, statusLine, showError, formatTimeOfDay } from './sessions-util.js';
+
+import { h, fill, statusLine, showError } from './sessions-util.js';
 import { link } from './sessions-nav.js';
 import { overlayFigures, inclineMultiples, legendKey } from './sessions-plots.js';
-import { baselineColour, tunedColour, loadUPlot } from './plots.js';
+import { loadUPlot } from './plots.js';
 import { GAUGES, gaugeValue, byRevision, changedKeys, excludedList, kindText } from './iterations.js';
 import { summaryTable, orderTable } from './assessment-summary.js';
+import { parameterValue, percent, duration, when, formatTimeOfDay } from './format.js';
 
 registerView({
   path: '/patients/:id/report',
@@ -48,6 +50,7 @@ export async function renderReport(root, { id }, life = {}) {
     h('article', { class: 'st-report', id: 'report', 'aria-labelledby': 'report-title' },
       header(data),
       finalSection(data, table),
+      calibrationSection(data, table),
       h('section', { class: 'st-report-section' },
         h('h2', {}, 'Figures: baseline and final tuning'),
         figures),
@@ -109,15 +112,32 @@ function finalSection(data, table) {
           const v = final.parameters[info.key] ?? 0;
           return h('tr', { class: v !== info.normative ? 'st-changed' : '', dataset: { key: info.key } },
             h('th', { scope: 'row' }, info.label),
-            h('td', { class: 'st-num' }, signed(v, info.unit, 0)),
-            h('td', { class: 'st-num' }, signed(info.normative, info.unit, 0)),
-            h('td', { class: 'st-num' }, `${signed(info.lower, info.unit, 0)} to ${signed(info.upper, info.unit, 0)}`));
+            h('td', { class: 'st-num' }, parameterValue(v, info)),
+            h('td', { class: 'st-num' }, parameterValue(info.normative, info)),
+            h('td', { class: 'st-num' }, `${parameterValue(info.lower, info)} to ${parameterValue(info.upper, info)}`));
         })),
         h('caption', { class: 'st-caption-bottom' }, `Sit-to-stand and stand-to-sit ${final.split_sit_stand ? 'tuned separately' : 'tuned together'}.`)),
       h('div', { class: 'st-gauges', id: 'final-gauges' },
         h('h3', {}, 'Fit quality (VAF)'),
         GAUGES.map((g) => gauge(g.label, gaugeValue(final, g))),
         h('p', { class: 'st-excluded' }, `Excluded tasks: ${excludedList(final)}.`))));
+}
+
+/// The calibration step: which of each parameter's HIGH and LOW the patient preferred.
+function calibrationSection(data, table) {
+  const preferred = data.calibration?.preferred || {};
+  const rows = table.filter((info) => preferred[info.key]);
+  if (!rows.length) return null;
+  const words = { high: 'HIGH', low: 'LOW', neither: 'neither' };
+  return h('section', { class: 'st-report-section st-keep', id: 'report-calibration' },
+    h('h2', {}, 'Calibration: the patient\'s preference'),
+    h('table', { class: 'st-table' },
+      h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Parameter'), h('th', { scope: 'col' }, 'Preferred'), h('th', { scope: 'col' }, 'Notes'))),
+      h('tbody', {}, rows.map((info) => {
+        const last = [...data.calibration.calibrations].reverse().find((c) => c.parameter === info.key);
+        return h('tr', { dataset: { key: info.key } }, h('th', { scope: 'row' }, info.label),
+          h('td', {}, words[preferred[info.key]] ?? preferred[info.key]), h('td', {}, last?.notes || '—'));
+      }))));
 }
 
 function gauge(label, fraction) {
@@ -156,7 +176,7 @@ function iterationSection(data, table) {
       h('tbody', {}, its.map((it, i) => {
         const prev = i > 0 ? its[i - 1].parameters : Object.fromEntries(table.map((t) => [t.key, t.normative]));
         const changed = table.filter((t) => changedKeys(table, prev, it.parameters).includes(t.key))
-          .map((t) => `${t.label} ${signed(it.parameters[t.key], t.unit, 0)}`);
+          .map((t) => `${t.label} ${parameterValue(it.parameters[t.key], t)}`);
         return h('tr', {},
           h('th', { scope: 'row' }, String(it.revision)),
           h('td', { class: 'st-nowrap' }, formatTimeOfDay(it.created_utc)),
@@ -212,8 +232,8 @@ async function drawFigures(id, data, figures, multiples, life, status) {
       loadUPlot(),
       api.preview(id, { parameters: data.final.parameters, split_sit_stand: !!data.final.split_sit_stand }),
     ]);
-    const base = { label: 'Baseline', plots: baseline, colour: baselineColour(), dash: [5, 4] };
-    const tuned = { label: 'Final tuning', plots: final.plots, colour: tunedColour(), width: 2 };
+    const base = { ...baselineStyle(), label: 'Baseline', plots: baseline };
+    const tuned = { ...tunedStyle(), label: 'Final tuning', plots: final.plots };
     figures.before(legendKey([base, tuned]));
     const a = overlayFigures(figures, [base, tuned], { className: 'st-report-figure', legend: false });
     const b = inclineMultiples(multiples, base, tuned);

@@ -40,10 +40,11 @@ inline constexpr TextRule kSessionNotesRule{"session.notes", "notes", 0, 10000, 
 inline constexpr TextRule kProfileNameRule{"profile.name", "name", 1, 100, false};
 inline constexpr TextRule kProfileNotesRule{"profile.notes", "notes", 0, 10000, true};
 inline constexpr TextRule kObservationsRule{"trial.observations", "observations", 0, 2000, true};
+inline constexpr TextRule kCalibrationNotesRule{"calibration.notes", "notes", 0, 2000, true};
 
 inline constexpr std::array kTextRules{kPatientNameRule,  kPatientNotesRule, kSessionDateRule,
                                        kClinicianRule,    kSessionNotesRule, kProfileNameRule,
-                                       kProfileNotesRule, kObservationsRule};
+                                       kProfileNotesRule, kObservationsRule, kCalibrationNotesRule};
 
 /// The number of UTF-8 lead bytes of `text`: its code points when it is valid UTF-8.
 std::size_t character_count(std::string_view text);

@@ -51,7 +51,8 @@ void validate(const Profile& profile, std::string_view where);
 /// Parameter values by key, in the order given.
 using ParameterChanges = std::vector<std::pair<std::string, double>>;
 
-/// `profile` with `split` (when given) and then every change applied, or the first rule the
+/// `profile` with `split` (when given) and then every change applied (rounded to its parameter's
+/// step, snap_to_step), or the first rule the
 /// result breaks: an unknown key (unbounded), a value outside its bounds, the separation rule or
 /// the split rule (bounded, find_violation). With split off, a change of sit_to_stand_pct without
 /// one of stand_to_sit_pct sets both directions (the rule set_value applies one key at a time).
@@ -65,7 +66,8 @@ enum class SetEffect { kSet, kSetAndLinked };
 
 /// Sets one parameter by key, enforcing the split rule: with split off, setting
 /// sit_to_stand_pct also sets stand_to_sit_pct (kSetAndLinked), and setting stand_to_sit_pct to
-/// anything else than sit_to_stand_pct is an error. Checks the value's bounds; the separation rule
+/// anything else than sit_to_stand_pct is an error. Checks the value's bounds, then records it
+/// rounded to the parameter's step (snap_to_step); the separation rule
 /// is checked by validate() once all changes are made. Unknown key → Error.
 SetEffect set_value(Profile& profile, std::string_view key, double value);
 
