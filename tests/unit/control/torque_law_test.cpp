@@ -195,7 +195,7 @@ void run_and_check(const Inputs& inputs, double seconds, Checked& c) {
       // Before the first measured stride the period is the estimator's default, not ours:
       // score swing once a heel strike has closed a stride seen from its start.
       if (cmd.mode == JointMode::kSwing && heel_strikes < 2) continue;
-      if (cmd.mode == JointMode::kSafe) continue;  // covered by test_controller.cpp
+      if (cmd.mode == JointMode::kSafe) continue;  // covered by controller_test.cpp
       const double tau = torque_of(want, theta[j], theta_dot[j]);
       ASSERT_NEAR(cmd.torque_Nm, tau, 1e-9 * (1 + std::abs(tau)))
           << "joint " << j << " mode " << static_cast<int>(cmd.mode) << " t = " << t
