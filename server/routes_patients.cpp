@@ -83,8 +83,7 @@ CalibrationRecord calibration_from_body(const json& body, Id patient_id) {
   r.patient_id = patient_id;
   r.parameter = *word_field(body, "parameter", true, 64);
   if (tuning::find_parameter(r.parameter) == nullptr)
-    throw_bad_request("parameter", "unknown parameter " + r.parameter + " (known: " +
-                                       std::string(tuning::parameter_keys_text()) + ")");
+    throw_violation(tuning::unknown_parameter("parameter", r.parameter));
   r.preferred = *word_field(body, "preferred", true, 10);
   if (r.preferred != "high" && r.preferred != "low" && r.preferred != "neither")
     throw_bad_request("preferred", "preferred must be high, low or neither");

@@ -74,11 +74,12 @@ bool repeats_recorded(const PatientTuning& tuning, const Change& change) {
          change.profile.advanced == tuning.recorded.advanced;
 }
 
-/// The answer to a change that records nothing: the recorded state, `"recorded": false`.
-json recorded_state(ApiContext& ctx, const PatientTuning& tuning, const json& fit) {
+/// The answer to a change: the recorded state and its revision, and whether this request
+/// recorded it.
+json recorded_state(ApiContext& ctx, const PatientTuning& tuning, const json& fit, bool recorded) {
   json out = tuning_state_json(tuning.recorded, fit);
   out["revision"] = tuning.revision;
-  out["recorded"] = false;
+  out["recorded"] = recorded;
   out["plots"] = plots_json(ctx, tuning.session);
   return out;
 }
@@ -87,7 +88,7 @@ json recorded_state(ApiContext& ctx, const PatientTuning& tuning, const json& fi
 json commit(ApiContext& ctx, Id patient, PatientTuning& tuning, const Change& change) {
   const tuning::Regeneration regen = apply_parameters(tuning, change.profile.parameters);
   json fit = fit_json(tuning.session, regen);
-  if (repeats_recorded(tuning, change)) return recorded_state(ctx, tuning, fit);
+  if (repeats_recorded(tuning, change)) return recorded_state(ctx, tuning, fit, false);
   IterationRecord record;
   record.patient_id = patient;
   record.revision = tuning.revision + 1;
@@ -104,16 +105,13 @@ json commit(ApiContext& ctx, Id patient, PatientTuning& tuning, const Change& ch
   record = ctx.db.add_iteration(record);
   tuning.recorded = record.profile;
   tuning.revision = record.revision;
-  json out = tuning_state_json(tuning.recorded, fit);
-  out["revision"] = tuning.revision;
-  out["recorded"] = true;
+  json out = recorded_state(ctx, tuning, fit, true);
   out["iteration"] = iteration_json(record);
   ctx.hub.publish(patient_topic(patient), "iteration",
                   {{"revision", tuning.revision},
                    {"kind", to_string(change.kind)},
                    {"parameters", out["parameters"]},
                    {"split_sit_stand", out["split_sit_stand"]}});
-  out["plots"] = plots_json(ctx, tuning.session);
   return out;
 }
 

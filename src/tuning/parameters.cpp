@@ -41,6 +41,11 @@ std::string_view parameter_keys_text() {
   return text;
 }
 
+Violation unknown_parameter(std::string_view field, std::string_view key) {
+  return Violation{std::string(field), "unknown parameter " + std::string(key) +
+                                           " (known: " + std::string(parameter_keys_text()) + ")"};
+}
+
 std::optional<Violation> find_violation(const ClinicalParameters& parameters) {
   for (const auto& info : kParameters) {
     const double v = value_of(parameters, info);

@@ -55,10 +55,7 @@ std::variant<Profile, Violation> apply_changes(const Profile& profile,
   bool sit = false, stand = false;
   for (const auto& [key, value] : changes) {
     const ParameterInfo* info = find_parameter(key);
-    if (info == nullptr) {
-      return Violation{key, "unknown parameter " + key +
-                                " (known: " + std::string(parameter_keys_text()) + ")"};
-    }
+    if (info == nullptr) return unknown_parameter(key, key);
     value_of(p.parameters, *info) = snap_to_step(*info, value);
     sit = sit || info->id == ParameterId::kSitToStand;
     stand = stand || info->id == ParameterId::kStandToSit;

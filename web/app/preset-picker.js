@@ -12,6 +12,11 @@ function presetButton(preset, text, active, pick) {
   }, text);
 }
 
+/// The calibration preset of parameter `key` at `level` ('high' or 'low'), or undefined.
+export function presetOf(presets, key, level) {
+  return presets.find((p) => p.parameter === key && p.level === level);
+}
+
 /// Opens the dialog inside `container`; `pick(name)` is called once, for the preset clicked.
 export function openPresetPicker(container, { presets, table, active, pick }) {
   const choose = (name) => {
@@ -19,9 +24,8 @@ export function openPresetPicker(container, { presets, table, active, pick }) {
     pick(name);
   };
   const rows = table.map((info) => {
-    const of = (level) => presets.find((p) => p.parameter === info.key && p.level === level);
-    const low = of('low');
-    const high = of('high');
+    const low = presetOf(presets, info.key, 'low');
+    const high = presetOf(presets, info.key, 'high');
     return h('div', { class: 'preset-row', role: 'group', 'aria-label': info.label },
       h('span', { class: 'preset-param' }, info.label),
       low ? presetButton(low, 'LOW', active, choose) : h('span'),

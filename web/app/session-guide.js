@@ -3,8 +3,13 @@
 // calibration dialog, where one click tries a parameter's HIGH or LOW on the leg and one click
 // records which the patient preferred.
 import { h, errorText } from './ui.js';
+import { throttleLatest } from './api.js';
 import * as endpoints from './endpoints.js';
 import { sessionSteps, currentStep } from './session-steps.js';
+import { presetOf } from './preset-picker.js';
+
+// Reads of the records at most this often (a burst of events gives one read after it).
+const GUIDE_READ_INTERVAL_MS = 100;
 
 const skipKey = (id) => `legtune.skipped.${id}`;
 const readSkipped = (id) => {
@@ -17,14 +22,16 @@ const readSkipped = (id) => {
 
 /// The parameters a calibration covers: those with a HIGH and a LOW preset that the data can tune.
 export function calibratedParameters(table, presets, available) {
-  return table.filter((p) => available(p) && ['high', 'low'].every((level) => presets.some((x) => x.parameter === p.key && x.level === level)));
+  return table.filter((p) => available(p) && ['high', 'low'].every((level) => presetOf(presets, p.key, level)));
 }
 
-/// The bar; `actions[stepId]` is what the step's button does. `refresh()` re-reads the records.
+/// The bar; `actions[stepId]` is what the step's button does. `refresh()` re-reads the records:
+/// one Try on leg asks three times (recorded, exported, the export's event), so the reads are
+/// coalesced into one at a time with the latest request always served.
 export function createSessionGuide({ patientId, table, presets, available, actions }) {
   const bar = h('nav', { class: 'session-steps', id: 'session-steps', 'aria-label': 'Session steps' });
   const state = { preferred: {}, steps: [] };
-  async function refresh() {
+  async function read() {
     const [iterations, exports, calibrations, assessments] = await Promise.all([
       endpoints.listIterations(patientId), endpoints.listExports(patientId),
       endpoints.listCalibrations(patientId), endpoints.listAssessments(patientId),
@@ -36,8 +43,9 @@ export function createSessionGuide({ patientId, table, presets, available, actio
       calibrated: calibratedParameters(table, presets, available).map((p) => p.key),
     });
     render();
-    return state;
   }
+  // The steps are a guide: a failed read leaves them as they were.
+  const refresh = throttleLatest(() => read().catch(() => {}), GUIDE_READ_INTERVAL_MS);
   function skip(stepId) {
     localStorage.setItem(skipKey(patientId), JSON.stringify([...new Set([...readSkipped(patientId), stepId])]));
     render();
@@ -80,9 +88,8 @@ export function openCalibration(container, { table, presets, available, preferre
 }
 
 function calibrationRow(p, presets, preferred, status, tryPreset, prefer) {
-  const of = (level) => presets.find((x) => x.parameter === p.key && x.level === level);
   const tries = ['low', 'high'].map((level) => {
-    const preset = of(level);
+    const preset = presetOf(presets, p.key, level);
     const button = h('button', { type: 'button', class: 'try-preset', dataset: { preset: preset.name }, title: preset.description }, `Try ${level.toUpperCase()}`);
     button.addEventListener('click', () => run(status, `${preset.label} is going on the leg…`, async () => {
       const note = await tryPreset(preset.name);

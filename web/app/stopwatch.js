@@ -2,6 +2,7 @@
 // Reset are ordinary buttons (keyboard: Tab to them, Space or Enter); the measured time lands in
 // a typed seconds field, which the clinician may correct by hand (a test restarted, a watch used).
 import { h } from './sessions-util.js';
+import { formatSeconds } from './format.js';
 
 /**
  * stopwatch({id: 'sts-1', label: 'Five-times sit-to-stand', context: 'first condition'})
@@ -26,7 +27,7 @@ export function stopwatch({ id, label, context = '' }) {
   };
   reset.setAttribute('aria-label', `Reset the ${label.toLowerCase()} stopwatch${where}`);
   const elapsed = () => (performance.now() - startedAt) / 1000;
-  const show = (s) => { display.textContent = `${s.toFixed(2)} s`; };
+  const show = (s) => { display.textContent = formatSeconds(s); };
 
   function start() {
     startedAt = performance.now();

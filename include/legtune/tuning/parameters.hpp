@@ -146,5 +146,7 @@ void validate(const ClinicalParameters& parameters, std::string_view where);
 
 /// Comma-separated list of the keys (for "unknown key" messages).
 std::string_view parameter_keys_text();
+/// The refusal of `key` as a parameter, reported as `field`: "unknown parameter <key> (known: …)".
+Violation unknown_parameter(std::string_view field, std::string_view key);
 
 }  // namespace legtune::tuning

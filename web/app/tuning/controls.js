@@ -57,7 +57,7 @@ export const controlsMethods = {
 
   refreshGuide() {
     const { ui } = this;
-    ui.guide?.refresh().catch(() => {});  // the steps are a guide: a failed read leaves them as they were
+    ui.guide?.refresh();
   },
 
   buildHeader() {
