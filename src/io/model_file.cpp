@@ -85,15 +85,6 @@ std::string checksum_of(json j) {
 
 }  // namespace
 
-std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
-
 json to_json(const GaitModel& m) {
   json j;
   visit_activity_fields(WriteField{j["activities"]}, m.activities);

@@ -7,6 +7,7 @@
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/clock.hpp"
 #include "legtune/core/gait_model.hpp"
+#include "legtune/core/hash.hpp"
 
 // The controller model file: versioned JSON that holds everything needed to evaluate the
 // controller (no dataset), the settings and profile it was made with, the fit summary and its
@@ -47,8 +48,8 @@ nlohmann::json to_json(const GaitModel& model);
 /// one validator, core/model_check.hpp): `source` names the file in messages.
 GaitModel gait_model_from_json(const nlohmann::json& j, std::string_view source = "model file");
 
-/// FNV-1a 64 of a byte string.
-std::uint64_t fnv1a64(std::string_view bytes);
+/// FNV-1a 64 of a byte string (core/hash.hpp; the file's checksum).
+using legtune::fnv1a64;
 
 /// The file text (pretty-printed JSON with its checksum).
 std::string model_file_text(const ModelFile& file);

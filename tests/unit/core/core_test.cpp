@@ -7,6 +7,7 @@
 #include "legtune/core/atomic_file.hpp"
 #include "legtune/core/error.hpp"
 #include "legtune/core/gait_model.hpp"
+#include "legtune/core/hash.hpp"
 #include "legtune/core/task.hpp"
 #include "legtune/core/units.hpp"
 
@@ -20,6 +21,13 @@ fs::path fresh_dir(const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
+}
+
+// The published FNV-1a 64 test vectors (Fowler, Noll, Vo: the FNV test suite).
+TEST(Hash, Fnv1a64MatchesPublishedVectors) {
+  EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ull);
+  EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cull);
+  EXPECT_EQ(fnv1a64("foobar"), 0x85944171f73967e8ull);
 }
 
 TEST(Units, DegreesRoundTrip) {
