@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-#include "http.hpp"
+#include "http/http.hpp"
 #include "server.hpp"
 
 // The tuning interface's round trips over loopback, from request to parsed response (gauges and

@@ -50,7 +50,11 @@ add_custom_command(
   COMMENT "Embedding the web files into the server"
   VERBATIM)
 
-file(GLOB server_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# Three layers (docs/ARCHITECTURE.md): http/ (the listener and request handling), clinic/ (records,
+# sessions and the service that owns the clinic's logic), routes/ (thin handlers).
+file(GLOB server_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/http/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/clinic/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/routes/*.cpp)
 add_library(legtune_server STATIC ${server_sources} ${embedded_cpp})
 target_include_directories(legtune_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(legtune_server

@@ -2,11 +2,11 @@
 
 #include <random>
 
-#include "guarded_server.hpp"
-#include "http.hpp"
+#include "http/guarded_server.hpp"
+#include "http/http.hpp"
 #include "legtune/core/error.hpp"
-#include "request_policy.hpp"
-#include "routes.hpp"
+#include "http/request_policy.hpp"
+#include "routes/routes.hpp"
 
 namespace legtune::server {
 

@@ -8,9 +8,9 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "http_error.hpp"
-#include "request_json.hpp"
-#include "tuning_json.hpp"
+#include "http/http_error.hpp"
+#include "http/request_json.hpp"
+#include "clinic/tuning_json.hpp"
 
 namespace {
 

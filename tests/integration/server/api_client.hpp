@@ -1,6 +1,6 @@
 #pragma once
 #include <gtest/gtest.h>
-#include "http.hpp"
+#include "http/http.hpp"
 #include <unistd.h>
 
 #include <chrono>

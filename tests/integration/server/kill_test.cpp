@@ -16,7 +16,7 @@
 #include <thread>
 
 #include "api_client.hpp"
-#include "sqlite.hpp"
+#include "clinic/sqlite.hpp"
 
 namespace legtune::server {
 

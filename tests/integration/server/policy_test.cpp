@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "api_client.hpp"
-#include "request_policy.hpp"
+#include "http/request_policy.hpp"
 
 // Who may change the leg: another page in the clinician's browser (CSRF), a name of an attacker's
 // resolving to 127.0.0.1 (DNS rebinding), a host name that only looks like a loopback address,

@@ -1,8 +1,8 @@
-#include "embedded_files.hpp"
-#include "http_error.hpp"
+#include "http/embedded_files.hpp"
+#include "http/http_error.hpp"
 #include "legtune/core/text_rules.hpp"
 #include "legtune/tuning/presets.hpp"
-#include "routes.hpp"
+#include "routes/routes.hpp"
 
 // Health, status and its event stream, the parameter table with presets, the baseline plots.
 

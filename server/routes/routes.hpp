@@ -1,5 +1,5 @@
 #pragma once
-#include "http.hpp"
+#include "http/http.hpp"
 
 #include <filesystem>
 #include <functional>
@@ -7,11 +7,11 @@
 #include <optional>
 #include <string>
 
-#include "baseline.hpp"
-#include "clinic_db.hpp"
-#include "event_hub.hpp"
+#include "clinic/baseline.hpp"
+#include "clinic/clinic_db.hpp"
+#include "http/event_hub.hpp"
 #include "legtune/tuning/profile.hpp"
-#include "patient_sessions.hpp"
+#include "clinic/patient_sessions.hpp"
 #include "server.hpp"
 
 // What the route handlers share, and the registration of each group of routes (one file each).
@@ -70,7 +70,7 @@ nlohmann::json assessments_json(ApiContext& ctx, Id patient);
 void stream_events(ApiContext& ctx, httplib::Response& res, const std::string& topic,
                    std::string first);
 
-/// The patient's last generated model and the baseline on the virtual leg (routes_virtual_leg.cpp):
+/// The patient's last generated model and the baseline on the virtual leg (virtual_leg.cpp):
 /// both reports, the clinical sentences, the level swing curves. Takes the patient's lock.
 nlohmann::json virtual_leg_json(ApiContext& ctx, const PatientRecord& patient, bool all_tasks);
 
@@ -83,6 +83,6 @@ void register_patient_routes(httplib::Server& http, ApiContext& ctx);
 void register_tuning_routes(httplib::Server& http, ApiContext& ctx);
 void register_export_routes(httplib::Server& http, ApiContext& ctx);
 void register_assessment_routes(httplib::Server& http, ApiContext& ctx);
-void register_virtual_leg_routes(httplib::Server& http, ApiContext& ctx);  // routes_virtual_leg.cpp
+void register_virtual_leg_routes(httplib::Server& http, ApiContext& ctx);
 
 }  // namespace legtune::server

@@ -1,4 +1,4 @@
-#include "request_policy.hpp"
+#include "http/request_policy.hpp"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>

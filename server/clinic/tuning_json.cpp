@@ -1,10 +1,10 @@
-#include "tuning_json.hpp"
+#include "clinic/tuning_json.hpp"
 
-#include "http_error.hpp"
+#include "http/http_error.hpp"
 #include "legtune/io/fit_json.hpp"
 #include "legtune/package/json_input.hpp"
 #include "legtune/tuning/presets.hpp"
-#include "request_json.hpp"
+#include "http/request_json.hpp"
 
 namespace legtune::server {
 

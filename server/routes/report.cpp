@@ -1,6 +1,6 @@
 #include "legtune/io/model_file.hpp"
-#include "routes.hpp"
-#include "tuning_json.hpp"
+#include "routes/routes.hpp"
+#include "clinic/tuning_json.hpp"
 
 // The session report's data: everything the printable report shows, in one response.
 

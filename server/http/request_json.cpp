@@ -1,8 +1,8 @@
-#include "request_json.hpp"
+#include "http/request_json.hpp"
 
 #include <limits>
 
-#include "http_error.hpp"
+#include "http/http_error.hpp"
 #include "legtune/core/error.hpp"
 #include "legtune/package/json_input.hpp"
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "legtune/tuning/profile.hpp"
-#include "sqlite.hpp"
+#include "clinic/sqlite.hpp"
 
 // The clinic records: patients, sessions, every generated iteration, saved profiles, exports and
 // blinded assessment trials, in one SQLite file (WAL, synchronous=FULL). Every write is one

@@ -1,4 +1,4 @@
-#include "event_hub.hpp"
+#include "http/event_hub.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "patient_sessions.hpp"
+#include "clinic/patient_sessions.hpp"
 
 #include <malloc.h>
 

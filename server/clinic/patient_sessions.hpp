@@ -4,8 +4,8 @@
 #include <memory>
 #include <mutex>
 
-#include "baseline.hpp"
-#include "clinic_db.hpp"
+#include "clinic/baseline.hpp"
+#include "clinic/clinic_db.hpp"
 #include "legtune/tuning/profile.hpp"
 #include "legtune/tuning/session.hpp"
 

@@ -3,7 +3,7 @@
 #include <string>
 #include <string_view>
 
-#include "http.hpp"
+#include "http/http.hpp"
 
 // Who may ask the service to do what, decided before a request reaches a route (docs/safety.md,
 // "Threat model"). Any web page open in the clinician's browser can send requests to a loopback

@@ -1,4 +1,4 @@
-#include "http_error.hpp"
+#include "http/http_error.hpp"
 
 namespace legtune::server {
 

@@ -1,4 +1,4 @@
-#include "clinic_db.hpp"
+#include "clinic/clinic_db.hpp"
 
 #include <chrono>
 #include <cstdlib>

@@ -3,7 +3,7 @@
 #include <chrono>
 #include <cstddef>
 
-#include "http.hpp"
+#include "http/http.hpp"
 
 // cpp-httplib's server with limits no client can wear out (docs/safety.md, H12):
 // - a thread per connection, grown on demand up to a cap, instead of a fixed pool where every

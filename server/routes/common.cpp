@@ -1,8 +1,8 @@
 #include <charconv>
 
-#include "guarded_server.hpp"
-#include "http_error.hpp"
-#include "routes.hpp"
+#include "http/guarded_server.hpp"
+#include "http/http_error.hpp"
+#include "routes/routes.hpp"
 
 namespace legtune::server {
 

@@ -1,4 +1,4 @@
-#include "embedded_files.hpp"
+#include "http/embedded_files.hpp"
 
 namespace legtune::server {
 

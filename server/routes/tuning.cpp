@@ -1,11 +1,11 @@
 #include <fmt/format.h>
 
-#include "http_error.hpp"
+#include "http/http_error.hpp"
 #include "legtune/assess/plot_data.hpp"
 #include "legtune/tuning/presets.hpp"
-#include "request_json.hpp"
-#include "routes.hpp"
-#include "tuning_json.hpp"
+#include "http/request_json.hpp"
+#include "routes/routes.hpp"
+#include "clinic/tuning_json.hpp"
 
 // Generate (recorded), preview (not recorded), revert, the iteration history, saved profiles.
 

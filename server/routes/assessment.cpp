@@ -4,13 +4,13 @@
 #include <random>
 #include <vector>
 
-#include "http_error.hpp"
+#include "http/http_error.hpp"
 #include "legtune/assess/blinded_trials.hpp"
 #include "legtune/io/model_file.hpp"
 #include "legtune/package/json_input.hpp"
-#include "request_json.hpp"
-#include "routes.hpp"
-#include "tuning_json.hpp"
+#include "http/request_json.hpp"
+#include "routes/routes.hpp"
+#include "clinic/tuning_json.hpp"
 
 // The blinded A/B assessment: create (orders drawn and hidden), export a trial's presentation
 // under a neutral name, record the preference and outcome measures, reveal with the summary.

@@ -1,4 +1,4 @@
-#include "guarded_server.hpp"
+#include "http/guarded_server.hpp"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>

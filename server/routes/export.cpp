@@ -1,11 +1,11 @@
-#include "http_error.hpp"
+#include "http/http_error.hpp"
 #include "legtune/control/controller_model.hpp"
 #include "legtune/io/model_file.hpp"
 #include "legtune/package/builtin_device_settings.hpp"
 #include "legtune/package/controller_package.hpp"
-#include "request_json.hpp"
-#include "routes.hpp"
-#include "tuning_json.hpp"
+#include "http/request_json.hpp"
+#include "routes/routes.hpp"
+#include "clinic/tuning_json.hpp"
 
 // Export to the leg, the export history, and the session report's data.
 

@@ -1,12 +1,12 @@
 #include <fmt/format.h>
 
-#include "http_error.hpp"
+#include "http/http_error.hpp"
 #include "legtune/control/controller_model.hpp"
 #include "legtune/io/model_file.hpp"
 #include "legtune/tuning/parameters.hpp"
-#include "request_json.hpp"
-#include "routes.hpp"
-#include "tuning_json.hpp"
+#include "http/request_json.hpp"
+#include "routes/routes.hpp"
+#include "clinic/tuning_json.hpp"
 
 // Patients and their sessions (date, clinician).
 

@@ -4,13 +4,13 @@
 #include <filesystem>
 #include <memory>
 
-#include "http_error.hpp"
+#include "http/http_error.hpp"
 #include "legtune/control/controller_model.hpp"
 #include "legtune/package/builtin_device_settings.hpp"
 #include "legtune/package/controller_package.hpp"
 #include "legtune/sim/simulation.hpp"
-#include "request_json.hpp"
-#include "routes.hpp"
+#include "http/request_json.hpp"
+#include "routes/routes.hpp"
 
 // The tuning screen's "Virtual leg" panel: the patient's last generated model and the baseline,
 // each exported as a package for the patient's mass and run on the virtual leg (src/sim), with

@@ -1,4 +1,4 @@
-#include "sqlite.hpp"
+#include "clinic/sqlite.hpp"
 
 #include <sqlite3.h>
 

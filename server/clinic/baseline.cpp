@@ -1,8 +1,8 @@
-#include "baseline.hpp"
+#include "clinic/baseline.hpp"
 
 #include <chrono>
 
-#include "http_error.hpp"
+#include "http/http_error.hpp"
 #include "legtune/assess/plot_data.hpp"
 #include "legtune/data/load.hpp"
 #include "legtune/data/synthetic.hpp"
