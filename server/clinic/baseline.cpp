@@ -4,9 +4,9 @@
 
 #include "http/http_error.hpp"
 #include "legtune/assess/plot_data.hpp"
+#include "legtune/core/hash.hpp"
 #include "legtune/data/load.hpp"
 #include "legtune/data/synthetic.hpp"
-#include "legtune/io/model_file.hpp"
 #include "legtune/package/builtin_device_settings.hpp"
 
 namespace legtune::server {
@@ -71,7 +71,7 @@ void Baseline::prepare(const std::string& data_spec) {
   plots_text_ =
       assess::plot_data_json(assess::run_open_loop(session_->model(), reference_, plot_settings()))
           .dump();
-  plots_etag_ = "\"baseline-" + std::to_string(io::fnv1a64(plots_text_)) + "\"";
+  plots_etag_ = "\"baseline-" + std::to_string(fnv1a64(plots_text_)) + "\"";
   {
     std::lock_guard lock(mutex_);
     fit_ms_ =

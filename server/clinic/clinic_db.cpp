@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
+#include "legtune/core/clock.hpp"
 #include "legtune/core/error.hpp"
-#include "legtune/io/model_file.hpp"
 #include "legtune/io/profile_file.hpp"
 #include "legtune/package/json_input.hpp"
 
@@ -202,7 +202,7 @@ PatientRecord ClinicDb::add_patient(const PatientRecord& patient) {
   std::lock_guard lock(mutex_);
   sql::Transaction t(db_);
   PatientRecord r = patient;
-  r.created_utc = io::utc_now_iso8601();
+  r.created_utc = utc_now_iso8601();
   sql::Statement(db_,
                  "INSERT INTO patients (name, mass_kg, side, notes, created_utc) "
                  "VALUES (?, ?, ?, ?, ?)")
@@ -247,7 +247,7 @@ void ClinicDb::update_patient(const PatientRecord& patient) {
       .bind(2, patient.mass_kg)
       .bind(3, patient.side)
       .bind(4, patient.notes)
-      .bind(5, io::utc_now_iso8601())
+      .bind(5, utc_now_iso8601())
       .bind(6, patient.archived_utc)
       .bind(7, patient.id)
       .run();
@@ -257,7 +257,7 @@ void ClinicDb::update_patient(const PatientRecord& patient) {
 CalibrationRecord ClinicDb::add_calibration(CalibrationRecord r) {
   std::lock_guard lock(mutex_);
   sql::Transaction t(db_);
-  r.recorded_utc = io::utc_now_iso8601();
+  r.recorded_utc = utc_now_iso8601();
   sql::Statement(db_,
                  "INSERT INTO calibrations (patient_id, parameter, preferred, notes, recorded_utc) "
                  "VALUES (?, ?, ?, ?, ?)")
@@ -288,7 +288,7 @@ SessionRecord ClinicDb::add_session(const SessionRecord& session) {
   std::lock_guard lock(mutex_);
   sql::Transaction t(db_);
   SessionRecord r = session;
-  r.created_utc = io::utc_now_iso8601();
+  r.created_utc = utc_now_iso8601();
   sql::Statement(db_,
                  "INSERT INTO sessions (patient_id, date, clinician, notes, created_utc, "
                  "created_unix_s) VALUES (?, ?, ?, ?, ?, ?)")
@@ -355,7 +355,7 @@ IterationRecord ClinicDb::add_iteration(IterationRecord r) {
   }
   r.seconds_since_previous =
       previous_s ? std::optional(std::max(0.0, now - *previous_s)) : std::nullopt;
-  r.created_utc = io::utc_now_iso8601();
+  r.created_utc = utc_now_iso8601();
   sql::Statement(db_,
                  "INSERT INTO iterations (patient_id, revision, kind, created_utc, created_unix_s, "
                  "session_id, seconds_since_previous, profile_json, fit_json, reverted_to) "
@@ -399,7 +399,7 @@ bool ClinicDb::save_profile(Id patient_id, const tuning::Profile& profile, bool 
       .bind(1, patient_id)
       .bind(2, profile.name)
       .bind(3, profile_text(profile))
-      .bind(4, io::utc_now_iso8601())
+      .bind(4, utc_now_iso8601())
       .run();
   t.commit();
   return true;
@@ -460,7 +460,7 @@ std::vector<ExportRecord> ClinicDb::exports(Id patient_id) {
 AssessmentRecord ClinicDb::add_assessment(AssessmentRecord a) {
   std::lock_guard lock(mutex_);
   sql::Transaction t(db_);
-  a.created_utc = io::utc_now_iso8601();
+  a.created_utc = utc_now_iso8601();
   sql::Statement(db_,
                  "INSERT INTO assessments (patient_id, profile_a, profile_b, profile_a_json, "
                  "profile_b_json, created_utc) VALUES (?, ?, ?, ?, ?, ?)")

@@ -4,13 +4,13 @@
 #include <random>
 #include <vector>
 
-#include "http/http_error.hpp"
-#include "legtune/assess/blinded_trials.hpp"
-#include "legtune/io/model_file.hpp"
-#include "legtune/package/json_input.hpp"
-#include "http/request_json.hpp"
-#include "routes/routes.hpp"
 #include "clinic/tuning_json.hpp"
+#include "http/http_error.hpp"
+#include "http/request_json.hpp"
+#include "legtune/assess/blinded_trials.hpp"
+#include "legtune/core/clock.hpp"
+#include "legtune/package/json_input.hpp"
+#include "routes/routes.hpp"
 
 // The blinded A/B assessment: create (orders drawn and hidden), export a trial's presentation
 // under a neutral name, record the preference and outcome measures, reveal with the summary.
@@ -269,7 +269,7 @@ void keep_correction(TrialRecord& trial, bool replace) {
   corrections.push_back({{"preference", trial.preference},
                          {"measures", measures_of(trial)},
                          {"recorded_utc", trial.recorded_utc},
-                         {"corrected_utc", io::utc_now_iso8601()}});
+                         {"corrected_utc", utc_now_iso8601()}});
   trial.corrections_json = corrections.dump();
 }
 
@@ -293,7 +293,7 @@ json record_trial(ApiContext& ctx, const httplib::Request& req) {
   keep_correction(trial, replace);
   trial.preference = preference;
   trial.measures_json = measures.dump();
-  trial.recorded_utc = io::utc_now_iso8601();
+  trial.recorded_utc = utc_now_iso8601();
   ctx.db.record_trial(a.id, trial);
   ctx.hub.publish(patient_topic(patient.id), "assessment",
                   {{"id", a.id}, {"event", "trial"}, {"trial", trial.index}});
@@ -310,7 +310,7 @@ json abandon(ApiContext& ctx, const httplib::Request& req) {
         {{"error", "The assessment has been revealed: it is complete and stays as it is."},
          {"field", "assessment_id"}});
   if (a.abandoned_utc.empty()) {
-    a.abandoned_utc = io::utc_now_iso8601();
+    a.abandoned_utc = utc_now_iso8601();
     ctx.db.abandon(a.id, a.abandoned_utc);
     ctx.hub.publish(patient_topic(patient.id), "assessment",
                     {{"id", a.id}, {"event", "abandoned"}});
@@ -328,7 +328,7 @@ json reveal(ApiContext& ctx, const httplib::Request& req) {
     throw_conflict({{"error", "The assessment was abandoned: it cannot be revealed."},
                     {"field", "assessment_id"}});
   if (a.revealed_utc.empty()) {
-    a.revealed_utc = io::utc_now_iso8601();
+    a.revealed_utc = utc_now_iso8601();
     ctx.db.reveal(a.id, a.revealed_utc);
     ctx.hub.publish(patient_topic(patient.id), "assessment", {{"id", a.id}, {"event", "revealed"}});
   }

@@ -1,11 +1,11 @@
+#include "clinic/tuning_json.hpp"
 #include "http/http_error.hpp"
+#include "http/request_json.hpp"
 #include "legtune/control/controller_model.hpp"
-#include "legtune/io/model_file.hpp"
+#include "legtune/core/clock.hpp"
 #include "legtune/package/builtin_device_settings.hpp"
 #include "legtune/package/controller_package.hpp"
-#include "http/request_json.hpp"
 #include "routes/routes.hpp"
-#include "clinic/tuning_json.hpp"
 
 // Export to the leg, the export history, and the session report's data.
 
@@ -24,7 +24,7 @@ ExportRecord write_patient_package(ApiContext& ctx, const PatientRecord& patient
           session.model(), patient.mass_kg, package::open_source_leg_device_settings()));
   package::PackageInfo info;
   info.profile = profile_name;
-  info.created_utc = io::utc_now_iso8601();
+  info.created_utc = utc_now_iso8601();
   const package::PackageSummary summary =
       package::write_controller_package(dir, *compiled, info, /*with_c_source=*/false);
   ExportRecord record;

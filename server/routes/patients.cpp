@@ -1,12 +1,12 @@
 #include <fmt/format.h>
 
-#include "http/http_error.hpp"
-#include "legtune/control/controller_model.hpp"
-#include "legtune/io/model_file.hpp"
-#include "legtune/tuning/parameters.hpp"
-#include "http/request_json.hpp"
-#include "routes/routes.hpp"
 #include "clinic/tuning_json.hpp"
+#include "http/http_error.hpp"
+#include "http/request_json.hpp"
+#include "legtune/control/controller_model.hpp"
+#include "legtune/core/clock.hpp"
+#include "legtune/tuning/parameters.hpp"
+#include "routes/routes.hpp"
 
 // Patients and their sessions (date, clinician).
 
@@ -36,7 +36,7 @@ void read_patient_fields(const json& body, PatientRecord& p, bool creating) {
     throw_bad_request("archived", "a new patient cannot be archived");
   if (const auto archived = bool_field(body, "archived");
       archived && *archived != !p.archived_utc.empty())
-    p.archived_utc = *archived ? io::utc_now_iso8601() : "";
+    p.archived_utc = *archived ? utc_now_iso8601() : "";
   if (const auto name = text_field(body, kPatientNameRule, creating)) p.name = *name;
   if (const auto mass = number_field(body, "mass_kg", creating)) {
     require_in_range("mass_kg", *mass, control::kMinUserMassKg, control::kMaxUserMassKg);
@@ -126,7 +126,7 @@ SessionRecord session_from_body(const json& body, Id patient_id) {
   require_known_keys(body, {"date", "clinician", "notes"});
   SessionRecord s;
   s.patient_id = patient_id;
-  s.date = text_field(body, kSessionDateRule, false).value_or(io::utc_now_iso8601().substr(0, 10));
+  s.date = text_field(body, kSessionDateRule, false).value_or(utc_now_iso8601().substr(0, 10));
   s.clinician = *text_field(body, kClinicianRule, true);
   s.notes = text_field(body, kSessionNotesRule, false).value_or("");
   return s;

@@ -1,6 +1,6 @@
-#include "legtune/io/model_file.hpp"
-#include "routes/routes.hpp"
 #include "clinic/tuning_json.hpp"
+#include "legtune/core/clock.hpp"
+#include "routes/routes.hpp"
 
 // The session report's data: everything the printable report shows, in one response.
 
@@ -46,7 +46,7 @@ json report_data(ApiContext& ctx, const PatientRecord& patient) {
           {"assessments", assessments_json(ctx, patient.id)},
           {"calibration", calibrations_json(ctx.db.calibrations(patient.id))},
           {"virtual_leg", virtual_leg_json(ctx, patient, false)},
-          {"generated_utc", io::utc_now_iso8601()},
+          {"generated_utc", utc_now_iso8601()},
           {"data", ctx.baseline.status_json()["data"]}};
 }
 
