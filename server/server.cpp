@@ -4,8 +4,8 @@
 
 #include "http/guarded_server.hpp"
 #include "http/http.hpp"
-#include "legtune/core/error.hpp"
 #include "http/request_policy.hpp"
+#include "legtune/core/error.hpp"
 #include "routes/routes.hpp"
 
 namespace legtune::server {

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "legtune/tuning/profile.hpp"
 #include "clinic/sqlite.hpp"
+#include "legtune/tuning/profile.hpp"
 
 // The clinic records: patients, sessions, every generated iteration, saved profiles, exports and
 // blinded assessment trials, in one SQLite file (WAL, synchronous=FULL). Every write is one
@@ -67,7 +67,7 @@ struct ProfileRecord {
 struct ExportRecord {
   std::string path, crc32, created_utc, kind = "export";  ///< kind: "export" or "trial"
   int revision = 0;
-  std::string name;  ///< the manifest's profile name (neutral for a trial)
+  std::string name;                 ///< the manifest's profile name (neutral for a trial)
   std::optional<Id> assessment_id;  ///< the assessment of a trial export
 };
 

@@ -1,10 +1,10 @@
 #include "clinic/tuning_json.hpp"
 
 #include "http/http_error.hpp"
+#include "http/request_json.hpp"
 #include "legtune/io/fit_json.hpp"
 #include "legtune/package/json_input.hpp"
 #include "legtune/tuning/presets.hpp"
-#include "http/request_json.hpp"
 
 namespace legtune::server {
 
@@ -76,8 +76,8 @@ struct MinutesMean {
 };
 
 /// Whether an iteration changed a parameter of `group` from the one before it.
-bool changes_group(const tuning::ClinicalParameters& before, const tuning::ClinicalParameters& after,
-                   std::string_view group) {
+bool changes_group(const tuning::ClinicalParameters& before,
+                   const tuning::ClinicalParameters& after, std::string_view group) {
   for (const auto& info : tuning::kParameters)
     if (tuning::parameter_group(info) == group &&
         tuning::value_of(before, info) != tuning::value_of(after, info))

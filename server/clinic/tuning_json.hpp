@@ -3,9 +3,9 @@
 #include <string_view>
 
 #include "clinic/clinic_db.hpp"
+#include "clinic/patient_sessions.hpp"
 #include "legtune/tuning/profile.hpp"
 #include "legtune/tuning/session.hpp"
-#include "clinic/patient_sessions.hpp"
 
 // The JSON shapes of tuning state in responses (docs/api.md): parameter sets, fit gauges,
 // iterations, patients. Values in the parameter table's units.

@@ -188,7 +188,8 @@ json create(ApiContext& ctx, const httplib::Request& req, httplib::Response& res
   // A profile the data cannot realise (a sit-stand preset on walking-only data) would fail at its
   // trial's export, in front of the patient, and so unblind the assessment: refused now.
   ctx.baseline.require_ready();
-  for (const auto& [profile, field] : {std::pair{&a.a, "profile_a."}, std::pair{&a.b, "profile_b."}}) {
+  for (const auto& [profile, field] :
+       {std::pair{&a.a, "profile_a."}, std::pair{&a.b, "profile_b."}}) {
     if (const auto unfitted = ctx.baseline.session().find_unfitted(profile->parameters))
       throw_violation(*unfitted, field);
   }

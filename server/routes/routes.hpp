@@ -1,6 +1,4 @@
 #pragma once
-#include "http/http.hpp"
-
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -9,9 +7,10 @@
 
 #include "clinic/baseline.hpp"
 #include "clinic/clinic_db.hpp"
-#include "http/event_hub.hpp"
-#include "legtune/tuning/profile.hpp"
 #include "clinic/patient_sessions.hpp"
+#include "http/event_hub.hpp"
+#include "http/http.hpp"
+#include "legtune/tuning/profile.hpp"
 #include "server.hpp"
 
 // What the route handlers share, and the registration of each group of routes (one file each).

@@ -43,16 +43,16 @@ json parameters_table() {
     json values = json::object();
     for (const auto& info : tuning::kParameters)
       values[std::string(info.key)] = tuning::value_of(preset.parameters, info);
-    presets.push_back({{"name", preset.name},
-                       {"label", preset.label},
-                       {"parameter", preset.parameter_key.empty() ? json(nullptr)
-                                                                  : json(preset.parameter_key)},
-                       {"level", preset.level == tuning::PresetLevel::kNone
-                                     ? json(nullptr)
-                                     : json(tuning::to_string(preset.level))},
-                       {"description", preset.description},
-                       {"values", values},
-                       {"split_sit_stand", preset.advanced.split_sit_stand}});
+    presets.push_back(
+        {{"name", preset.name},
+         {"label", preset.label},
+         {"parameter", preset.parameter_key.empty() ? json(nullptr) : json(preset.parameter_key)},
+         {"level", preset.level == tuning::PresetLevel::kNone
+                       ? json(nullptr)
+                       : json(tuning::to_string(preset.level))},
+         {"description", preset.description},
+         {"values", values},
+         {"split_sit_stand", preset.advanced.split_sit_stand}});
   }
   return {{"parameters", parameters},
           {"presets", presets},

@@ -1,11 +1,11 @@
 #include <fmt/format.h>
 
+#include "clinic/tuning_json.hpp"
 #include "http/http_error.hpp"
+#include "http/request_json.hpp"
 #include "legtune/assess/plot_data.hpp"
 #include "legtune/tuning/presets.hpp"
-#include "http/request_json.hpp"
 #include "routes/routes.hpp"
-#include "clinic/tuning_json.hpp"
 
 // Generate (recorded), preview (not recorded), revert, the iteration history, saved profiles.
 
@@ -37,16 +37,15 @@ void check_revision(ApiContext& ctx, const json& body, const PatientTuning& tuni
                  to = tuning::value_of(tuning.recorded.parameters, info);
     if (from != to) changed[std::string(info.key)] = {{"from", from}, {"to", to}};
   }
-  throw_conflict(
-      {{"error", "Another screen recorded revision " + std::to_string(tuning.revision) +
-                    " meanwhile: nothing was recorded from this request."},
-       {"field", "revision"},
-       {"value", *revision},
-       {"current_revision", tuning.revision},
-       {"changes", changes},
-       {"changed", changed},
-       {"parameters", parameter_values_json(tuning.recorded.parameters)},
-       {"split_sit_stand", tuning.recorded.advanced.split_sit_stand}});
+  throw_conflict({{"error", "Another screen recorded revision " + std::to_string(tuning.revision) +
+                                " meanwhile: nothing was recorded from this request."},
+                  {"field", "revision"},
+                  {"value", *revision},
+                  {"current_revision", tuning.revision},
+                  {"changes", changes},
+                  {"changed", changed},
+                  {"parameters", parameter_values_json(tuning.recorded.parameters)},
+                  {"split_sit_stand", tuning.recorded.advanced.split_sit_stand}});
 }
 
 struct Change {
@@ -97,7 +96,8 @@ json commit(ApiContext& ctx, Id patient, PatientTuning& tuning, const Change& ch
   // A recorded profile needs a name (profiles are validated when read back). A loaded profile
   // keeps its own; every other change is named after the iteration it becomes, never after the
   // one before it (the name reaches the package's manifest).
-  const bool named = change.kind == IterationKind::kProfile || change.kind == IterationKind::kPreset;
+  const bool named =
+      change.kind == IterationKind::kProfile || change.kind == IterationKind::kPreset;
   if (!named || record.profile.name.empty())
     record.profile.name = "revision " + std::to_string(record.revision);
   record.fit_json = fit.dump();
@@ -157,12 +157,12 @@ void mark_preset(const tuning::TuningSession& session, const std::string& name, 
     tuning::value_of(alone, info) = wanted;
     if (sent == info.default_value && session.find_unfitted(alone)) continue;  // not available
     const std::string_view unit = info.unit == "deg" ? "°" : " %";
-    throw HttpError(422, {{"error", fmt::format("These values are not the preset {}: {} is {:g}{}, "
-                                                "the preset's is {:g}{}.",
-                                                preset->label, info.label, sent, unit, wanted,
-                                                unit)},
-                          {"field", "preset"},
-                          {"value", sent}});
+    throw HttpError(422,
+                    {{"error", fmt::format("These values are not the preset {}: {} is {:g}{}, "
+                                           "the preset's is {:g}{}.",
+                                           preset->label, info.label, sent, unit, wanted, unit)},
+                     {"field", "preset"},
+                     {"value", sent}});
   }
   change.kind = IterationKind::kPreset;
   change.profile.name = std::string(preset->name);
@@ -226,15 +226,15 @@ json save_profile(ApiContext& ctx, const httplib::Request& req, httplib::Respons
 
 void register_tuning_routes(httplib::Server& http, ApiContext& ctx) {
   post_json(http, R"(/api/patients/([^/]+)/generate)", [&ctx](const auto& req, auto&) {
-    return change_route(ctx, req, {"parameters", "split_sit_stand", "revision", "preset"},
-                        [](const json& body, const PatientTuning& tuning) {
-                          Change change{candidate_profile(tuning.recorded, body),
-                                        IterationKind::kGenerate, std::nullopt};
-                          if (const auto preset =
-                                  text_field(body, kProfileNameRule, false, "", "preset"))
-                            mark_preset(tuning.session, *preset, change);
-                          return change;
-                        });
+    return change_route(
+        ctx, req, {"parameters", "split_sit_stand", "revision", "preset"},
+        [](const json& body, const PatientTuning& tuning) {
+          Change change{candidate_profile(tuning.recorded, body), IterationKind::kGenerate,
+                        std::nullopt};
+          if (const auto preset = text_field(body, kProfileNameRule, false, "", "preset"))
+            mark_preset(tuning.session, *preset, change);
+          return change;
+        });
   });
   post_json(http, R"(/api/patients/([^/]+)/preview)",
             [&ctx](const auto& req, auto&) { return preview(ctx, req); });
@@ -258,11 +258,12 @@ void register_tuning_routes(httplib::Server& http, ApiContext& ctx) {
   });
   post_json(http, R"(/api/patients/([^/]+)/profiles/load)", [&ctx](const auto& req, auto&) {
     const Id patient = path_integer(req, 1, "patient_id");
-    return change_route(
-        ctx, req, {"name", "revision"}, [&ctx, patient](const json& body, const PatientTuning&) {
-          const std::string name = *text_field(body, kProfileNameRule, true);
-          return Change{find_profile(ctx, patient, name, "name"), IterationKind::kProfile, std::nullopt};
-        });
+    return change_route(ctx, req, {"name", "revision"},
+                        [&ctx, patient](const json& body, const PatientTuning&) {
+                          const std::string name = *text_field(body, kProfileNameRule, true);
+                          return Change{find_profile(ctx, patient, name, "name"),
+                                        IterationKind::kProfile, std::nullopt};
+                        });
   });
 }
 

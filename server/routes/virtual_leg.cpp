@@ -5,11 +5,11 @@
 #include <memory>
 
 #include "http/http_error.hpp"
+#include "http/request_json.hpp"
 #include "legtune/control/controller_model.hpp"
 #include "legtune/package/builtin_device_settings.hpp"
 #include "legtune/package/controller_package.hpp"
 #include "legtune/sim/simulation.hpp"
-#include "http/request_json.hpp"
 #include "routes/routes.hpp"
 
 // The tuning screen's "Virtual leg" panel: the patient's last generated model and the baseline,

@@ -7,10 +7,10 @@
 #include <cstdint>
 #include <string>
 
+#include "clinic/tuning_json.hpp"
 #include "fuzz_support.hpp"
 #include "http/http_error.hpp"
 #include "http/request_json.hpp"
-#include "clinic/tuning_json.hpp"
 
 namespace {
 

@@ -1,6 +1,5 @@
 #pragma once
 #include <gtest/gtest.h>
-#include "http/http.hpp"
 #include <unistd.h>
 
 #include <chrono>
@@ -10,6 +9,7 @@
 #include <string>
 #include <thread>
 
+#include "http/http.hpp"
 #include "server.hpp"
 
 // A real server on an ephemeral loopback port (in-process, its own thread) with its records and
