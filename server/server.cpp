@@ -77,7 +77,7 @@ struct Server::Impl {
         db(resolved_db(options)),
         sessions(db, baseline, options.max_patient_sessions),
         policy(options.host, options.token),
-        ctx{options, db, baseline, sessions, hub, resolved_export_dir(options, db.path())},
+        ctx{{db, baseline, sessions, hub, resolved_export_dir(options, db.path())}, options},
         http(limits_of(options), options.max_body_bytes) {
     configure();
   }

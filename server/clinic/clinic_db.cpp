@@ -116,6 +116,23 @@ tuning::Profile profile_of(const std::string& text) {
   return io::profile_from_json(package::parse_json(text, "clinic records"), "clinic records");
 }
 
+/// A stored trial's order and preference (written by stored_preference), or an Error naming the
+/// word: the records are read back checked.
+assess::TrialOrder stored_order(const std::string& text) {
+  if (const auto order = order_of(text)) return *order;
+  throw Error("clinic records: a trial's order is '" + text + "', not AB or BA");
+}
+
+std::string_view stored_preference(const TrialRecord& trial) {
+  return trial.recorded_utc.empty() ? "" : preference_text(trial.preference);
+}
+
+std::optional<assess::Presentation> stored_preference(const std::string& text) {
+  if (text.empty() || text == "none") return std::nullopt;
+  if (const auto p = presentation_of(text)) return p;
+  throw Error("clinic records: a trial's preference is '" + text + "', not first, second or none");
+}
+
 IterationKind iteration_kind(const std::string& text) {
   if (text == "revert") return IterationKind::kRevert;
   if (text == "profile") return IterationKind::kProfile;
@@ -215,6 +232,36 @@ PatientRecord ClinicDb::add_patient(const PatientRecord& patient) {
   r.id = db_.last_insert_id();
   t.commit();
   return r;
+}
+
+std::string_view condition_name(assess::Condition condition) {
+  return condition == assess::Condition::kA ? "A" : "B";
+}
+
+std::string_view presentation_name(assess::Presentation presentation) {
+  return presentation == assess::Presentation::kFirst ? "first" : "second";
+}
+
+std::optional<assess::Presentation> presentation_of(std::string_view name) {
+  for (const auto p : {assess::Presentation::kFirst, assess::Presentation::kSecond})
+    if (name == presentation_name(p)) return p;
+  return std::nullopt;
+}
+
+std::string order_text(const assess::TrialOrder& order) {
+  return std::string(condition_name(order[0])) + std::string(condition_name(order[1]));
+}
+
+std::optional<assess::TrialOrder> order_of(std::string_view text) {
+  using assess::Condition;
+  for (const assess::TrialOrder order :
+       {assess::TrialOrder{Condition::kA, Condition::kB}, {Condition::kB, Condition::kA}})
+    if (text == order_text(order)) return order;
+  return std::nullopt;
+}
+
+std::string_view preference_text(std::optional<assess::Presentation> preference) {
+  return preference ? presentation_name(*preference) : "none";
 }
 
 std::vector<PatientRecord> ClinicDb::patients() {
@@ -478,8 +525,8 @@ AssessmentRecord ClinicDb::add_assessment(AssessmentRecord a) {
                    "preference, measures_json, recorded_utc) VALUES (?, ?, ?, ?, ?, ?)")
         .bind(1, a.id)
         .bind(2, trial.index)
-        .bind(3, trial.order)
-        .bind(4, trial.preference)
+        .bind(3, order_text(trial.order))
+        .bind(4, stored_preference(trial))
         .bind(5, trial.measures_json)
         .bind(6, trial.recorded_utc)
         .run();
@@ -496,8 +543,8 @@ std::vector<TrialRecord> ClinicDb::trials(Id assessment_id) {
   q.bind(1, assessment_id);
   std::vector<TrialRecord> out;
   while (q.step()) {
-    out.push_back(
-        {static_cast<int>(q.integer(0)), q.text(1), q.text(2), q.text(3), q.text(4), q.text(5)});
+    out.push_back({static_cast<int>(q.integer(0)), stored_order(q.text(1)),
+                   stored_preference(q.text(2)), q.text(3), q.text(4), q.text(5)});
   }
   return out;
 }
@@ -546,7 +593,7 @@ void ClinicDb::record_trial(Id assessment_id, const TrialRecord& trial) {
       db_,
       "UPDATE assessment_trials SET preference = ?, measures_json = ?, recorded_utc = ?, "
       "corrections_json = ? WHERE assessment_id = ? AND trial = ?")
-      .bind(1, trial.preference)
+      .bind(1, stored_preference(trial))
       .bind(2, trial.measures_json)
       .bind(3, trial.recorded_utc)
       .bind(4, trial.corrections_json)

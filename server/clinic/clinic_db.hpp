@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "clinic/sqlite.hpp"
+#include "legtune/assess/blinded_trials.hpp"
 #include "legtune/tuning/profile.hpp"
 
 // The clinic records: patients, sessions, every generated iteration, saved profiles, exports and
@@ -72,9 +73,12 @@ struct ExportRecord {
 };
 
 struct TrialRecord {
-  int index = 0;           ///< 1-based
-  std::string order;       ///< "AB" (first = A) or "BA"
-  std::string preference;  ///< "", "first", "second", "none"
+  int index = 0;  ///< 1-based
+  /// Which condition is presented first and second (stored as "AB" or "BA").
+  assess::TrialOrder order{assess::Condition::kA, assess::Condition::kB};
+  /// The presentation the patient preferred; nullopt for none, or while the trial is not recorded
+  /// (recorded_utc empty). Stored as "first", "second", "none", or "" before it is recorded.
+  std::optional<assess::Presentation> preference;
   std::string recorded_utc;
   std::string measures_json = "{}";  ///< {"first": {...}, "second": {...}}
   /// What the trial held before each correction, oldest first: [{"preference", "measures",
@@ -145,6 +149,17 @@ class ClinicDb {
   std::mutex mutex_;  ///< one statement sequence at a time on the shared connection
   sql::Connection db_;
 };
+
+/// The words of the records and of the API for the assessment's values, each written once here:
+/// a condition "A" / "B", a presentation "first" / "second", an order "AB" / "BA", a preference
+/// "first" / "second" / "none". The readers return nullopt for any other word.
+std::string_view condition_name(assess::Condition condition);
+std::string_view presentation_name(assess::Presentation presentation);
+std::optional<assess::Presentation> presentation_of(std::string_view name);
+std::string order_text(const assess::TrialOrder& order);
+std::optional<assess::TrialOrder> order_of(std::string_view text);
+/// A recorded trial's preference: a presentation's name, or "none".
+std::string_view preference_text(std::optional<assess::Presentation> preference);
 
 /// $XDG_DATA_HOME/legtune/clinic.db, or ~/.local/share/legtune/clinic.db.
 std::filesystem::path default_clinic_db_path();

@@ -130,6 +130,16 @@ json export_json(const ExportRecord& r) {
           {"kind", r.kind}};
 }
 
+json session_json(const SessionRecord& s) {
+  return {{"id", s.id},
+          {"patient_id", s.patient_id},
+          {"date", s.date},
+          {"clinician", s.clinician},
+          {"notes", s.notes},
+          {"created_utc", s.created_utc},
+          {"iterations", s.iterations}};
+}
+
 json calibration_json(const CalibrationRecord& r) {
   return {{"id", r.id},
           {"parameter", r.parameter},

@@ -24,6 +24,7 @@ nlohmann::json iteration_history_json(const std::vector<IterationRecord>& iterat
 nlohmann::json patient_json(const PatientRecord& patient, int revision, int iterations,
                             const nlohmann::json& last_export);
 nlohmann::json export_json(const ExportRecord& record);
+nlohmann::json session_json(const SessionRecord& session);
 nlohmann::json calibration_json(const CalibrationRecord& record);
 /// {"calibrations": [every record, oldest first], "preferred": {parameter: the latest preference}}.
 nlohmann::json calibrations_json(const std::vector<CalibrationRecord>& records);

@@ -98,16 +98,6 @@ json created(ApiContext& ctx, httplib::Response& res, Id patient, const char* ev
   return record;
 }
 
-json session_json(const SessionRecord& s) {
-  return {{"id", s.id},
-          {"patient_id", s.patient_id},
-          {"date", s.date},
-          {"clinician", s.clinician},
-          {"notes", s.notes},
-          {"created_utc", s.created_utc},
-          {"iterations", s.iterations}};
-}
-
 json patient_detail(ApiContext& ctx, const PatientRecord& p) {
   json j = patient_summary(ctx, p);
   ctx.baseline.require_ready();

@@ -12,12 +12,9 @@ json report_data(ApiContext& ctx, const PatientRecord& patient) {
   ctx.baseline.require_ready();
   json sessions = json::array();
   for (const SessionRecord& s : ctx.db.sessions(patient.id)) {
-    sessions.push_back({{"id", s.id},
-                        {"date", s.date},
-                        {"clinician", s.clinician},
-                        {"notes", s.notes},
-                        {"created_utc", s.created_utc},
-                        {"iterations", s.iterations}});
+    json j = session_json(s);
+    j.erase("patient_id");  // the report is of one patient
+    sessions.push_back(std::move(j));
   }
   const std::vector<IterationRecord> iterations = ctx.db.iterations(patient.id);
   json history = iteration_history_json(iterations);
@@ -29,12 +26,6 @@ json report_data(ApiContext& ctx, const PatientRecord& patient) {
     final_state = tuning_state_json(tuning->recorded, fit_json(tuning->session, regen));
     final_state["revision"] = tuning->revision;
   }
-  json exports = json::array();
-  for (const ExportRecord& r : ctx.db.exports(patient.id)) {
-    json e = export_json(r);
-    if (r.kind == "trial") e.erase("crc32");
-    exports.push_back(e);
-  }
   const int revision = static_cast<int>(iterations.size());
   return {{"patient", patient_json(patient, revision, revision, nullptr)},
           {"sessions", sessions},
@@ -42,7 +33,7 @@ json report_data(ApiContext& ctx, const PatientRecord& patient) {
           {"iterations", history["iterations"]},
           {"minutes_per_iteration", history["minutes_per_iteration"]},
           {"minutes_per_iteration_by_activity", history["minutes_per_iteration_by_activity"]},
-          {"exports", exports},
+          {"exports", exports_json(ctx, patient.id)},
           {"assessments", assessments_json(ctx, patient.id)},
           {"calibration", calibrations_json(ctx.db.calibrations(patient.id))},
           {"virtual_leg", virtual_leg_json(ctx, patient, false)},

@@ -5,25 +5,20 @@
 #include <optional>
 #include <string>
 
-#include "clinic/baseline.hpp"
-#include "clinic/clinic_db.hpp"
-#include "clinic/patient_sessions.hpp"
-#include "http/event_hub.hpp"
+#include "clinic/clinic.hpp"
 #include "http/http.hpp"
 #include "legtune/tuning/profile.hpp"
 #include "server.hpp"
 
 // What the route handlers share, and the registration of each group of routes (one file each).
+// A handler reads its request (http/request_json), calls the clinic's services (clinic/) and
+// writes the answer's JSON; it holds no commit, revert, export or trial logic of its own.
 
 namespace legtune::server {
 
-struct ApiContext {
+/// The clinic the services work on, and the server's options.
+struct ApiContext : Clinic {
   const ServerOptions& options;
-  ClinicDb& db;
-  Baseline& baseline;
-  PatientSessions& sessions;
-  EventHub& hub;
-  std::filesystem::path export_dir;
 };
 
 /// A handler that returns the response body; it may set res.status (default 200). HttpError
@@ -46,21 +41,8 @@ long long path_integer(const httplib::Request& req, int group, std::string_view 
 /// The patient of capture group 1, or 404.
 PatientRecord require_patient(ApiContext& ctx, const httplib::Request& req);
 
-/// A saved profile of the patient, else a built-in preset of that name; 404 naming `field`.
-tuning::Profile resolve_profile(ApiContext& ctx, Id patient, const std::string& name,
-                                std::string_view field);
-
-/// Writes the controller package of the session's current model, scaled to the patient's mass,
-/// into <export dir>/patient-<id>/ (atomically, by the io library) with `profile_name` in its
-/// manifest; records it. The caller holds the patient's lock.
-ExportRecord write_patient_package(ApiContext& ctx, const PatientRecord& patient,
-                                   const tuning::TuningSession& session, int revision,
-                                   const std::string& profile_name, const std::string& kind,
-                                   std::optional<Id> assessment_id = std::nullopt);
-
-/// Whether a revealed assessment's trial exports may show their checksums: a trial's CRC would
-/// tell blinded conditions apart until the assessment is revealed.
-bool trial_export_revealed(ApiContext& ctx, Id patient, const ExportRecord& record);
+/// The patient's exports, oldest first (a trial's checksum withheld: clinic/blinding.hpp).
+nlohmann::json exports_json(ApiContext& ctx, Id patient);
 
 /// Every assessment of the patient, hidden until revealed (with the summary once revealed).
 nlohmann::json assessments_json(ApiContext& ctx, Id patient);
