@@ -102,6 +102,30 @@ void publish(Clinic& clinic, Id patient, json event) {
   clinic.hub.publish(patient_topic(patient), "assessment", std::move(event));
 }
 
+/// How an assessment is closed (abandoned or revealed): the other closing, which refuses it (409
+/// with `refusal`); the time it stamps once (a second request changes nothing); the record of it;
+/// the event the patient's other clients are told.
+struct Closing {
+  std::string AssessmentRecord::*refused_by;
+  const char* refusal;
+  std::string AssessmentRecord::*stamp;
+  void (ClinicDb::*record)(Id, const std::string&);
+  const char* event;
+};
+
+AssessmentRecord close(Clinic& clinic, Id patient, Id assessment_id, const Closing& closing) {
+  std::lock_guard lock(assessment_writes());
+  AssessmentRecord a = require_assessment(clinic, patient, assessment_id);
+  if (!(a.*closing.refused_by).empty())
+    throw_conflict({{"error", closing.refusal}, {"field", "assessment_id"}});
+  if ((a.*closing.stamp).empty()) {
+    a.*closing.stamp = utc_now_iso8601();
+    (clinic.db.*closing.record)(a.id, a.*closing.stamp);
+    publish(clinic, patient, {{"id", a.id}, {"event", closing.event}});
+  }
+  return a;
+}
+
 }  // namespace
 
 std::string trial_name(int index, Presentation presentation) {
@@ -186,32 +210,17 @@ RecordedTrial record_trial(Clinic& clinic, Id patient, const TrialRequest<TrialE
 }
 
 AssessmentRecord abandon_assessment(Clinic& clinic, Id patient, Id assessment_id) {
-  std::lock_guard lock(assessment_writes());
-  AssessmentRecord a = require_assessment(clinic, patient, assessment_id);
-  if (!a.revealed_utc.empty())
-    throw_conflict(
-        {{"error", "The assessment has been revealed: it is complete and stays as it is."},
-         {"field", "assessment_id"}});
-  if (a.abandoned_utc.empty()) {
-    a.abandoned_utc = utc_now_iso8601();
-    clinic.db.abandon(a.id, a.abandoned_utc);
-    publish(clinic, patient, {{"id", a.id}, {"event", "abandoned"}});
-  }
-  return a;
+  return close(clinic, patient, assessment_id,
+               {&AssessmentRecord::revealed_utc,
+                "The assessment has been revealed: it is complete and stays as it is.",
+                &AssessmentRecord::abandoned_utc, &ClinicDb::abandon, "abandoned"});
 }
 
 AssessmentRecord reveal_assessment(Clinic& clinic, Id patient, Id assessment_id) {
-  std::lock_guard lock(assessment_writes());
-  AssessmentRecord a = require_assessment(clinic, patient, assessment_id);
-  if (!a.abandoned_utc.empty())
-    throw_conflict({{"error", "The assessment was abandoned: it cannot be revealed."},
-                    {"field", "assessment_id"}});
-  if (a.revealed_utc.empty()) {
-    a.revealed_utc = utc_now_iso8601();
-    clinic.db.reveal(a.id, a.revealed_utc);
-    publish(clinic, patient, {{"id", a.id}, {"event", "revealed"}});
-  }
-  return a;
+  return close(
+      clinic, patient, assessment_id,
+      {&AssessmentRecord::abandoned_utc, "The assessment was abandoned: it cannot be revealed.",
+       &AssessmentRecord::revealed_utc, &ClinicDb::reveal, "revealed"});
 }
 
 std::array<std::optional<std::string>, 2> presentation_exports(

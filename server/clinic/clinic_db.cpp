@@ -158,6 +158,68 @@ PatientRecord read_patient(const sql::Statement& q) {
   return {q.integer(0), q.text(1), q.real(2), q.text(3), q.text(4), q.text(5), q.text(6)};
 }
 
+CalibrationRecord read_calibration(const sql::Statement& q) {
+  return {q.integer(0), q.integer(1), q.text(2), q.text(3), q.text(4), q.text(5)};
+}
+
+SessionRecord read_session(const sql::Statement& q) {
+  return {q.integer(0),
+          q.integer(1),
+          q.text(2),
+          q.text(3),
+          q.text(4),
+          q.text(5),
+          static_cast<int>(q.integer(6))};
+}
+
+ProfileRecord read_profile(const sql::Statement& q) {
+  return {profile_of(q.text(0)), q.text(1)};
+}
+
+ExportRecord read_export(const sql::Statement& q) {
+  return {q.text(0),
+          q.text(1),
+          q.text(2),
+          q.text(3),
+          static_cast<int>(q.integer(4)),
+          q.text(5),
+          q.optional_integer(6)};
+}
+
+TrialRecord read_trial(const sql::Statement& q) {
+  return {static_cast<int>(q.integer(0)),
+          stored_order(q.text(1)),
+          stored_preference(q.text(2)),
+          q.text(3),
+          q.text(4),
+          q.text(5)};
+}
+
+Id read_id(const sql::Statement& q) {
+  return q.integer(0);
+}
+
+/// An assessment's row (its trials are read apart).
+AssessmentRecord read_assessment(const sql::Statement& q) {
+  AssessmentRecord a;
+  a.id = q.integer(0);
+  a.patient_id = q.integer(1);
+  a.profile_a = q.text(2);
+  a.profile_b = q.text(3);
+  a.a = profile_of(q.text(4));
+  a.b = profile_of(q.text(5));
+  a.created_utc = q.text(6);
+  a.revealed_utc = q.text(7);
+  a.abandoned_utc = q.text(8);
+  return a;
+}
+
+template <class Row>
+std::optional<Row> first(std::vector<Row> rows) {
+  if (rows.empty()) return std::nullopt;
+  return std::move(rows.front());
+}
+
 }  // namespace
 
 std::string_view to_string(IterationKind kind) {
@@ -216,21 +278,11 @@ void ClinicDb::migrate() {
 }
 
 PatientRecord ClinicDb::add_patient(const PatientRecord& patient) {
-  std::lock_guard lock(mutex_);
-  sql::Transaction t(db_);
   PatientRecord r = patient;
   r.created_utc = utc_now_iso8601();
-  sql::Statement(db_,
-                 "INSERT INTO patients (name, mass_kg, side, notes, created_utc) "
-                 "VALUES (?, ?, ?, ?, ?)")
-      .bind(1, r.name)
-      .bind(2, r.mass_kg)
-      .bind(3, r.side)
-      .bind(4, r.notes)
-      .bind(5, r.created_utc)
-      .run();
-  r.id = db_.last_insert_id();
-  t.commit();
+  r.id =
+      write("INSERT INTO patients (name, mass_kg, side, notes, created_utc) VALUES (?, ?, ?, ?, ?)",
+            r.name, r.mass_kg, r.side, r.notes, r.created_utc);
   return r;
 }
 
@@ -264,119 +316,110 @@ std::string_view preference_text(std::optional<assess::Presentation> preference)
   return preference ? presentation_name(*preference) : "none";
 }
 
-std::vector<PatientRecord> ClinicDb::patients() {
+template <class... T>
+void ClinicDb::run_locked(const char* sql, const T&... values) {
+  sql::Statement(db_, sql).bind_all(values...).run();
+}
+
+template <class Body>
+auto ClinicDb::transaction(Body&& body) {
   std::lock_guard lock(mutex_);
-  sql::Statement q(db_,
-                   "SELECT id, name, mass_kg, side, notes, created_utc, archived_utc FROM patients "
-                   "ORDER BY id");
-  std::vector<PatientRecord> out;
-  while (q.step()) out.push_back(read_patient(q));
+  sql::Transaction t(db_);
+  auto result = body();
+  t.commit();
+  return result;
+}
+
+template <class... T>
+Id ClinicDb::write(const char* sql, const T&... values) {
+  return transaction([&] {
+    run_locked(sql, values...);
+    return db_.last_insert_id();
+  });
+}
+
+template <class Row, class... T>
+std::vector<Row> ClinicDb::select(const char* sql, Row (*read)(const sql::Statement&),
+                                  const T&... values) {
+  std::lock_guard lock(mutex_);
+  return select_locked(sql, read, values...);
+}
+
+template <class Row, class... T>
+std::vector<Row> ClinicDb::select_locked(const char* sql, Row (*read)(const sql::Statement&),
+                                         const T&... values) {
+  sql::Statement q(db_, sql);
+  q.bind_all(values...);
+  std::vector<Row> out;
+  while (q.step()) out.push_back(read(q));
   return out;
 }
 
-std::optional<PatientRecord> ClinicDb::patient(Id id) {
-  std::lock_guard lock(mutex_);
-  sql::Statement q(db_,
-                   "SELECT id, name, mass_kg, side, notes, created_utc, archived_utc FROM patients "
-                   "WHERE id = ?");
-  q.bind(1, id);
-  if (!q.step()) return std::nullopt;
-  return read_patient(q);
+std::vector<PatientRecord> ClinicDb::patients() {
+  return select(
+      "SELECT id, name, mass_kg, side, notes, created_utc, archived_utc FROM patients ORDER BY id",
+      read_patient);
 }
 
-void ClinicDb::update_patient(const PatientRecord& patient) {
-  std::lock_guard lock(mutex_);
-  sql::Transaction t(db_);
-  sql::Statement(db_,
-                 "UPDATE patients SET name = ?, mass_kg = ?, side = ?, notes = ?, updated_utc = ?, "
-                 "archived_utc = NULLIF(?, '') WHERE id = ?")
-      .bind(1, patient.name)
-      .bind(2, patient.mass_kg)
-      .bind(3, patient.side)
-      .bind(4, patient.notes)
-      .bind(5, utc_now_iso8601())
-      .bind(6, patient.archived_utc)
-      .bind(7, patient.id)
-      .run();
-  t.commit();
+std::optional<PatientRecord> ClinicDb::patient(Id id) {
+  return first(select(
+      "SELECT id, name, mass_kg, side, notes, created_utc, archived_utc FROM patients WHERE id = ?",
+      read_patient, id));
+}
+
+void ClinicDb::update_patient(const PatientRecord& p) {
+  write(
+      "UPDATE patients SET name = ?, mass_kg = ?, side = ?, notes = ?, updated_utc = ?, "
+      "archived_utc = NULLIF(?, '') WHERE id = ?",
+      p.name, p.mass_kg, p.side, p.notes, utc_now_iso8601(), p.archived_utc, p.id);
 }
 
 CalibrationRecord ClinicDb::add_calibration(CalibrationRecord r) {
-  std::lock_guard lock(mutex_);
-  sql::Transaction t(db_);
   r.recorded_utc = utc_now_iso8601();
-  sql::Statement(db_,
-                 "INSERT INTO calibrations (patient_id, parameter, preferred, notes, recorded_utc) "
-                 "VALUES (?, ?, ?, ?, ?)")
-      .bind(1, r.patient_id)
-      .bind(2, r.parameter)
-      .bind(3, r.preferred)
-      .bind(4, r.notes)
-      .bind(5, r.recorded_utc)
-      .run();
-  r.id = db_.last_insert_id();
-  t.commit();
+  r.id = write(
+      "INSERT INTO calibrations (patient_id, parameter, preferred, notes, recorded_utc) "
+      "VALUES (?, ?, ?, ?, ?)",
+      r.patient_id, r.parameter, r.preferred, r.notes, r.recorded_utc);
   return r;
 }
 
 std::vector<CalibrationRecord> ClinicDb::calibrations(Id patient_id) {
-  std::lock_guard lock(mutex_);
-  sql::Statement q(db_,
-                   "SELECT id, patient_id, parameter, preferred, notes, recorded_utc "
-                   "FROM calibrations WHERE patient_id = ? ORDER BY id");
-  q.bind(1, patient_id);
-  std::vector<CalibrationRecord> out;
-  while (q.step())
-    out.push_back({q.integer(0), q.integer(1), q.text(2), q.text(3), q.text(4), q.text(5)});
-  return out;
+  return select(
+      "SELECT id, patient_id, parameter, preferred, notes, recorded_utc "
+      "FROM calibrations WHERE patient_id = ? ORDER BY id",
+      read_calibration, patient_id);
 }
 
 SessionRecord ClinicDb::add_session(const SessionRecord& session) {
-  std::lock_guard lock(mutex_);
-  sql::Transaction t(db_);
   SessionRecord r = session;
   r.created_utc = utc_now_iso8601();
-  sql::Statement(db_,
-                 "INSERT INTO sessions (patient_id, date, clinician, notes, created_utc, "
-                 "created_unix_s) VALUES (?, ?, ?, ?, ?, ?)")
-      .bind(1, r.patient_id)
-      .bind(2, r.date)
-      .bind(3, r.clinician)
-      .bind(4, r.notes)
-      .bind(5, r.created_utc)
-      .bind(6, unix_seconds_now())
-      .run();
-  r.id = db_.last_insert_id();
-  t.commit();
+  r.id = write(
+      "INSERT INTO sessions (patient_id, date, clinician, notes, created_utc, created_unix_s) "
+      "VALUES (?, ?, ?, ?, ?, ?)",
+      r.patient_id, r.date, r.clinician, r.notes, r.created_utc, unix_seconds_now());
   return r;
 }
 
 std::vector<SessionRecord> ClinicDb::sessions(Id patient_id) {
-  std::lock_guard lock(mutex_);
-  sql::Statement q(db_,
-                   "SELECT s.id, s.patient_id, s.date, s.clinician, s.notes, s.created_utc, "
-                   "(SELECT COUNT(*) FROM iterations i WHERE i.session_id = s.id) "
-                   "FROM sessions s WHERE s.patient_id = ? ORDER BY s.id");
-  q.bind(1, patient_id);
-  std::vector<SessionRecord> out;
-  while (q.step()) {
-    out.push_back({q.integer(0), q.integer(1), q.text(2), q.text(3), q.text(4), q.text(5),
-                   static_cast<int>(q.integer(6))});
-  }
-  return out;
+  return select(
+      "SELECT s.id, s.patient_id, s.date, s.clinician, s.notes, s.created_utc, "
+      "(SELECT COUNT(*) FROM iterations i WHERE i.session_id = s.id) "
+      "FROM sessions s WHERE s.patient_id = ? ORDER BY s.id",
+      read_session, patient_id);
 }
 
 int ClinicDb::current_revision(Id patient_id) {
-  std::lock_guard lock(mutex_);
-  sql::Statement q(db_, "SELECT COALESCE(MAX(revision), 0) FROM iterations WHERE patient_id = ?");
-  q.bind(1, patient_id);
-  q.step();
-  return static_cast<int>(q.integer(0));
+  return static_cast<int>(
+      select("SELECT COALESCE(MAX(revision), 0) FROM iterations WHERE patient_id = ?", read_id,
+             patient_id)
+          .at(0));
 }
 
-IterationRecord ClinicDb::add_iteration(IterationRecord r) {
-  std::lock_guard lock(mutex_);
-  sql::Transaction t(db_);
+IterationRecord ClinicDb::add_iteration(IterationRecord iteration) {
+  return transaction([&] { return insert_iteration(std::move(iteration)); });
+}
+
+IterationRecord ClinicDb::insert_iteration(IterationRecord r) {
   const double now = unix_seconds_now();
   sql::Statement last(db_,
                       "SELECT revision, created_unix_s FROM iterations WHERE patient_id = ? "
@@ -403,204 +446,112 @@ IterationRecord ClinicDb::add_iteration(IterationRecord r) {
   r.seconds_since_previous =
       previous_s ? std::optional(std::max(0.0, now - *previous_s)) : std::nullopt;
   r.created_utc = utc_now_iso8601();
-  sql::Statement(db_,
-                 "INSERT INTO iterations (patient_id, revision, kind, created_utc, created_unix_s, "
-                 "session_id, seconds_since_previous, profile_json, fit_json, reverted_to) "
-                 "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
-      .bind(1, r.patient_id)
-      .bind(2, r.revision)
-      .bind(3, to_string(r.kind))
-      .bind(4, r.created_utc)
-      .bind(5, now)
-      .bind(6, r.session_id)
-      .bind(7, r.seconds_since_previous)
-      .bind(8, profile_text(r.profile))
-      .bind(9, r.fit_json)
-      .bind(10, r.reverted_to)
-      .run();
-  t.commit();
+  run_locked(
+      "INSERT INTO iterations (patient_id, revision, kind, created_utc, created_unix_s, "
+      "session_id, seconds_since_previous, profile_json, fit_json, reverted_to) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+      r.patient_id, r.revision, to_string(r.kind), r.created_utc, now, r.session_id,
+      r.seconds_since_previous, profile_text(r.profile), r.fit_json, r.reverted_to);
   return r;
 }
 
 std::vector<IterationRecord> ClinicDb::iterations(Id patient_id) {
-  std::lock_guard lock(mutex_);
-  sql::Statement q(db_,
-                   "SELECT patient_id, revision, kind, created_utc, session_id, "
-                   "seconds_since_previous, profile_json, fit_json, reverted_to FROM iterations "
-                   "WHERE patient_id = ? ORDER BY revision");
-  q.bind(1, patient_id);
-  std::vector<IterationRecord> out;
-  while (q.step()) out.push_back(read_iteration(q));
-  return out;
+  return select(
+      "SELECT patient_id, revision, kind, created_utc, session_id, seconds_since_previous, "
+      "profile_json, fit_json, reverted_to FROM iterations WHERE patient_id = ? ORDER BY revision",
+      read_iteration, patient_id);
 }
 
 bool ClinicDb::save_profile(Id patient_id, const tuning::Profile& profile, bool replace) {
-  std::lock_guard lock(mutex_);
-  sql::Transaction t(db_);
-  sql::Statement exists(db_, "SELECT 1 FROM profiles WHERE patient_id = ? AND name = ?");
-  exists.bind(1, patient_id).bind(2, profile.name);
-  if (exists.step() && !replace) return false;
-  sql::Statement(db_,
-                 "INSERT OR REPLACE INTO profiles (patient_id, name, profile_json, created_utc) "
-                 "VALUES (?, ?, ?, ?)")
-      .bind(1, patient_id)
-      .bind(2, profile.name)
-      .bind(3, profile_text(profile))
-      .bind(4, utc_now_iso8601())
-      .run();
-  t.commit();
-  return true;
+  return transaction([&] {
+    sql::Statement exists(db_, "SELECT 1 FROM profiles WHERE patient_id = ? AND name = ?");
+    exists.bind_all(patient_id, profile.name);
+    if (exists.step() && !replace) return false;  // nothing written
+    run_locked(
+        "INSERT OR REPLACE INTO profiles (patient_id, name, profile_json, created_utc) "
+        "VALUES (?, ?, ?, ?)",
+        patient_id, profile.name, profile_text(profile), utc_now_iso8601());
+    return true;
+  });
 }
 
 std::vector<ProfileRecord> ClinicDb::profiles(Id patient_id) {
-  std::lock_guard lock(mutex_);
-  sql::Statement q(db_,
-                   "SELECT profile_json, created_utc FROM profiles WHERE patient_id = ? "
-                   "ORDER BY created_utc, name");
-  q.bind(1, patient_id);
-  std::vector<ProfileRecord> out;
-  while (q.step()) out.push_back({profile_of(q.text(0)), q.text(1)});
-  return out;
+  return select(
+      "SELECT profile_json, created_utc FROM profiles WHERE patient_id = ? "
+      "ORDER BY created_utc, name",
+      read_profile, patient_id);
 }
 
 std::optional<ProfileRecord> ClinicDb::profile(Id patient_id, const std::string& name) {
-  std::lock_guard lock(mutex_);
-  sql::Statement q(
-      db_, "SELECT profile_json, created_utc FROM profiles WHERE patient_id = ? AND name = ?");
-  q.bind(1, patient_id).bind(2, name);
-  if (!q.step()) return std::nullopt;
-  return ProfileRecord{profile_of(q.text(0)), q.text(1)};
+  return first(
+      select("SELECT profile_json, created_utc FROM profiles WHERE patient_id = ? AND name = ?",
+             read_profile, patient_id, name));
 }
 
 void ClinicDb::add_export(Id patient_id, const ExportRecord& r) {
-  std::lock_guard lock(mutex_);
-  sql::Transaction t(db_);
-  sql::Statement(db_,
-                 "INSERT INTO exports (patient_id, revision, kind, name, path, crc32, created_utc, "
-                 "assessment_id) VALUES (?, ?, ?, ?, ?, ?, ?, ?)")
-      .bind(1, patient_id)
-      .bind(2, r.revision)
-      .bind(3, r.kind)
-      .bind(4, r.name)
-      .bind(5, r.path)
-      .bind(6, r.crc32)
-      .bind(7, r.created_utc)
-      .bind(8, r.assessment_id)
-      .run();
-  t.commit();
+  write(
+      "INSERT INTO exports (patient_id, revision, kind, name, path, crc32, created_utc, "
+      "assessment_id) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+      patient_id, r.revision, r.kind, r.name, r.path, r.crc32, r.created_utc, r.assessment_id);
 }
 
 std::vector<ExportRecord> ClinicDb::exports(Id patient_id) {
-  std::lock_guard lock(mutex_);
-  sql::Statement q(db_,
-                   "SELECT path, crc32, created_utc, kind, revision, name, assessment_id "
-                   "FROM exports WHERE patient_id = ? ORDER BY id");
-  q.bind(1, patient_id);
-  std::vector<ExportRecord> out;
-  while (q.step()) {
-    out.push_back({q.text(0), q.text(1), q.text(2), q.text(3), static_cast<int>(q.integer(4)),
-                   q.text(5), q.optional_integer(6)});
-  }
-  return out;
+  return select(
+      "SELECT path, crc32, created_utc, kind, revision, name, assessment_id "
+      "FROM exports WHERE patient_id = ? ORDER BY id",
+      read_export, patient_id);
 }
 
-AssessmentRecord ClinicDb::add_assessment(AssessmentRecord a) {
-  std::lock_guard lock(mutex_);
-  sql::Transaction t(db_);
+AssessmentRecord ClinicDb::add_assessment(AssessmentRecord assessment) {
+  return transaction([&] { return insert_assessment(std::move(assessment)); });
+}
+
+AssessmentRecord ClinicDb::insert_assessment(AssessmentRecord a) {
   a.created_utc = utc_now_iso8601();
-  sql::Statement(db_,
-                 "INSERT INTO assessments (patient_id, profile_a, profile_b, profile_a_json, "
-                 "profile_b_json, created_utc) VALUES (?, ?, ?, ?, ?, ?)")
-      .bind(1, a.patient_id)
-      .bind(2, a.profile_a)
-      .bind(3, a.profile_b)
-      .bind(4, profile_text(a.a))
-      .bind(5, profile_text(a.b))
-      .bind(6, a.created_utc)
-      .run();
+  run_locked(
+      "INSERT INTO assessments (patient_id, profile_a, profile_b, profile_a_json, "
+      "profile_b_json, created_utc) VALUES (?, ?, ?, ?, ?, ?)",
+      a.patient_id, a.profile_a, a.profile_b, profile_text(a.a), profile_text(a.b), a.created_utc);
   a.id = db_.last_insert_id();
   for (const TrialRecord& trial : a.trials) {
-    sql::Statement(db_,
-                   "INSERT INTO assessment_trials (assessment_id, trial, condition_order, "
-                   "preference, measures_json, recorded_utc) VALUES (?, ?, ?, ?, ?, ?)")
-        .bind(1, a.id)
-        .bind(2, trial.index)
-        .bind(3, order_text(trial.order))
-        .bind(4, stored_preference(trial))
-        .bind(5, trial.measures_json)
-        .bind(6, trial.recorded_utc)
-        .run();
+    run_locked(
+        "INSERT INTO assessment_trials (assessment_id, trial, condition_order, "
+        "preference, measures_json, recorded_utc) VALUES (?, ?, ?, ?, ?, ?)",
+        a.id, trial.index, order_text(trial.order), stored_preference(trial), trial.measures_json,
+        trial.recorded_utc);
   }
-  t.commit();
   return a;
 }
 
-std::vector<TrialRecord> ClinicDb::trials(Id assessment_id) {
-  sql::Statement q(
-      db_,
-      "SELECT trial, condition_order, preference, recorded_utc, measures_json, "
-      "corrections_json FROM assessment_trials WHERE assessment_id = ? ORDER BY trial");
-  q.bind(1, assessment_id);
-  std::vector<TrialRecord> out;
-  while (q.step()) {
-    out.push_back({static_cast<int>(q.integer(0)), stored_order(q.text(1)),
-                   stored_preference(q.text(2)), q.text(3), q.text(4), q.text(5)});
-  }
-  return out;
-}
-
 std::vector<AssessmentRecord> ClinicDb::assessments(Id patient_id) {
-  std::vector<Id> ids;
-  {
-    std::lock_guard lock(mutex_);
-    sql::Statement q(db_, "SELECT id FROM assessments WHERE patient_id = ? ORDER BY id");
-    q.bind(1, patient_id);
-    while (q.step()) ids.push_back(q.integer(0));
-  }
   std::vector<AssessmentRecord> out;
-  for (Id id : ids)
+  for (Id id :
+       select("SELECT id FROM assessments WHERE patient_id = ? ORDER BY id", read_id, patient_id))
     if (auto a = assessment(patient_id, id)) out.push_back(std::move(*a));
   return out;
 }
 
 std::optional<AssessmentRecord> ClinicDb::assessment(Id patient_id, Id assessment_id) {
-  std::lock_guard lock(mutex_);
-  sql::Statement q(db_,
-                   "SELECT id, patient_id, profile_a, profile_b, profile_a_json, profile_b_json, "
-                   "created_utc, COALESCE(revealed_utc, ''), COALESCE(abandoned_utc, '') "
-                   "FROM assessments "
-                   "WHERE id = ? AND patient_id = ?");
-  q.bind(1, assessment_id).bind(2, patient_id);
-  if (!q.step()) return std::nullopt;
-  AssessmentRecord a;
-  a.id = q.integer(0);
-  a.patient_id = q.integer(1);
-  a.profile_a = q.text(2);
-  a.profile_b = q.text(3);
-  a.a = profile_of(q.text(4));
-  a.b = profile_of(q.text(5));
-  a.created_utc = q.text(6);
-  a.revealed_utc = q.text(7);
-  a.abandoned_utc = q.text(8);
-  a.trials = trials(a.id);
+  std::lock_guard lock(mutex_);  // the row and its trials as one reading
+  auto a = first(select_locked(
+      "SELECT id, patient_id, profile_a, profile_b, profile_a_json, profile_b_json, created_utc, "
+      "COALESCE(revealed_utc, ''), COALESCE(abandoned_utc, '') FROM assessments "
+      "WHERE id = ? AND patient_id = ?",
+      read_assessment, assessment_id, patient_id));
+  if (a)
+    a->trials = select_locked(
+        "SELECT trial, condition_order, preference, recorded_utc, measures_json, "
+        "corrections_json FROM assessment_trials WHERE assessment_id = ? ORDER BY trial",
+        read_trial, a->id);
   return a;
 }
 
 void ClinicDb::record_trial(Id assessment_id, const TrialRecord& trial) {
-  std::lock_guard lock(mutex_);
-  sql::Transaction t(db_);
-  sql::Statement(
-      db_,
+  write(
       "UPDATE assessment_trials SET preference = ?, measures_json = ?, recorded_utc = ?, "
-      "corrections_json = ? WHERE assessment_id = ? AND trial = ?")
-      .bind(1, stored_preference(trial))
-      .bind(2, trial.measures_json)
-      .bind(3, trial.recorded_utc)
-      .bind(4, trial.corrections_json)
-      .bind(5, assessment_id)
-      .bind(6, trial.index)
-      .run();
-  t.commit();
+      "corrections_json = ? WHERE assessment_id = ? AND trial = ?",
+      stored_preference(trial), trial.measures_json, trial.recorded_utc, trial.corrections_json,
+      assessment_id, trial.index);
 }
 
 void ClinicDb::reveal(Id assessment_id, const std::string& revealed_utc) {
@@ -614,10 +565,7 @@ void ClinicDb::abandon(Id assessment_id, const std::string& abandoned_utc) {
 }
 
 void ClinicDb::stamp_assessment(const char* update, Id assessment_id, const std::string& utc) {
-  std::lock_guard lock(mutex_);
-  sql::Transaction t(db_);
-  sql::Statement(db_, update).bind(1, utc).bind(2, assessment_id).run();
-  t.commit();
+  write(update, utc, assessment_id);
 }
 
 }  // namespace legtune::server

@@ -141,9 +141,28 @@ class ClinicDb {
 
  private:
   void migrate();
+  /// Runs `body` under the lock as one transaction (committed when it returns, rolled back when
+  /// it throws); returns what it returns.
+  template <class Body>
+  auto transaction(Body&& body);
+  IterationRecord insert_iteration(IterationRecord iteration);  ///< in add_iteration's transaction
+  AssessmentRecord insert_assessment(AssessmentRecord assessment);  ///< in add_assessment's
+  /// Runs statement `sql` with `values` bound to its parameters in order, the caller holding the
+  /// lock (and its transaction).
+  template <class... T>
+  void run_locked(const char* sql, const T&... values);
+  /// The same under the lock, as one transaction; returns the row id of the last insert.
+  template <class... T>
+  Id write(const char* sql, const T&... values);
+  /// The rows of query `sql` with `values` bound, each read by `read`, under the lock.
+  template <class Row, class... T>
+  std::vector<Row> select(const char* sql, Row (*read)(const sql::Statement&), const T&... values);
+  /// The same, the caller holding the lock.
+  template <class Row, class... T>
+  std::vector<Row> select_locked(const char* sql, Row (*read)(const sql::Statement&),
+                                 const T&... values);
   /// Runs `update` (an UPDATE of one time column with parameters utc, id) in one transaction.
   void stamp_assessment(const char* update, Id assessment_id, const std::string& utc);
-  std::vector<TrialRecord> trials(Id assessment_id);
 
   std::filesystem::path path_;
   std::mutex mutex_;  ///< one statement sequence at a time on the shared connection

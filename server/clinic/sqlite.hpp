@@ -46,6 +46,13 @@ class Statement {
     return bind(index, std::string_view(value));
   }
   Statement& bind_null(int index);
+  /// Binds `values` to the parameters 1, 2, … in order.
+  template <class... T>
+  Statement& bind_all(const T&... values) {
+    int index = 0;
+    (bind(++index, values), ...);
+    return *this;
+  }
   template <class T>
   Statement& bind(int index, const std::optional<T>& value) {
     return value ? bind(index, *value) : bind_null(index);
