@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
+#include "clinic/record_fields.hpp"
 #include "legtune/core/clock.hpp"
 #include "legtune/core/error.hpp"
 #include "legtune/io/profile_file.hpp"
@@ -158,18 +159,36 @@ PatientRecord read_patient(const sql::Statement& q) {
   return {q.integer(0), q.text(1), q.real(2), q.text(3), q.text(4), q.text(5), q.text(6)};
 }
 
+void read_column(const sql::Statement& q, int column, Id& value) {
+  value = q.integer(column);
+}
+void read_column(const sql::Statement& q, int column, int& value) {
+  value = static_cast<int>(q.integer(column));
+}
+void read_column(const sql::Statement& q, int column, std::string& value) {
+  value = q.text(column);
+}
+void read_column(const sql::Statement& q, int column, std::optional<Id>& value) {
+  value = q.optional_integer(column);
+}
+
+/// A row whose columns are the record's fields in order (clinic/record_fields.hpp).
+template <class Record, std::size_t N>
+Record read_fields(const sql::Statement& q, const std::array<Field<Record>, N>& fields) {
+  Record r;
+  for (std::size_t i = 0; i < N; ++i) {
+    std::visit([&](auto member) { read_column(q, static_cast<int>(i), r.*member); },
+               fields[i].member);
+  }
+  return r;
+}
+
 CalibrationRecord read_calibration(const sql::Statement& q) {
-  return {q.integer(0), q.integer(1), q.text(2), q.text(3), q.text(4), q.text(5)};
+  return read_fields(q, kCalibrationFields);
 }
 
 SessionRecord read_session(const sql::Statement& q) {
-  return {q.integer(0),
-          q.integer(1),
-          q.text(2),
-          q.text(3),
-          q.text(4),
-          q.text(5),
-          static_cast<int>(q.integer(6))};
+  return read_fields(q, kSessionFields);
 }
 
 ProfileRecord read_profile(const sql::Statement& q) {
@@ -177,13 +196,7 @@ ProfileRecord read_profile(const sql::Statement& q) {
 }
 
 ExportRecord read_export(const sql::Statement& q) {
-  return {q.text(0),
-          q.text(1),
-          q.text(2),
-          q.text(3),
-          static_cast<int>(q.integer(4)),
-          q.text(5),
-          q.optional_integer(6)};
+  return read_fields(q, kExportFields);
 }
 
 TrialRecord read_trial(const sql::Statement& q) {

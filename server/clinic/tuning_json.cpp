@@ -1,7 +1,6 @@
 #include "clinic/tuning_json.hpp"
 
-#include "http/http_error.hpp"
-#include "http/request_json.hpp"
+#include "clinic/record_fields.hpp"
 #include "legtune/io/fit_json.hpp"
 #include "legtune/package/json_input.hpp"
 #include "legtune/tuning/presets.hpp"
@@ -123,29 +122,15 @@ json patient_json(const PatientRecord& p, int revision, int iterations, const js
 }
 
 json export_json(const ExportRecord& r) {
-  return {{"path", r.path},
-          {"crc32", r.crc32},
-          {"created_utc", r.created_utc},
-          {"revision", r.revision},
-          {"kind", r.kind}};
+  return fields_json(r, kExportFields);
 }
 
 json session_json(const SessionRecord& s) {
-  return {{"id", s.id},
-          {"patient_id", s.patient_id},
-          {"date", s.date},
-          {"clinician", s.clinician},
-          {"notes", s.notes},
-          {"created_utc", s.created_utc},
-          {"iterations", s.iterations}};
+  return fields_json(s, kSessionFields);
 }
 
 json calibration_json(const CalibrationRecord& r) {
-  return {{"id", r.id},
-          {"parameter", r.parameter},
-          {"preferred", r.preferred},
-          {"notes", r.notes},
-          {"recorded_utc", r.recorded_utc}};
+  return fields_json(r, kCalibrationFields);
 }
 
 json calibrations_json(const std::vector<CalibrationRecord>& records) {
@@ -156,20 +141,6 @@ json calibrations_json(const std::vector<CalibrationRecord>& records) {
     latest[r.parameter] = r.preferred;
   }
   return {{"calibrations", all}, {"preferred", latest}};
-}
-
-tuning::Profile candidate_profile(const tuning::Profile& current, const json& body) {
-  tuning::ParameterChanges changes;
-  const auto it = body.find("parameters");
-  if (it != body.end() && !it->is_null()) {
-    if (!it->is_object()) throw_bad_request("parameters", "parameters must be an object");
-    for (const auto& [key, value] : it->items())
-      changes.emplace_back(key, *number_field(*it, key, true, "parameters."));
-  }
-  auto candidate = tuning::apply_changes(current, changes, bool_field(body, "split_sit_stand"));
-  if (const auto* violation = std::get_if<Violation>(&candidate))
-    throw_violation(*violation, "parameters.");
-  return std::get<tuning::Profile>(std::move(candidate));
 }
 
 }  // namespace legtune::server

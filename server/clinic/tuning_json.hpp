@@ -7,8 +7,9 @@
 #include "legtune/tuning/profile.hpp"
 #include "legtune/tuning/session.hpp"
 
-// The JSON shapes of tuning state in responses (docs/api.md): parameter sets, fit gauges,
-// iterations, patients. Values in the parameter table's units.
+// The JSON shapes of tuning state and of the clinic records in responses and events (docs/api.md):
+// parameter sets, fit gauges (also stored with each iteration), iterations, patients, sessions,
+// exports, calibrations. Values in the parameter table's units.
 
 namespace legtune::server {
 
@@ -28,11 +29,5 @@ nlohmann::json session_json(const SessionRecord& session);
 nlohmann::json calibration_json(const CalibrationRecord& record);
 /// {"calibrations": [every record, oldest first], "preferred": {parameter: the latest preference}}.
 nlohmann::json calibrations_json(const std::vector<CalibrationRecord>& records);
-
-/// A new candidate profile: `current` with the request's "parameters" and "split_sit_stand"
-/// applied by tuning::apply_changes, the library's rules (400 for non-numbers and unknown keys,
-/// 422 for any rule broken, each naming the field): this adapter only reads the body and maps the
-/// Violation.
-tuning::Profile candidate_profile(const tuning::Profile& current, const nlohmann::json& body);
 
 }  // namespace legtune::server

@@ -1,6 +1,7 @@
 #include "clinic/tuning_json.hpp"
 #include "clinic/tuning_service.hpp"
 #include "http/request_json.hpp"
+#include "routes/parameter_request.hpp"
 #include "routes/routes.hpp"
 
 // Generate (recorded), preview (not recorded), revert, the iteration history, saved profiles:

@@ -1,5 +1,6 @@
 // libFuzzer harness: the tuning interface's JSON request bodies, read as the service reads them
-// (server/request_json: parse_body and the field readers; the tuning endpoints' candidate_profile).
+// (server/http/request_json: parse_body and the field readers; the tuning endpoints'
+// candidate_profile, server/routes/parameter_request).
 // An input may be refused only with an HttpError of a 4xx status whose body names the error (the
 // client's mistake, never a 500), or a legtune::Error; a candidate the readers accept must obey
 // every rule of the parameter table, and every answer must serialise to a response.
@@ -11,6 +12,7 @@
 #include "fuzz_support.hpp"
 #include "http/http_error.hpp"
 #include "http/request_json.hpp"
+#include "routes/parameter_request.hpp"
 
 namespace {
 
