@@ -183,6 +183,15 @@ Record read_fields(const sql::Statement& q, const std::array<Field<Record>, N>& 
   return r;
 }
 
+/// SELECT of the record's fields (each a column) from the patient's rows of `table`, oldest first.
+template <class Record, std::size_t N>
+std::string select_fields(const std::array<Field<Record>, N>& fields, std::string_view table) {
+  std::string sql = "SELECT ";
+  for (std::size_t i = 0; i < N; ++i)
+    sql += std::string(i ? ", " : "") + std::string(fields[i].name);
+  return sql + " FROM " + std::string(table) + " WHERE patient_id = ? ORDER BY id";
+}
+
 CalibrationRecord read_calibration(const sql::Statement& q) {
   return read_fields(q, kCalibrationFields);
 }
@@ -397,10 +406,8 @@ CalibrationRecord ClinicDb::add_calibration(CalibrationRecord r) {
 }
 
 std::vector<CalibrationRecord> ClinicDb::calibrations(Id patient_id) {
-  return select(
-      "SELECT id, patient_id, parameter, preferred, notes, recorded_utc "
-      "FROM calibrations WHERE patient_id = ? ORDER BY id",
-      read_calibration, patient_id);
+  return select(select_fields(kCalibrationFields, "calibrations").c_str(), read_calibration,
+                patient_id);
 }
 
 SessionRecord ClinicDb::add_session(const SessionRecord& session) {
@@ -509,10 +516,7 @@ void ClinicDb::add_export(Id patient_id, const ExportRecord& r) {
 }
 
 std::vector<ExportRecord> ClinicDb::exports(Id patient_id) {
-  return select(
-      "SELECT path, crc32, created_utc, kind, revision, name, assessment_id "
-      "FROM exports WHERE patient_id = ? ORDER BY id",
-      read_export, patient_id);
+  return select(select_fields(kExportFields, "exports").c_str(), read_export, patient_id);
 }
 
 AssessmentRecord ClinicDb::add_assessment(AssessmentRecord assessment) {

@@ -9,7 +9,8 @@
 #include "clinic/clinic_db.hpp"
 
 // The plain records' fields, each listed once: the table's column and the API's key share the
-// name, so one list reads a row (the SELECT names the columns in this order) and writes the JSON
+// name, so one list selects and reads a row (calibrations and exports select these columns; the
+// sessions' SELECT names them in this order, with the count of iterations) and writes the JSON
 // (docs/api.md). Fields with shown = false are stored but not in the API's object.
 
 namespace legtune::server {
