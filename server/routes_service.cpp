@@ -1,5 +1,6 @@
 #include "embedded_files.hpp"
 #include "http_error.hpp"
+#include "legtune/control/controller_model.hpp"
 #include "legtune/core/text_rules.hpp"
 #include "legtune/tuning/presets.hpp"
 #include "routes.hpp"
@@ -25,6 +26,12 @@ json text_rules_json() {
   return rules;
 }
 
+/// The key of the parameter `info` is linked to, null when it is not linked.
+json linked_key(const tuning::ParameterInfo& info) {
+  const tuning::ParameterInfo* leader = tuning::linked_parameter(info);
+  return leader ? json(leader->key) : json(nullptr);
+}
+
 json parameters_table() {
   json parameters = json::array();
   for (const auto& info : tuning::kParameters) {
@@ -36,7 +43,9 @@ json parameters_table() {
                           {"normative", info.default_value},
                           {"step", info.step},
                           {"help", info.help},
-                          {"group", tuning::parameter_group(info)}});
+                          {"group", activity_key(tuning::parameter_activity(info))},
+                          {"linked_to", linked_key(info)},
+                          {"dirties", fit::piece_names(info.dirties)}});
   }
   json presets = json::array();
   for (const auto& preset : tuning::builtin_presets()) {
@@ -54,10 +63,12 @@ json parameters_table() {
                        {"values", values},
                        {"split_sit_stand", preset.advanced.split_sit_stand}});
   }
-  return {{"parameters", parameters},
-          {"presets", presets},
-          {"max_sit_stand_separation_pct", tuning::kMaxSitStandSeparationPct},
-          {"text_rules", text_rules_json()}};
+  return {
+      {"parameters", parameters},
+      {"presets", presets},
+      {"max_sit_stand_separation_pct", tuning::kMaxSitStandSeparationPct},
+      {"patient_mass_kg", {{"lower", control::kMinUserMassKg}, {"upper", control::kMaxUserMassKg}}},
+      {"text_rules", text_rules_json()}};
 }
 
 }  // namespace

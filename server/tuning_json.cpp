@@ -75,11 +75,11 @@ struct MinutesMean {
   json minutes() const { return timed > 0 ? json(seconds / 60.0 / timed) : json(nullptr); }
 };
 
-/// Whether an iteration changed a parameter of `group` from the one before it.
-bool changes_group(const tuning::ClinicalParameters& before, const tuning::ClinicalParameters& after,
-                   std::string_view group) {
+/// Whether an iteration changed a parameter of `activity` from the one before it.
+bool changes_activity(const tuning::ClinicalParameters& before,
+                      const tuning::ClinicalParameters& after, ModelActivity activity) {
   for (const auto& info : tuning::kParameters)
-    if (tuning::parameter_group(info) == group &&
+    if (tuning::parameter_activity(info) == activity &&
         tuning::value_of(before, info) != tuning::value_of(after, info))
       return true;
   return false;
@@ -95,9 +95,9 @@ json iteration_history_json(const std::vector<IterationRecord>& iterations) {
     list.push_back(iteration_json(r));
     if (r.seconds_since_previous) {
       all.add(*r.seconds_since_previous);
-      if (changes_group(before, r.profile.parameters, "walking"))
+      if (changes_activity(before, r.profile.parameters, ModelActivity::kWalking))
         walking.add(*r.seconds_since_previous);
-      if (changes_group(before, r.profile.parameters, "sit_stand"))
+      if (changes_activity(before, r.profile.parameters, ModelActivity::kSitStand))
         sit_stand.add(*r.seconds_since_previous);
     }
     before = r.profile.parameters;

@@ -105,7 +105,7 @@ void print_fit_headline(const fit::FitReport& report, std::size_t walking_tasks)
 
 /// The fit's notes, the trajectories each stance fit left out, and the swing degrees lowered.
 void print_fit_notes(const fit::FitReport& report) {
-  for (const std::string& note : report.notes) std::cout << note << "\n";
+  for (const fit::UnavailableActivity& u : report.unavailable) std::cout << u.note() << "\n";
   for (const auto& row : report.stance) {
     if (row.result.excluded_trajectories.empty()) continue;
     std::vector<std::string> who;

@@ -95,6 +95,16 @@ void require_channels(const Dataset& data, const TrainingSelection& sel,
 
 }  // namespace
 
+std::string UnavailableActivity::note() const {
+  return std::string(activity_name(activity)) + ": not available: " + reason;
+}
+
+const UnavailableActivity* GaitModelFitter::why_unavailable(ModelActivity activity) const {
+  for (const UnavailableActivity& u : unavailable_)
+    if (u.activity == activity) return &u;
+  return nullptr;
+}
+
 GaitModelFitter::GaitModelFitter(const Dataset& data, const ModelFitSettings& settings)
     : settings_(settings),
       source_(data.source()),
@@ -114,13 +124,16 @@ GaitModelFitter::GaitModelFitter(const Dataset& data, const ModelFitSettings& se
                 "directions (sit_to_stand and stand_to_sit trials)");
   }
   if (!activities_.walking) {
-    notes_.push_back("walking: not available: " + selected_who(data, sel) +
-                     " has no walking trials (activity walk); add walking trials (any speed and "
-                     "incline) to fit the walking model");
+    unavailable_.push_back({ModelActivity::kWalking,
+                            selected_who(data, sel) +
+                                " has no walking trials (activity walk); add walking trials (any "
+                                "speed and incline) to fit the walking model"});
   }
   if (!activities_.sit_stand) {
-    notes_.push_back("sit-stand: not available: " + no_sit_stand +
-                     "; add sit_to_stand and stand_to_sit trials to fit the sit-stand model");
+    unavailable_.push_back({ModelActivity::kSitStand,
+                            no_sit_stand +
+                                "; add sit_to_stand and stand_to_sit trials to fit the sit-stand "
+                                "model"});
   }
   require_channels(data, sel, activities_);
   if (activities_.walking) build_walking(data);
@@ -163,12 +176,14 @@ void GaitModelFitter::build_walking(const Dataset& data) {
 }
 
 SwingFitCache& GaitModelFitter::swing(Joint joint) {
-  if (!activities_.walking) throw Error("model fit: " + notes_.front());
+  if (!activities_.walking)
+    throw Error("model fit: " + why_unavailable(ModelActivity::kWalking)->note());
   return swing_[joint_slot(joint)];
 }
 
 SitStandFitCache& GaitModelFitter::sit_stand(Joint joint) {
-  if (!activities_.sit_stand) throw Error("model fit: " + notes_.back());
+  if (!activities_.sit_stand)
+    throw Error("model fit: " + why_unavailable(ModelActivity::kSitStand)->note());
   return sit_stand_[joint_slot(joint)];
 }
 
@@ -294,7 +309,7 @@ FitReport GaitModelFitter::report() const {
   }
   r.sit_stand_phase = phase_map_;
   r.activities = activities_;
-  r.notes = notes_;
+  r.unavailable = unavailable_;
   r.fit_ms = fit_ms_;
   return r;
 }

@@ -21,6 +21,20 @@ json bounds_json(const fit::StanceJointBounds& b) {
           {"heel_strike_window_end_fraction", b.heel_strike_window_end}};
 }
 
+/// The reports' one-line notes: "<activity>: not available: <reason>".
+json notes_json(const std::vector<fit::UnavailableActivity>& unavailable) {
+  json notes = json::array();
+  for (const fit::UnavailableActivity& u : unavailable) notes.push_back(u.note());
+  return notes;
+}
+
+json unavailable_json(const std::vector<fit::UnavailableActivity>& unavailable) {
+  json out = json::array();
+  for (const fit::UnavailableActivity& u : unavailable)
+    out.push_back({{"activity", activity_key(u.activity)}, {"reason", u.reason}});
+  return out;
+}
+
 }  // namespace
 
 json settings_json(const fit::ModelFitSettings& s) {
@@ -114,13 +128,14 @@ json fit_gauges_json(const fit::FitReport& r) {
   const auto vaf_pair = [](bool available, double knee, double ankle) {
     return available ? json{{"knee", knee}, {"ankle", ankle}} : json{{"knee", nullptr}, {"ankle", nullptr}};
   };
-  return {{"vaf",
-           {{"walking", vaf_pair(r.activities.walking, r.stance_vaf[0], r.stance_vaf[1])},
-            {"sit_stand",
-             vaf_pair(r.activities.sit_stand, r.sit_stand[0].vaf, r.sit_stand[1].vaf)}}},
-          {"activities", {{"walking", r.activities.walking}, {"sit_stand", r.activities.sit_stand}}},
-          {"notes", r.notes},
-          {"excluded", excluded_tasks_json(r)}};
+  return {
+      {"vaf",
+       {{"walking", vaf_pair(r.activities.walking, r.stance_vaf[0], r.stance_vaf[1])},
+        {"sit_stand", vaf_pair(r.activities.sit_stand, r.sit_stand[0].vaf, r.sit_stand[1].vaf)}}},
+      {"activities", {{"walking", r.activities.walking}, {"sit_stand", r.activities.sit_stand}}},
+      {"notes", notes_json(r.unavailable)},
+      {"unavailable", unavailable_json(r.unavailable)},
+      {"excluded", excluded_tasks_json(r)}};
 }
 
 namespace {
@@ -199,7 +214,7 @@ json report_json(const fit::FitReport& r) {
   if (!r.activities.sit_stand) j["sit_stand"] = {{"available", false}};
   if (!r.activities.walking) j["kinematic"] = {{"available", false}};
   j["activities"] = {{"walking", r.activities.walking}, {"sit_stand", r.activities.sit_stand}};
-  j["notes"] = r.notes;
+  j["notes"] = notes_json(r.unavailable);
   j["fit_ms"] = r.fit_ms;
   return j;
 }

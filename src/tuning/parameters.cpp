@@ -9,10 +9,11 @@
 
 namespace legtune::tuning {
 
-std::string_view parameter_group(const ParameterInfo& info) {
+ModelActivity parameter_activity(const ParameterInfo& info) {
   for (const fit::ModelPiece piece : fit::kModelPieces)
-    if (info.dirties.contains(piece) && fit::is_sit_stand_piece(piece)) return "sit_stand";
-  return "walking";
+    if (info.dirties.contains(piece) && fit::piece_activity(piece) == ModelActivity::kSitStand)
+      return ModelActivity::kSitStand;
+  return ModelActivity::kWalking;
 }
 
 const ParameterInfo& parameter_info(ParameterId id) {
@@ -41,6 +42,33 @@ std::string_view parameter_keys_text() {
   return text;
 }
 
+const ParameterInfo* linked_parameter(const ParameterInfo& info) {
+  return info.linked_to ? &parameter_info(*info.linked_to) : nullptr;
+}
+
+namespace {
+
+/// A linked parameter more than kMaxSitStandSeparationPct from its leader, as the Violation the
+/// interface can show: the follower's value and the interval around the leader it must lie in.
+std::optional<Violation> find_separation_violation(const ParameterInfo& follower,
+                                                   const ParameterInfo& leader,
+                                                   const ClinicalParameters& parameters) {
+  const double lead = value_of(parameters, leader), value = value_of(parameters, follower);
+  const double separation = std::abs(lead - value);
+  if (separation <= kMaxSitStandSeparationPct) return std::nullopt;
+  const std::string f(follower.key), l(leader.key);
+  return Violation{f,
+                   f + " = " + format_number(value) + " is " + format_number(separation) +
+                       " points from " + l + " = " + format_number(lead) + ": |" + l + " - " + f +
+                       "| must be at most " + format_number(kMaxSitStandSeparationPct),
+                   true,
+                   value,
+                   std::max(follower.lower, lead - kMaxSitStandSeparationPct),
+                   std::min(follower.upper, lead + kMaxSitStandSeparationPct)};
+}
+
+}  // namespace
+
 Violation unknown_parameter(std::string_view field, std::string_view key) {
   return Violation{std::string(field), "unknown parameter " + std::string(key) +
                                            " (known: " + std::string(parameter_keys_text()) + ")"};
@@ -52,20 +80,10 @@ std::optional<Violation> find_violation(const ClinicalParameters& parameters) {
     if (!std::isfinite(v) || v < info.lower || v > info.upper)
       return out_of_bounds(info.key, v, info.lower, info.upper);
   }
-  const double sit = parameters.sit_to_stand_pct, stand = parameters.stand_to_sit_pct;
-  const double separation = std::abs(sit - stand);
-  if (separation > kMaxSitStandSeparationPct) {
-    const auto& info = parameter_info(ParameterId::kStandToSit);
-    return Violation{std::string(info.key),
-                     "stand_to_sit_pct = " + format_number(stand) + " is " +
-                         format_number(separation) +
-                         " points from sit_to_stand_pct = " + format_number(sit) +
-                         ": |sit_to_stand_pct - stand_to_sit_pct| must be at most " +
-                         format_number(kMaxSitStandSeparationPct),
-                     true,
-                     stand,
-                     std::max(info.lower, sit - kMaxSitStandSeparationPct),
-                     std::min(info.upper, sit + kMaxSitStandSeparationPct)};
+  for (const auto& info : kParameters) {
+    const ParameterInfo* leader = linked_parameter(info);
+    if (leader == nullptr) continue;
+    if (auto violation = find_separation_violation(info, *leader, parameters)) return violation;
   }
   return std::nullopt;
 }

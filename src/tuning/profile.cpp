@@ -1,5 +1,6 @@
 #include "legtune/tuning/profile.hpp"
 
+#include <array>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -19,25 +20,45 @@ const ParameterInfo& known_parameter(std::string_view key) {
   return *info;
 }
 
-/// The split rule's link: with split off, stand_to_sit_pct follows sit_to_stand_pct.
-void link_stand_to_sit(Profile& profile) {
-  profile.parameters.stand_to_sit_pct = profile.parameters.sit_to_stand_pct;
+/// The split rule's link: with split off, every linked parameter takes its leader's value.
+/// Whether a value changed.
+bool link_parameters(Profile& profile) {
+  bool changed = false;
+  for (const ParameterInfo& info : kParameters) {
+    const ParameterInfo* leader = linked_parameter(info);
+    if (leader == nullptr) continue;
+    double& value = value_of(profile.parameters, info);
+    changed = changed || value != value_of(profile.parameters, *leader);
+    value = value_of(profile.parameters, *leader);
+  }
+  return changed;
+}
+
+/// "<follower> = v differs from <leader> = w while split_sit_stand is off", the start of both
+/// refusals of an unlinked value.
+std::string differs_text(const ParameterInfo& follower, const ParameterInfo& leader,
+                         const ClinicalParameters& p) {
+  return std::string(follower.key) + " = " + format_number(value_of(p, follower)) +
+         " differs from " + std::string(leader.key) + " = " + format_number(value_of(p, leader)) +
+         " while split_sit_stand is off";
 }
 
 }  // namespace
 
 std::optional<Violation> find_violation(const Profile& profile) {
   if (auto violation = find_violation(profile.parameters)) return violation;
+  if (profile.advanced.split_sit_stand) return std::nullopt;
   const auto& p = profile.parameters;
-  if (!profile.advanced.split_sit_stand && p.stand_to_sit_pct != p.sit_to_stand_pct) {
-    return Violation{std::string(parameter_info(ParameterId::kStandToSit).key),
-                     "stand_to_sit_pct = " + format_number(p.stand_to_sit_pct) +
-                         " differs from sit_to_stand_pct = " + format_number(p.sit_to_stand_pct) +
-                         " while split_sit_stand is off (it must then equal sit_to_stand_pct)",
-                     true,
-                     p.stand_to_sit_pct,
-                     p.sit_to_stand_pct,
-                     p.sit_to_stand_pct};
+  for (const ParameterInfo& info : kParameters) {
+    const ParameterInfo* leader = linked_parameter(info);
+    if (leader == nullptr || value_of(p, info) == value_of(p, *leader)) continue;
+    return Violation{
+        std::string(info.key),
+        differs_text(info, *leader, p) + " (it must then equal " + std::string(leader->key) + ")",
+        true,
+        value_of(p, info),
+        value_of(p, *leader),
+        value_of(p, *leader)};
   }
   return std::nullopt;
 }
@@ -52,15 +73,20 @@ std::variant<Profile, Violation> apply_changes(const Profile& profile,
                                                std::optional<bool> split) {
   Profile p = profile;
   if (split) set_split_sit_stand(p, *split);
-  bool sit = false, stand = false;
+  std::array<bool, kParameters.size()> sent{};
   for (const auto& [key, value] : changes) {
     const ParameterInfo* info = find_parameter(key);
     if (info == nullptr) return unknown_parameter(key, key);
     value_of(p.parameters, *info) = snap_to_step(*info, value);
-    sit = sit || info->id == ParameterId::kSitToStand;
-    stand = stand || info->id == ParameterId::kStandToSit;
+    sent[static_cast<std::size_t>(info->id)] = true;
   }
-  if (sit && !stand && !p.advanced.split_sit_stand) link_stand_to_sit(p);
+  // A leader sent alone carries its followers along; a follower sent too is checked as sent.
+  for (const ParameterInfo& info : kParameters) {
+    const ParameterInfo* leader = linked_parameter(info);
+    if (leader != nullptr && !p.advanced.split_sit_stand &&
+        sent[static_cast<std::size_t>(leader->id)] && !sent[static_cast<std::size_t>(info.id)])
+      value_of(p.parameters, info) = value_of(p.parameters, *leader);
+  }
   if (auto violation = find_violation(p)) return std::move(*violation);
   return p;
 }
@@ -75,30 +101,24 @@ SetEffect set_value(Profile& profile, std::string_view key, double entered) {
   if (!std::isfinite(entered) || entered < info.lower || entered > info.upper)
     throw_out_of_bounds("set", info.key, entered, info.lower, info.upper);
   const double value = snap_to_step(info, entered);
-  auto& p = profile.parameters;
-  if (!profile.advanced.split_sit_stand) {
-    if (info.id == ParameterId::kStandToSit && value != p.sit_to_stand_pct) {
-      throw Error("set: stand_to_sit_pct = " + format_number(value) +
-                  " differs from sit_to_stand_pct = " + format_number(p.sit_to_stand_pct) +
-                  " while split_sit_stand is off: set split_sit_stand=on first");
-    }
-    if (info.id == ParameterId::kSitToStand) {
-      const bool changes_other = p.stand_to_sit_pct != value;
-      p.sit_to_stand_pct = value;
-      link_stand_to_sit(profile);
-      return changes_other ? SetEffect::kSetAndLinked : SetEffect::kSet;
-    }
+  if (profile.advanced.split_sit_stand) {
+    value_of(profile.parameters, info) = value;
+    return SetEffect::kSet;
   }
-  value_of(p, info) = value;
-  return SetEffect::kSet;
+  if (const ParameterInfo* leader = linked_parameter(info)) {
+    ClinicalParameters wanted = profile.parameters;
+    value_of(wanted, info) = value;
+    if (value != value_of(wanted, *leader))
+      throw Error("set: " + differs_text(info, *leader, wanted) + ": set split_sit_stand=on first");
+  }
+  value_of(profile.parameters, info) = value;
+  return link_parameters(profile) ? SetEffect::kSetAndLinked : SetEffect::kSet;
 }
 
 SetEffect set_split_sit_stand(Profile& profile, bool split) {
   profile.advanced.split_sit_stand = split;
-  auto& p = profile.parameters;
-  if (split || p.stand_to_sit_pct == p.sit_to_stand_pct) return SetEffect::kSet;
-  link_stand_to_sit(profile);
-  return SetEffect::kSetAndLinked;
+  if (split) return SetEffect::kSet;
+  return link_parameters(profile) ? SetEffect::kSetAndLinked : SetEffect::kSet;
 }
 
 }  // namespace legtune::tuning

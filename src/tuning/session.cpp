@@ -252,11 +252,9 @@ std::optional<Violation> TuningSession::find_unfitted(const ClinicalParameters& 
     if (value == value_of(parameters_, info)) continue;
     for (fit::ModelPiece piece : fit::kModelPieces) {
       if (!info.dirties.contains(piece) || fitter_.has(piece)) continue;
-      // The fitter's note for the missing activity says why and what data would make it.
-      std::string why = "the data set lacks its trials";
-      for (const std::string& note : fitter_.notes()) {
-        if ((note.rfind("sit-stand", 0) == 0) == fit::is_sit_stand_piece(piece)) why = note;
-      }
+      // The fitter says why the activity is missing and what data would add it.
+      const fit::UnavailableActivity* missing = fitter_.why_unavailable(fit::piece_activity(piece));
+      const std::string why = missing ? missing->note() : "the data set lacks its trials";
       return Violation{std::string(info.key),
                        std::string(info.key) + " = " + format_number(value) + " " +
                            std::string(info.unit) + " changes the " +

@@ -3,7 +3,7 @@
 // from the parameter table's steps (0.5 of each unit), independent of the code's arithmetic.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { parameterValue, parameterNumber, snapToStep, stepDigits, slopeText, taskText, excludedText } from '../../web/app/format.js';
+import { parameterValue, parameterNumber, snapToStep, stepDigits, slopeText, taskText, excludedText, regeneratesText } from '../../web/app/format.js';
 
 const pushOff = { key: 'push_off_pct', unit: '%', lower: -50, upper: 60, step: 0.5 };
 const swing = { key: 'swing_knee_flexion_deg', unit: 'deg', lower: -10, upper: 30, step: 0.5 };
@@ -45,4 +45,12 @@ test('tasks and slopes in words, one way', () => {
   assert.equal(taskText({ speed_mps: 1, incline_deg: 0 }), 'level at 1.0 m/s');
   assert.equal(excludedText({ joint: 'knee', speed_mps: 0.8, incline_deg: -10 }), 'knee −10° decline at 0.8 m/s');
   assert.equal(excludedText('sit-stand: not available'), 'sit-stand: not available');
+});
+
+test('what a change regenerates, in words, from the table\'s dirties', () => {
+  assert.equal(regeneratesText({ dirties: ['knee stance'] }), ' Regenerates the knee stance model.');
+  assert.equal(regeneratesText({ dirties: ['knee swing', 'ankle swing'] }), ' Regenerates the knee swing and ankle swing models.');
+  assert.equal(regeneratesText({ dirties: ['a', 'b', 'c'] }), ' Regenerates the a, b and c models.');
+  assert.equal(regeneratesText({}), '');
+  assert.equal(regeneratesText(undefined), '');
 });

@@ -58,6 +58,15 @@ export function excludedText(entry) {
 }
 
 /// Unit text as a clinician reads it.
+/// What a change of parameter `info` re-solves, from the table's `dirties` (" Regenerates the knee
+/// stance model."), with its leading space; empty when the table does not say.
+export function regeneratesText(info) {
+  const pieces = info?.dirties || [];
+  if (!pieces.length) return '';
+  const names = pieces.length > 1 ? `${pieces.slice(0, -1).join(', ')} and ${pieces.at(-1)}` : pieces[0];
+  return ` Regenerates the ${names} model${pieces.length > 1 ? 's' : ''}.`;
+}
+
 export function unitText(unit) {
   return unit === 'deg' ? '°' : unit;
 }

@@ -6,7 +6,7 @@ import * as api from './endpoints.js';
 import { h, fill, field, statusLine, showError, showOk } from './sessions-util.js';
 import { link } from './sessions-nav.js';
 import { registerView } from './router.js';
-import { limitText } from './text-rules.js';
+import { limitText, limitMass } from './text-rules.js';
 import { when, todayIso } from './format.js';
 
 registerView({
@@ -76,7 +76,7 @@ function sideText(side) {
 /// `patient`'s values; the new-patient and the correction forms share them.
 function patientControls(patient = null) {
   const name = limitText(h('input', { type: 'text', name: 'name', required: true, autocomplete: 'off', value: patient?.name ?? '' }), 'patient.name');
-  const mass = h('input', { type: 'number', name: 'mass_kg', required: true, step: '0.1', inputmode: 'decimal', value: patient ? String(patient.mass_kg) : '' });
+  const mass = limitMass(h('input', { type: 'number', name: 'mass_kg', required: true, step: '0.1', inputmode: 'decimal', value: patient ? String(patient.mass_kg) : '' }));
   const side = h('select', { name: 'side' }, SIDES.map(([v, t]) => h('option', { value: v, selected: v === patient?.side }, t)));
   const notes = limitText(h('textarea', { name: 'notes', rows: 3 }, patient?.notes || ''), 'patient.notes');
   return { name, mass, side, notes };

@@ -1,20 +1,33 @@
-// The library's text rules, one per free-text field (GET /api/parameters, "text_rules"): each
-// input takes the length the service checks, so no limit is typed into the page. maxlength counts
-// UTF-16 units, the service characters, so the page is never the looser of the two; control
-// characters are the service's to refuse (its answer names the field, the value and the rule).
+// The library's rules for what a clinician types (GET /api/parameters): one text rule per
+// free-text field ("text_rules") and the patient's mass bounds ("patient_mass_kg"). Each input
+// takes the limit the service checks, so no limit is typed into the page. maxlength counts UTF-16
+// units, the service characters, so the page is never the looser of the two; control characters
+// are the service's to refuse (its answer names the field, the value and the rule).
 import { parameters } from './endpoints.js';
 
-let rules = null;
+let table = null;
 
 function load() {
-  rules ??= parameters().then((p) => p.text_rules || {}).catch(() => ({}));
-  return rules;
+  table ??= parameters().catch(() => ({}));
+  return table;
 }
 
 /** `input` with the maxlength of the rule `id` ("patient.name", "profile.notes", …) once known. */
 export function limitText(input, id) {
-  load().then((r) => {
-    if (r[id]) input.maxLength = r[id].max_chars;
+  load().then((p) => {
+    const rule = p.text_rules?.[id];
+    if (rule) input.maxLength = rule.max_chars;
+  });
+  return input;
+}
+
+/** A body-mass `input` with the controller's bounds (kg) once known. */
+export function limitMass(input) {
+  load().then((p) => {
+    const bounds = p.patient_mass_kg;
+    if (!bounds) return;
+    input.min = String(bounds.lower);
+    input.max = String(bounds.upper);
   });
   return input;
 }

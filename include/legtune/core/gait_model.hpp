@@ -2,7 +2,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <span>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -156,10 +158,28 @@ std::array<Piece, 2> knee_and_ankle() {
   return pieces;
 }
 
+/// The two activities a model may hold: walking (stance impedance and swing kinematics over the
+/// walking tasks) and sit-stand (sit-stand impedance and its phase map).
+enum class ModelActivity : std::uint8_t { kWalking, kSitStand };
+inline constexpr std::array<ModelActivity, 2> kModelActivities = {ModelActivity::kWalking,
+                                                                  ModelActivity::kSitStand};
+
+/// "walking" | "sit_stand": the activity's key in files and in the service's JSON.
+constexpr std::string_view activity_key(ModelActivity activity) {
+  return activity == ModelActivity::kWalking ? "walking" : "sit_stand";
+}
+/// "walking" | "sit-stand": the activity in a sentence.
+constexpr std::string_view activity_name(ModelActivity activity) {
+  return activity == ModelActivity::kWalking ? "walking" : "sit-stand";
+}
+
 /// The activities a model holds (fields: visit_activity_fields).
 struct ModelActivities {
   bool walking = true;    ///< stance impedance and swing kinematics (walking tasks)
   bool sit_stand = true;  ///< sit-stand impedance and its phase map
+  constexpr bool holds(ModelActivity activity) const {
+    return activity == ModelActivity::kWalking ? walking : sit_stand;
+  }
   bool operator==(const ModelActivities&) const = default;
 };
 

@@ -32,6 +32,16 @@ struct StanceTaskReport {
   bool excluded() const { return !result.accepted(); }
 };
 
+/// An activity the data lack: which, and why, with what data would add it ("<who> has no walking
+/// trials (activity walk); add walking trials (any speed and incline) to fit the walking model").
+struct UnavailableActivity {
+  ModelActivity activity;
+  std::string reason;
+  /// The one-line note the reports print: "<activity>: not available: <reason>".
+  std::string note() const;
+  bool operator==(const UnavailableActivity&) const = default;
+};
+
 struct FitReport {
   std::vector<StanceTaskReport> stance;  ///< walking tasks × (knee, ankle)
   /// Mean VAF over the accepted stance fits (over training samples, and of the reference).
@@ -40,10 +50,10 @@ struct FitReport {
   std::array<SitStandFitResult, 2> sit_stand;
   std::array<std::vector<NodeSource>, 2> stance_nodes;
   SitStandPhaseMap sit_stand_phase;
-  /// The activities fitted; an activity the data lack is not available, and `notes` say why and
-  /// what data would make it so ("sit-stand: not available: ...").
+  /// The activities fitted; an activity the data lack is not available, and `unavailable` says
+  /// why and what data would make it so.
   ModelActivities activities;
-  std::vector<std::string> notes;
+  std::vector<UnavailableActivity> unavailable;
   double fit_ms = 0.0;  ///< solve_all() + model(): the caches were built before
 };
 
@@ -51,16 +61,17 @@ class GaitModelFitter {
  public:
   /// Reads the data once and builds every cache. The walking model is fitted when the selected
   /// subjects have walking trials, the sit-stand model when they have both sit-stand directions;
-  /// an activity the data lack is left out (activities(), notes()). Throws Error naming the data
-  /// set and what would make it acceptable if it has neither, or lacks channels the fits need.
+  /// an activity the data lack is left out (activities(), unavailable()). Throws Error naming the
+  /// data set and what would make it acceptable if it has neither, or lacks channels the fits need.
   GaitModelFitter(const data::Dataset& data, const ModelFitSettings& settings = {});
   const ModelActivities& activities() const { return activities_; }
   /// Whether the model holds this piece (its activity was fitted).
-  bool has(ModelPiece piece) const {
-    return is_sit_stand_piece(piece) ? activities_.sit_stand : activities_.walking;
-  }
-  /// Why an activity is not available, and what data would make it so (empty when all are).
-  const std::vector<std::string>& notes() const { return notes_; }
+  bool has(ModelPiece piece) const { return activities_.holds(piece_activity(piece)); }
+  /// The activities the data lack, each with why and what data would add it (empty when the model
+  /// holds both).
+  const std::vector<UnavailableActivity>& unavailable() const { return unavailable_; }
+  /// `activity`'s entry of unavailable(), nullptr when the model holds it.
+  const UnavailableActivity* why_unavailable(ModelActivity activity) const;
 
   const ModelFitSettings& settings() const { return settings_; }
   const std::vector<Task>& walking_tasks() const { return tasks_; }
@@ -98,7 +109,7 @@ class GaitModelFitter {
   std::vector<SitStandFitCache> sit_stand_;
   SitStandPhaseMap phase_map_;
   ModelActivities activities_;
-  std::vector<std::string> notes_;
+  std::vector<UnavailableActivity> unavailable_;
   double fit_ms_ = 0.0;
 };
 

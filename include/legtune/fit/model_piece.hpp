@@ -2,8 +2,11 @@
 #include <array>
 #include <cstdint>
 #include <initializer_list>
+#include <string>
 #include <string_view>
+#include <vector>
 
+#include "legtune/core/gait_model.hpp"
 #include "legtune/core/task.hpp"
 
 // The pieces of a controller model that are fitted separately, and sets of them ("dirty flags").
@@ -42,9 +45,11 @@ constexpr Joint piece_joint(ModelPiece piece) {
              : Joint::kAnkle;
 }
 
-/// Whether a piece belongs to the sit-stand model (else to the walking model).
-constexpr bool is_sit_stand_piece(ModelPiece piece) {
-  return piece == ModelPiece::kKneeSitStand || piece == ModelPiece::kAnkleSitStand;
+/// The activity whose model a piece belongs to.
+constexpr ModelActivity piece_activity(ModelPiece piece) {
+  return piece == ModelPiece::kKneeSitStand || piece == ModelPiece::kAnkleSitStand
+             ? ModelActivity::kSitStand
+             : ModelActivity::kWalking;
 }
 
 /// A set of model pieces.
@@ -71,5 +76,13 @@ class PieceSet {
   static constexpr std::uint32_t bit(std::size_t i) { return std::uint32_t{1} << i; }
   std::uint32_t bits_ = 0;
 };
+
+/// The names of the pieces in `set`, in kModelPieces' order.
+inline std::vector<std::string> piece_names(PieceSet set) {
+  std::vector<std::string> names;
+  for (ModelPiece piece : kModelPieces)
+    if (set.contains(piece)) names.emplace_back(piece_name(piece));
+  return names;
+}
 
 }  // namespace legtune::fit

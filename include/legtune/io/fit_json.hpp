@@ -19,9 +19,10 @@ nlohmann::json excluded_tasks_json(const fit::FitReport& report);
 /// "normalized_error_pct", "task_normalized_error_pct", "why"}]}] (the model file's fit summary).
 nlohmann::json left_out_trajectories_json(const fit::FitReport& report);
 /// The fit gauges the tuning interface shows: {"vaf": {"walking": {"knee","ankle"}, "sit_stand":
-/// {"knee","ankle"}}, "activities": {"walking", "sit_stand"}, "notes": [...], "excluded": [...]}.
-/// Walking VAF is the mean stance VAF over the accepted tasks; VAF as fractions, null for an
-/// activity the model does not hold (the notes say why and what data would make it available).
+/// {"knee","ankle"}}, "activities": {"walking", "sit_stand"}, "notes": [...], "unavailable":
+/// [{"activity": "walking" | "sit_stand", "reason"}], "excluded": [...]}. Walking VAF is the mean
+/// stance VAF over the accepted tasks; VAF as fractions, null for an activity the model does not
+/// hold ("unavailable" says why and what data would add it; "notes" says the same in one line).
 nlohmann::json fit_gauges_json(const fit::FitReport& report);
 /// The report: stance[] rows, vaf, kinematic, sit_stand, fit_ms, plus the continuity nodes.
 nlohmann::json report_json(const fit::FitReport& report);

@@ -55,6 +55,9 @@ struct ParameterInfo {
   /// The model pieces a change of this parameter dirties: a tuning session re-solves exactly the
   /// pieces of the parameters that changed (and the interface can say what will be regenerated).
   fit::PieceSet dirties;
+  /// The parameter this one is linked to: with split sit-stand off it takes that parameter's value;
+  /// with split on it may differ from it by at most kMaxSitStandSeparationPct.
+  std::optional<ParameterId> linked_to = std::nullopt;
 };
 
 /// Bounds: ±50 % to +60 % for torques and stiffness, −10° to +30° for swing flexion, the paper's
@@ -93,7 +96,8 @@ inline constexpr std::array<ParameterInfo, 5> kParameters{{
      "are interpolated over the last 10 % of standing and the first 10 % of sitting",
      "Knee support while sitting down. Raise it for a slower, more controlled descent; lower it "
      "if sitting down feels blocked. Differs from sit-to-stand only with split sit-stand on.",
-     "stand-to-sit", &ClinicalParameters::stand_to_sit_pct, {fit::ModelPiece::kKneeSitStand}},
+     "stand-to-sit", &ClinicalParameters::stand_to_sit_pct, {fit::ModelPiece::kKneeSitStand},
+     ParameterId::kSitToStand},
 }};
 
 /// Every bound and default a multiple of its step: a snapped value inside the bounds stays inside.
@@ -110,12 +114,29 @@ consteval bool bounds_on_steps() {
 }
 static_assert(bounds_on_steps(), "a parameter's bounds and default must be multiples of its step");
 
-/// |sit_to_stand_pct − stand_to_sit_pct| may not exceed this (percentage points).
+/// |sit_to_stand_pct − stand_to_sit_pct| may not exceed this (percentage points): the separation of
+/// a linked parameter from the one it is linked to.
 inline constexpr double kMaxSitStandSeparationPct = 60.0;
 
+/// A link names another parameter, in the same unit, dirtying the same pieces, itself not linked: so
+/// following every link once settles every value.
+consteval bool links_well_formed() {
+  for (const auto& info : kParameters) {
+    if (!info.linked_to) continue;
+    const ParameterInfo* leader = nullptr;
+    for (const auto& other : kParameters)
+      if (other.id == *info.linked_to) leader = &other;
+    if (leader == nullptr || leader == &info || leader->linked_to || leader->unit != info.unit ||
+        !(leader->dirties == info.dirties))
+      return false;
+  }
+  return true;
+}
+static_assert(links_well_formed(), "a linked parameter must name an unlinked one of its kind");
+
 /// The activity a parameter tunes, from the pieces it dirties: sit-stand when it changes the
-/// sit-stand model, walking otherwise. "walking" or "sit_stand" (the API's `group`).
-std::string_view parameter_group(const ParameterInfo& info);
+/// sit-stand model, walking otherwise (its activity_key is the API's `group`).
+ModelActivity parameter_activity(const ParameterInfo& info);
 
 const ParameterInfo& parameter_info(ParameterId id);
 /// `value` rounded to the nearest multiple of the parameter's step (halves away from zero). A
@@ -124,6 +145,8 @@ const ParameterInfo& parameter_info(ParameterId id);
 double snap_to_step(const ParameterInfo& info, double value);
 /// nullptr when `key` is not a parameter key.
 const ParameterInfo* find_parameter(std::string_view key);
+/// The parameter `info` is linked to (its linked_to), nullptr when it is not linked.
+const ParameterInfo* linked_parameter(const ParameterInfo& info);
 
 inline double value_of(const ClinicalParameters& p, const ParameterInfo& info) {
   return p.*(info.member);

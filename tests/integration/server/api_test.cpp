@@ -98,6 +98,33 @@ TEST(ServerApi, ParametersAreTheLibraryTable) {
   EXPECT_TRUE(found);
 }
 
+// What the table publishes is what the service does: each parameter's `dirties` is what a first
+// preview of that parameter alone regenerates, and a parameter's `linked_to` moves it along while
+// split sit-stand is off. The patient's mass bounds are the ones the service enforces.
+TEST(ServerApi, ParametersPublishWhatAChangeRegeneratesAndWhatItFollows) {
+  Client c = shared().client();
+  const json table = c.get("/api/parameters").body;
+  for (const json& p : table["parameters"]) {
+    const std::string key = p["key"];
+    const Id id = new_patient(c);  // a preview re-solves against the patient's last one
+    const Reply preview = c.post(patient_path(id, "/preview"),
+                                 {{"parameters", {{key, 10}}}, {"split_sit_stand", true}});
+    ASSERT_EQ(preview.status, 200) << key << preview.body.dump();
+    EXPECT_EQ(preview.body["regenerated"], p["dirties"]) << key;
+    if (p["linked_to"].is_null()) continue;
+    const std::string leader = p["linked_to"];
+    const Reply linked = c.post(patient_path(id, "/preview"), {{"parameters", {{leader, 20}}}});
+    ASSERT_EQ(linked.status, 200) << linked.body.dump();
+    EXPECT_EQ(linked.body["parameters"][key], 20.0) << key << " follows " << leader;
+  }
+  const json mass = table["patient_mass_kg"];
+  const double upper = mass["upper"], lower = mass["lower"];
+  EXPECT_EQ(c.post("/api/patients", {{"name", "at upper"}, {"mass_kg", upper}}).status, 201);
+  EXPECT_EQ(c.post("/api/patients", {{"name", "at lower"}, {"mass_kg", lower}}).status, 201);
+  EXPECT_EQ(c.post("/api/patients", {{"name", "over"}, {"mass_kg", upper + 0.5}}).status, 422);
+  EXPECT_EQ(c.post("/api/patients", {{"name", "under"}, {"mass_kg", lower - 0.5}}).status, 422);
+}
+
 TEST(ServerApi, PatientsCreateListGetAndErrors) {
   Client c = shared().client();
   const Id id = new_patient(c, "A.B.", 72.5);

@@ -49,9 +49,10 @@ TEST(FitActivities, WalkingOnlyDataGiveTheWalkingModelAndSaySitStandIsNotAvailab
   EXPECT_FALSE(m.activities.sit_stand);
   EXPECT_TRUE(validate(m).ok()) << describe(validate(m));
   EXPECT_TRUE(m.sit_stand[0].stiffness.empty());
-  ASSERT_EQ(report.notes.size(), 1u);
-  const std::string& note = report.notes[0];
-  EXPECT_TRUE(contains(note, "sit-stand: not available")) << note;
+  ASSERT_EQ(report.unavailable.size(), 1u);
+  EXPECT_EQ(report.unavailable[0].activity, ModelActivity::kSitStand);
+  const std::string note = report.unavailable[0].note();
+  EXPECT_EQ(note.rfind("sit-stand: not available: ", 0), 0u) << note;
   EXPECT_TRUE(contains(note, "walking-only.csv")) << note;  // names the data set
   EXPECT_TRUE(contains(note, "sit_to_stand or stand_to_sit")) << note;
   EXPECT_TRUE(contains(note, "add sit_to_stand and stand_to_sit trials")) << note;  // the fix
@@ -70,9 +71,11 @@ TEST(FitActivities, SitStandOnlyDataGiveTheSitStandModelAndSayWalkingIsNotAvaila
   EXPECT_TRUE(validate(m).ok()) << describe(validate(m));
   EXPECT_TRUE(m.stance[0].speeds_mps.empty());
   EXPECT_TRUE(report.stance.empty());
-  ASSERT_EQ(report.notes.size(), 1u);
-  EXPECT_TRUE(contains(report.notes[0], "walking: not available")) << report.notes[0];
-  EXPECT_TRUE(contains(report.notes[0], "add walking trials")) << report.notes[0];
+  ASSERT_EQ(report.unavailable.size(), 1u);
+  EXPECT_EQ(report.unavailable[0].activity, ModelActivity::kWalking);
+  const std::string note = report.unavailable[0].note();
+  EXPECT_EQ(note.rfind("walking: not available: ", 0), 0u) << note;
+  EXPECT_TRUE(contains(report.unavailable[0].reason, "add walking trials")) << note;
   for (std::size_t j = 0; j < 2; ++j) {
     EXPECT_EQ(m.sit_stand[j].stiffness, full_model().sit_stand[j].stiffness);
     EXPECT_EQ(m.sit_stand[j].equilibrium_torque_2, full_model().sit_stand[j].equilibrium_torque_2);
@@ -85,8 +88,10 @@ TEST(FitActivities, OneSitStandDirectionIsNotASitStandModelAndTheNoteSaysWhichIs
   FitReport report;
   const GaitModel m = fit_gait_model(data, {}, &report);
   EXPECT_FALSE(m.activities.sit_stand);
-  ASSERT_EQ(report.notes.size(), 1u);
-  EXPECT_TRUE(contains(report.notes[0], "no stand_to_sit trials")) << report.notes[0];
+  ASSERT_EQ(report.unavailable.size(), 1u);
+  EXPECT_EQ(report.unavailable[0].activity, ModelActivity::kSitStand);
+  EXPECT_TRUE(contains(report.unavailable[0].reason, "no stand_to_sit trials"))
+      << report.unavailable[0].reason;
 }
 
 TEST(FitActivities, DataWithNeitherActivityAreRefusedNamingTheDataSetAndTheFix) {

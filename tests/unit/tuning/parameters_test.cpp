@@ -136,7 +136,7 @@ TEST(Parameters, GroupIsTheActivityTheParameterTunes) {
   for (const auto& [key, group] : expected) {
     const ParameterInfo* info = find_parameter(key);
     ASSERT_NE(info, nullptr) << key;
-    EXPECT_EQ(parameter_group(*info), group) << key;
+    EXPECT_EQ(activity_key(parameter_activity(*info)), group) << key;
   }
 }
 

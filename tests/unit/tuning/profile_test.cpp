@@ -155,6 +155,44 @@ TEST(Profile, SetValueRecordsTheNearestStep) {
   expect_error([&] { set_value(p, "push_off_pct", 60.2); }, {"push_off_pct", "60.2", "60"});
 }
 
+// The three refusals of the sit-stand link, word for word as the command line and the service
+// print them (the texts before the rule was read from the table's linked_to).
+TEST(Profile, TheLinkRefusalsReadAsBefore) {
+  Profile p;
+  p.parameters.stand_to_sit_pct = 5.0;
+  EXPECT_EQ(find_violation(p)->message,
+            "stand_to_sit_pct = 5 differs from sit_to_stand_pct = 0 while split_sit_stand is off "
+            "(it must then equal sit_to_stand_pct)");
+  p.parameters.stand_to_sit_pct = 0.0;
+  expect_error([&] { set_value(p, "stand_to_sit_pct", 7.5); },
+               {"set: stand_to_sit_pct = 7.5 differs from sit_to_stand_pct = 0 while "
+                "split_sit_stand is off: set split_sit_stand=on first"});
+  p.parameters = {.sit_to_stand_pct = 40.0, .stand_to_sit_pct = -25.0};
+  const auto far = find_violation(p.parameters);
+  ASSERT_TRUE(far.has_value());
+  EXPECT_EQ(far->message,
+            "stand_to_sit_pct = -25 is 65 points from sit_to_stand_pct = 40: "
+            "|sit_to_stand_pct - stand_to_sit_pct| must be at most 60");
+  EXPECT_EQ(far->lower, -20.0);  // 40 − 60
+  EXPECT_EQ(far->upper, 60.0);   // min(60, 40 + 60)
+}
+
+// A batch of changes: a leader sent alone carries its follower; both sent are checked as sent.
+TEST(Profile, ApplyChangesCarriesTheFollowerOnlyWhenItIsNotSent) {
+  const Profile base;
+  const auto alone = apply_changes(base, {{"sit_to_stand_pct", 12.0}}, std::nullopt);
+  ASSERT_TRUE(std::holds_alternative<Profile>(alone));
+  EXPECT_EQ(std::get<Profile>(alone).parameters.stand_to_sit_pct, 12.0);
+  const auto both =
+      apply_changes(base, {{"sit_to_stand_pct", 12.0}, {"stand_to_sit_pct", 3.0}}, std::nullopt);
+  ASSERT_TRUE(std::holds_alternative<Violation>(both));
+  EXPECT_EQ(std::get<Violation>(both).field, "stand_to_sit_pct");
+  const auto split =
+      apply_changes(base, {{"sit_to_stand_pct", 12.0}, {"stand_to_sit_pct", 3.0}}, true);
+  ASSERT_TRUE(std::holds_alternative<Profile>(split));
+  EXPECT_EQ(std::get<Profile>(split).parameters.stand_to_sit_pct, 3.0);
+}
+
 TEST(Profile, ValidateRejectsUnlinkedValuesWithSplitOff) {
   Profile p;
   p.parameters.stand_to_sit_pct = 5.0;

@@ -8,7 +8,7 @@ import { legStateView } from '../leg-state.js';
 import { openPresetPicker, presetLabel } from '../preset-picker.js';
 import { createVirtualLegPanel } from '../virtual-leg.js';
 import { createSessionGuide } from '../session-guide.js';
-import { parameterValue, parameterNumber, snapToStep, unitText, clock } from '../format.js';
+import { parameterValue, parameterNumber, snapToStep, unitText, clock, regeneratesText } from '../format.js';
 
 export const controlsMethods = {
   // ---- building the screen
@@ -89,7 +89,7 @@ export const controlsMethods = {
     ui.splitNote = h('p', { class: 'notice warn small', hidden: true, id: 'separation-note' });
     ui.sitFieldset = h('fieldset', { class: 'group' },
       h('legend', {}, 'Sit-stand knee torque'),
-      ...sit.map((p, i) => t.parameterRow(p, i === 0 ? 'linked' : 'split')),
+      ...sit.map((p) => t.parameterRow(p, p.linked_to ? 'split' : 'linked')),
       ui.splitNote,
       h('button', { type: 'button', class: 'link small advanced-btn', onclick: t.openAdvanced, 'aria-haspopup': 'dialog' }, 'Advanced…'));
     ui.presetBtn = h('button', { type: 'button', id: 'preset', class: 'preset-open', 'aria-haspopup': 'dialog',
@@ -150,12 +150,12 @@ export const controlsMethods = {
     const label = h('label', { for: id, class: 'p-label' }, t.rowLabel(p, role));
     const error = h('div', { class: 'row-error small', role: 'alert', hidden: true });
     const help = h('div', { class: 'visually-hidden', id: `${id}-help` },
-      `${p.help || ''} Normative ${parameterValue(p.normative, p)}, range ${parameterValue(p.lower, p)} to ${parameterValue(p.upper, p)}, in steps of ${p.step}.`);
-    const row = h('div', { class: 'param', dataset: { key: p.key, role: role || '' }, title: p.help || '' },
+      `${p.help || ''} Normative ${parameterValue(p.normative, p)}, range ${parameterValue(p.lower, p)} to ${parameterValue(p.upper, p)}, in steps of ${p.step}.${regeneratesText(p)}`);
+    const row = h('div', { class: 'param', dataset: { key: p.key, role: role || '' }, title: `${p.help || ''}${regeneratesText(p)}` },
       h('div', { class: 'param-head' }, label, h('span', { class: 'param-value' }, number, h('span', { class: 'unit' }, unitText(p.unit)))),
       h('div', { class: 'slider-wrap', style: { '--normative': `${normativeAt}%` } },
         slider,
-        h('span', { class: 'normative-mark', 'aria-hidden': 'true', title: 'Normative (0)' })),
+        h('span', { class: 'normative-mark', 'aria-hidden': 'true', title: `Normative (${parameterValue(p.normative, p)})` })),
       h('div', { class: 'scale small muted num', 'aria-hidden': 'true' },
         h('span', {}, parameterValue(p.lower, p)),
         h('span', { class: 'scale-normative', style: { left: `${normativeAt}%` } }, 'normative'),

@@ -37,17 +37,17 @@ export const resultsMethods = {
     const t = this;
     const { ui } = this;
     const a = t.activities(result);
-    const notes = result.notes || [];
-    const mark = (fieldset, on, prefix, id) => {
+    const mark = (fieldset, activity, id) => {
+      const on = a[activity];
       fieldset.disabled = !on;
       fieldset.classList.toggle('unavailable', !on);
       fieldset.querySelector(`#${id}`)?.remove();
       if (on) return;
-      const why = notes.find((n) => n.startsWith(prefix)) || `${prefix}: not available`;
-      fieldset.append(h('p', { class: 'notice small', id }, `Not available: ${why.replace(/^[^:]*: not available: /, '')}.`));
+      const why = (result.unavailable || []).find((u) => u.activity === activity)?.reason;
+      fieldset.append(h('p', { class: 'notice small', id }, why ? `Not available: ${why}.` : 'Not available.'));
     };
-    mark(ui.walkFieldset, a.walking, 'walking', 'walking-unavailable');
-    mark(ui.sitFieldset, a.sit_stand, 'sit-stand', 'sit-stand-unavailable');
+    mark(ui.walkFieldset, 'walking', 'walking-unavailable');
+    mark(ui.sitFieldset, 'sit_stand', 'sit-stand-unavailable');
     ui.plots.classList.toggle('no-sit-stand', !a.sit_stand);
     ui.plots.classList.toggle('no-walking', !a.walking);
   },

@@ -3,8 +3,9 @@
 // split on, the two stay within the separation limit, the moved one held at the limit.
 
 /// The values after `key` is set to `value`: {values, bite}, where `bite` ({moved, other, held})
-/// says where the separation rule held the moved value, else null. `keys` = [sit_to_stand,
-/// stand_to_sit]; `separation` the limit in points (null: none published).
+/// says where the separation rule held the moved value, else null. `keys` = [leader, follower],
+/// the table's linked pair (the follower's `linked_to` is the leader: sit_to_stand, stand_to_sit);
+/// `separation` the limit in points (null: none published).
 export function setSitStandAware(values, key, value, { keys: [sts, sts2], split, separation }) {
   const next = { ...values, [key]: value };
   if (!split) {

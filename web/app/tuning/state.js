@@ -99,10 +99,11 @@ export const stateMethods = {
     return s.table.find((p) => p.key === key);
   },
 
+  /// [leader, follower]: the linked pair of the table (the follower's linked_to names its leader;
+  /// with split off it takes the leader's value).
   sitKeys() {
-    const t = this;
-    const { s } = this;
-    return s.table.filter(t.isSitStand).map((p) => p.key); // [sit_to_stand, stand_to_sit];
+    const follower = this.s.table.find((p) => p.linked_to);
+    return follower ? [follower.linked_to, follower.key] : [];
   },
 
   /// The name of the preset the controls show: the last one applied, while its values stand.

@@ -163,8 +163,8 @@ TEST(PackageIntegrity, ReadersNeverSeeTwoExportsMixedDuringBackToBackExports) {
   done = true;
   writer.join();
   EXPECT_GE(exports.load(), 20) << "too few exports overlapped the reads to test anything";
-  EXPECT_TRUE(failures.empty()) << failures.size() << " of " << reads << " reads failed, first: "
-                                << failures.front();
+  EXPECT_TRUE(failures.empty()) << failures.size() << " of " << reads
+                                << " reads failed, first: " << failures.front();
 }
 
 TEST(PackageIntegrity, ADirectoryThatIsNotAPackageIsNeverReplaced) {
