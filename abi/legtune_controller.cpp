@@ -20,8 +20,22 @@
 
 namespace {
 
-using namespace legtune;
-using namespace legtune::control;
+namespace package = legtune::package;
+using legtune::rad_to_deg;
+using legtune::control::bit;
+using legtune::control::Controller;
+using legtune::control::ControllerInputs;
+using legtune::control::ControllerModel;
+using legtune::control::ControllerOutputs;
+using legtune::control::decode_model;
+using legtune::control::DecodeResult;
+using legtune::control::DecodeStatus;
+using legtune::control::JointCommand;
+using legtune::control::JointMode;
+using legtune::control::kFaultMask;
+using legtune::control::ModeRequest;
+using legtune::control::OfferStatus;
+using legtune::control::StatusFlag;
 
 // The C header's constants are the C++ enums' values (a C caller cannot include the C++ header).
 static_assert(LEGTUNE_STATUS_KNEE_INPUT_INVALID == bit(StatusFlag::kKneeInputInvalid));
