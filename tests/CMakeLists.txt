@@ -45,3 +45,8 @@ endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME lint_include_graph
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-includes ${PROJECT_SOURCE_DIR})
+
+# The function-size rule of docs/ARCHITECTURE.md on the C++ (Universal Ctags gives each
+# definition's extent); the page's JavaScript is held by tests/js/function-size.test.mjs.
+add_test(NAME lint_function_size
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-function-size ${PROJECT_SOURCE_DIR})
