@@ -9,12 +9,9 @@
 
 namespace legtune::fit {
 
-using data::angle_channel;
 using data::Channel;
-using data::Curve;
 using data::Dataset;
 using data::moment_channel;
-using data::Trial;
 
 namespace {
 
@@ -64,7 +61,7 @@ std::string missing_sit_stand(const Dataset& data, const TrainingSelection& sel)
 std::vector<Channel> channels_needed(bool sit_stand) {
   std::vector<Channel> out;
   for (Joint joint : kProsthesisJoints) {
-    out.push_back(angle_channel(joint));
+    out.push_back(data::angle_channel(joint));
     out.push_back(moment_channel(joint));
   }
   if (sit_stand) out.push_back(Channel::kThighAngle);
@@ -75,7 +72,7 @@ std::vector<Channel> channels_needed(bool sit_stand) {
 /// lacks a channel its fit reads, and the fix.
 void require_channels(const Dataset& data, const TrainingSelection& sel,
                       const ModelActivities& fitted) {
-  for (const Trial& t : data.trials()) {
+  for (const data::Trial& t : data.trials()) {
     const bool sit_stand = t.task.activity != Activity::kWalk;
     if (!(sit_stand ? fitted.sit_stand : fitted.walking)) continue;
     const std::string& who = data.subjects()[t.subject].id;
@@ -150,7 +147,7 @@ void GaitModelFitter::build_walking(const Dataset& data) {
   // Every subject's trajectory of every task, read once from its stride blocks; the swing fit's
   // training trajectories are the same sums' mean angles (all 150 phase samples).
   const bool mean_of_subjects = settings.training.source == TrainingSource::kPopulationMean;
-  std::array<std::vector<Curve>, 2> swing_trajectories;
+  std::array<std::vector<data::Curve>, 2> swing_trajectories;
   std::array<std::vector<double>, 2> swing_strides;
   // The constraint rows depend on the settings and the joint's bounds only: one per joint.
   std::array<std::shared_ptr<const StanceConstraintRows>, 2> rows;
