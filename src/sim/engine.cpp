@@ -154,7 +154,7 @@ void Engine::apply_drives(const LegtuneOutputs& out, const RunSpec& spec, double
   sample.ankle_torque_saturated = saturated[1];
 }
 
-std::vector<StepSample> Engine::run(LegLibrarySession& leg, const TaskStride& st,
+std::vector<StepSample> Engine::run(LoadedLegLibrary& leg, const TaskStride& st,
                                     const RunSpec& spec) {
   const double h = m_->opt.timestep;
   const int steps_per_tick = std::max(1, static_cast<int>(std::lround(kControlPeriodS / h)));
@@ -277,10 +277,10 @@ long ticks_before(double t_s) {
 
 }  // namespace
 
-void warm_up(LegLibrarySession& leg, const TaskStride& st, double mass_kg, double gravity,
+void warm_up(LoadedLegLibrary& leg, const TaskStride& st, double mass_kg, double gravity,
              double checkpoint_s, double t_end_s) {
   const long end = ticks_before(t_end_s);
-  LegLibrarySession::Checkpoint checkpoint{&st, mass_kg, gravity, ticks_before(checkpoint_s)};
+  LoadedLegLibrary::Checkpoint checkpoint{&st, mass_kg, gravity, ticks_before(checkpoint_s)};
   long k = 0;
   if (checkpoint.ticks <= end && leg.restore(checkpoint)) {
     k = checkpoint.ticks;

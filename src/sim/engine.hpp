@@ -57,7 +57,7 @@ class Engine {
   /// above the ground.
   void pose(double thigh, double knee, double ankle, double hip_z, double& toe, double& heel);
   /// The closed loop from the recorded state at spec.t_start_s to spec.t_end_s.
-  std::vector<StepSample> run(LegLibrarySession& leg, const TaskStride& stride,
+  std::vector<StepSample> run(LoadedLegLibrary& leg, const TaskStride& stride,
                               const RunSpec& spec);
   /// The passive leg: thigh held at thigh_rad, no controller, no contact.
   std::vector<StepSample> passive(double thigh_rad, double knee_rad, double duration_s,
@@ -85,11 +85,11 @@ LegtuneInputs recorded_inputs(const TaskStride& stride, double s, double mass_kg
                               double gravity);
 
 /// A fresh controller (legtune_reset) ticked open loop through the recorded stride from t = 0 to
-/// t_end_s. On the way, at checkpoint_s (≤ t_end_s), its state is saved in the session
-/// (legtune_save_state); a later warm-up of the same stride and mass in the session starts from
+/// t_end_s. On the way, at checkpoint_s (≤ t_end_s), its state is saved in the loaded
+/// library (legtune_save_state); a later warm-up of the same stride and mass in it starts from
 /// there instead (legtune_restore_state). The warm-up's inputs are the recording's, never the
 /// run's, so that state is bit for bit the one a warm-up from t = 0 reaches.
-void warm_up(LegLibrarySession& leg, const TaskStride& stride, double mass_kg, double gravity,
+void warm_up(LoadedLegLibrary& leg, const TaskStride& stride, double mass_kg, double gravity,
              double checkpoint_s, double t_end_s);
 
 }  // namespace legtune::sim

@@ -13,7 +13,7 @@ std::mutex& library_mutex() {
 
 }  // namespace
 
-LegLibrarySession::LegLibrarySession(const std::filesystem::path& package)
+LoadedLegLibrary::LoadedLegLibrary(const std::filesystem::path& package)
     : lock_(library_mutex()), package_(package.string()) {
   legtune_terminate();
   const int32_t status = legtune_load_model(package_.c_str());
@@ -23,25 +23,25 @@ LegLibrarySession::LegLibrarySession(const std::filesystem::path& package)
   }
 }
 
-LegLibrarySession::~LegLibrarySession() {
+LoadedLegLibrary::~LoadedLegLibrary() {
   legtune_terminate();
 }
 
-void LegLibrarySession::restart() {
+void LoadedLegLibrary::restart() {
   legtune_reset();
 }
 
-void LegLibrarySession::save(const Checkpoint& what) {
+void LoadedLegLibrary::save(const Checkpoint& what) {
   if (legtune_save_state() != LEGTUNE_OK)
     throw Error("virtual leg: the leg's library has no model");
   saved_ = what;
 }
 
-bool LegLibrarySession::restore(const Checkpoint& what) {
+bool LoadedLegLibrary::restore(const Checkpoint& what) {
   return saved_ == what && legtune_restore_state() == LEGTUNE_OK;
 }
 
-LegtuneOutputs LegLibrarySession::step(const LegtuneInputs& inputs) {
+LegtuneOutputs LoadedLegLibrary::step(const LegtuneInputs& inputs) {
   LegtuneOutputs out;
   legtune_step(&inputs, &out);
   return out;

@@ -29,20 +29,20 @@ SimulationReport simulate(const VirtualLeg& leg, const std::vector<TaskStride>& 
                           Bench bench, std::vector<LabelledTrace>* traces) {
   const auto start = std::chrono::steady_clock::now();
   SimulationReport report;
-  LegLibrarySession session(leg.package());  // read and validated once for every run
+  LoadedLegLibrary library(leg.package());  // read and validated once for every run
   for (const TaskStride& st : strides) {
     TaskSimulation t;
     t.task = st.task;
     if (bench != Bench::kStance) {
       std::vector<TraceRow>* rows = nullptr;
       if (traces) rows = &traces->emplace_back(LabelledTrace{st.task, "swing", {}}).rows;
-      t.swing = leg.swing(st, session, rows);
+      t.swing = leg.swing(st, library, rows);
       add_flags("swing.", t.swing->flags, t.flags);
     }
     if (bench != Bench::kSwing) {
       std::vector<TraceRow>* rows = nullptr;
       if (traces) rows = &traces->emplace_back(LabelledTrace{st.task, "stance", {}}).rows;
-      t.stance = leg.stance(st, session, rows);
+      t.stance = leg.stance(st, library, rows);
       add_flags("stance.", t.stance->flags, t.flags);
     }
     report.tasks.push_back(std::move(t));

@@ -236,11 +236,11 @@ HipPath swing_hip_path(Engine& engine, const TaskStride& st, double s0, double e
 }  // namespace
 
 SwingResult VirtualLeg::swing(const TaskStride& st, std::vector<TraceRow>* trace) const {
-  LegLibrarySession leg(package_);
+  LoadedLegLibrary leg(package_);
   return swing(st, leg, trace);
 }
 
-SwingResult VirtualLeg::swing(const TaskStride& st, LegLibrarySession& leg,
+SwingResult VirtualLeg::swing(const TaskStride& st, LoadedLegLibrary& leg,
                               std::vector<TraceRow>* trace) const {
   Engine engine(plant_, st.task.incline_deg);
   const double T = st.period_s, stride_start = kWarmupStrides * T;
@@ -277,11 +277,11 @@ void stance_reference(const TaskStride& st, StanceResult& r) {
 }  // namespace
 
 StanceResult VirtualLeg::stance(const TaskStride& st, std::vector<TraceRow>* trace) const {
-  LegLibrarySession leg(package_);
+  LoadedLegLibrary leg(package_);
   return stance(st, leg, trace);
 }
 
-StanceResult VirtualLeg::stance(const TaskStride& st, LegLibrarySession& leg,
+StanceResult VirtualLeg::stance(const TaskStride& st, LoadedLegLibrary& leg,
                                 std::vector<TraceRow>* trace) const {
   const double T = st.period_s, stride_start = kWarmupStrides * T;
   RunSpec spec;

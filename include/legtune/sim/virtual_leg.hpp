@@ -19,7 +19,7 @@
 
 namespace legtune::sim {
 
-class LegLibrarySession;  // the leg's library with the package loaded (src/sim)
+class LoadedLegLibrary;  // the leg's library with the package loaded (src/sim)
 
 /// One row of a bench's trace, per control tick of the closed-loop part.
 struct TraceRow {
@@ -83,11 +83,11 @@ class VirtualLeg {
   /// torques (−mean joint moment × mass × load scale), the load input the mean vertical ground
   /// reaction × mass × g × load scale; run at load scale 1 and 1.2.
   StanceResult stance(const TaskStride& stride, std::vector<TraceRow>* trace = nullptr) const;
-  /// The same on a session that has this package loaded (simulate() loads it once for all tasks
+  /// The same on the leg's library with this package loaded (simulate() loads it once for all tasks
   /// and restarts the controller before each run).
-  SwingResult swing(const TaskStride& stride, LegLibrarySession& leg,
+  SwingResult swing(const TaskStride& stride, LoadedLegLibrary& leg,
                     std::vector<TraceRow>* trace) const;
-  StanceResult stance(const TaskStride& stride, LegLibrarySession& leg,
+  StanceResult stance(const TaskStride& stride, LoadedLegLibrary& leg,
                       std::vector<TraceRow>* trace) const;
   const std::filesystem::path& package() const { return package_; }
 
