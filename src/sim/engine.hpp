@@ -57,8 +57,7 @@ class Engine {
   /// above the ground.
   void pose(double thigh, double knee, double ankle, double hip_z, double& toe, double& heel);
   /// The closed loop from the recorded state at spec.t_start_s to spec.t_end_s.
-  std::vector<StepSample> run(LoadedLegLibrary& leg, const TaskStride& stride,
-                              const RunSpec& spec);
+  std::vector<StepSample> run(LoadedLegLibrary& leg, const TaskStride& stride, const RunSpec& spec);
   /// The passive leg: thigh held at thigh_rad, no controller, no contact.
   std::vector<StepSample> passive(double thigh_rad, double knee_rad, double duration_s,
                                   bool damping, bool lock_ankle, std::vector<double>* energy);
