@@ -9,12 +9,9 @@
 
 namespace legtune::fit {
 
-using data::angle_channel;
 using data::Channel;
-using data::Curve;
 using data::Dataset;
 using data::moment_channel;
-using data::Trial;
 
 namespace {
 
@@ -64,7 +61,7 @@ std::string missing_sit_stand(const Dataset& data, const TrainingSelection& sel)
 std::vector<Channel> channels_needed(bool sit_stand) {
   std::vector<Channel> out;
   for (Joint joint : kProsthesisJoints) {
-    out.push_back(angle_channel(joint));
+    out.push_back(data::angle_channel(joint));
     out.push_back(moment_channel(joint));
   }
   if (sit_stand) out.push_back(Channel::kThighAngle);
@@ -75,7 +72,7 @@ std::vector<Channel> channels_needed(bool sit_stand) {
 /// lacks a channel its fit reads, and the fix.
 void require_channels(const Dataset& data, const TrainingSelection& sel,
                       const ModelActivities& fitted) {
-  for (const Trial& t : data.trials()) {
+  for (const data::Trial& t : data.trials()) {
     const bool sit_stand = t.task.activity != Activity::kWalk;
     if (!(sit_stand ? fitted.sit_stand : fitted.walking)) continue;
     const std::string& who = data.subjects()[t.subject].id;
@@ -94,6 +91,16 @@ void require_channels(const Dataset& data, const TrainingSelection& sel,
 }
 
 }  // namespace
+
+std::string UnavailableActivity::note() const {
+  return std::string(activity_name(activity)) + ": not available: " + reason;
+}
+
+const UnavailableActivity* GaitModelFitter::why_unavailable(ModelActivity activity) const {
+  for (const UnavailableActivity& u : unavailable_)
+    if (u.activity == activity) return &u;
+  return nullptr;
+}
 
 GaitModelFitter::GaitModelFitter(const Dataset& data, const ModelFitSettings& settings)
     : settings_(settings),
@@ -114,13 +121,16 @@ GaitModelFitter::GaitModelFitter(const Dataset& data, const ModelFitSettings& se
                 "directions (sit_to_stand and stand_to_sit trials)");
   }
   if (!activities_.walking) {
-    notes_.push_back("walking: not available: " + selected_who(data, sel) +
-                     " has no walking trials (activity walk); add walking trials (any speed and "
-                     "incline) to fit the walking model");
+    unavailable_.push_back({ModelActivity::kWalking,
+                            selected_who(data, sel) +
+                                " has no walking trials (activity walk); add walking trials (any "
+                                "speed and incline) to fit the walking model"});
   }
   if (!activities_.sit_stand) {
-    notes_.push_back("sit-stand: not available: " + no_sit_stand +
-                     "; add sit_to_stand and stand_to_sit trials to fit the sit-stand model");
+    unavailable_.push_back({ModelActivity::kSitStand,
+                            no_sit_stand +
+                                "; add sit_to_stand and stand_to_sit trials to fit the sit-stand "
+                                "model"});
   }
   require_channels(data, sel, activities_);
   if (activities_.walking) build_walking(data);
@@ -137,7 +147,7 @@ void GaitModelFitter::build_walking(const Dataset& data) {
   // Every subject's trajectory of every task, read once from its stride blocks; the swing fit's
   // training trajectories are the same sums' mean angles (all 150 phase samples).
   const bool mean_of_subjects = settings.training.source == TrainingSource::kPopulationMean;
-  std::array<std::vector<Curve>, 2> swing_trajectories;
+  std::array<std::vector<data::Curve>, 2> swing_trajectories;
   std::array<std::vector<double>, 2> swing_strides;
   // The constraint rows depend on the settings and the joint's bounds only: one per joint.
   std::array<std::shared_ptr<const StanceConstraintRows>, 2> rows;
@@ -163,12 +173,14 @@ void GaitModelFitter::build_walking(const Dataset& data) {
 }
 
 SwingFitCache& GaitModelFitter::swing(Joint joint) {
-  if (!activities_.walking) throw Error("model fit: " + notes_.front());
+  if (!activities_.walking)
+    throw Error("model fit: " + why_unavailable(ModelActivity::kWalking)->note());
   return swing_[joint_slot(joint)];
 }
 
 SitStandFitCache& GaitModelFitter::sit_stand(Joint joint) {
-  if (!activities_.sit_stand) throw Error("model fit: " + notes_.back());
+  if (!activities_.sit_stand)
+    throw Error("model fit: " + why_unavailable(ModelActivity::kSitStand)->note());
   return sit_stand_[joint_slot(joint)];
 }
 
@@ -294,7 +306,7 @@ FitReport GaitModelFitter::report() const {
   }
   r.sit_stand_phase = phase_map_;
   r.activities = activities_;
-  r.notes = notes_;
+  r.unavailable = unavailable_;
   r.fit_ms = fit_ms_;
   return r;
 }
