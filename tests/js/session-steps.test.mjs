@@ -2,7 +2,7 @@
 // only by the record the protocol asks for (a baseline on the leg, a preference per parameter, …).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { sessionSteps, currentStep } from '../../web/app/session-steps.js';
+import { sessionSteps, currentStep } from '../../web/app/session/steps.js';
 
 const table = [
   { key: 'push_off_pct', group: 'walking', normative: 0 },

@@ -62,15 +62,17 @@ export function unitText(unit) {
   return unit === 'deg' ? '°' : unit;
 }
 
-/// A signed value with its unit: "+25 %", "−5°", "0 %"; `trim` drops trailing zeros ("+5 %" for
-/// 5.0 at one digit, as a parameter's value reads).
-export function signed(value, unit, digits = 0, trim = false) {
+/// A signed value with its unit: "+25 %", "−5°", "0 %", "+1.5" without a unit; zero (and what
+/// rounds to it) has no sign; "–" when there is no number. `trim` drops trailing zeros ("+5 %"
+/// for 5.0 at one digit, as a parameter's value reads).
+export function signed(value, unit = '', digits = 0, trim = false) {
   const v = Number(value);
+  if (!Number.isFinite(v)) return '–';
   const fixed = Math.abs(v).toFixed(digits);
   const text = trim ? trimZeros(fixed, '') : fixed;
   const sign = text === '0' || Number(fixed) === 0 ? '' : v > 0 ? '+' : '−';
   const u = unitText(unit);
-  return `${sign}${text}${u === '°' ? '°' : ` ${u}`}`;
+  return `${sign}${text}${u === '°' ? '°' : u ? ` ${u}` : ''}`;
 }
 
 export function percent(fraction, digits = 1) {

@@ -4,23 +4,10 @@
 // uPlot comes from /vendor/uPlot.iife.min.js, a classic script defining window.uPlot. It is loaded
 // on first use (index.html preloads it), so that the controls never wait for the charts.
 import { MARKERS, markerD } from './series-styles.js';
+import { loadScript } from './ui.js';
 
 const uPlot = () => window.uPlot;
-let loading = null;
-export function loadUPlot() {
-  if (window.uPlot) return Promise.resolve(window.uPlot);
-  loading ??= new Promise((resolve, reject) => {
-    const script = document.createElement('script');
-    script.src = '/vendor/uPlot.iife.min.js';
-    script.onload = () => resolve(window.uPlot);
-    script.onerror = () => {
-      loading = null;
-      reject(new Error('the chart library (uPlot) could not be loaded'));
-    };
-    document.head.append(script);
-  });
-  return loading;
-}
+export const loadUPlot = () => loadScript('/vendor/uPlot.iife.min.js', 'uPlot', 'the chart library (uPlot)');
 
 const css = (name) => getComputedStyle(document.documentElement).getPropertyValue(name).trim();
 

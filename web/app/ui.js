@@ -1,5 +1,6 @@
-// Small shared helpers for every view: an element builder, notices, error texts (values and
-// times are written by format.js).
+// Small shared helpers for every view: an element builder, filling a node, labelled fields,
+// status lines, links between views, notices, error texts, and loading a vendor script (values
+// and times are written by format.js).
 
 /// h('button', {class: 'primary', onclick: fn, 'aria-label': '…'}, 'Text', child, …)
 /// Attributes starting with "on" become listeners; `dataset` and `style` objects are merged;
@@ -24,6 +25,77 @@ export function h(tag, attributes = {}, ...children) {
     node.append(child instanceof Node ? child : document.createTextNode(String(child)));
   }
   return node;
+}
+
+/// Replaces the children of `el` (nested arrays flattened; false / null / undefined skipped).
+export function fill(el, ...children) {
+  el.replaceChildren();
+  for (const child of children.flat(Infinity)) {
+    if (child === undefined || child === null || child === false) continue;
+    el.append(child instanceof Node ? child : document.createTextNode(String(child)));
+  }
+  return el;
+}
+
+/// A labelled form field: label above, control, optional hint; ids tie them together.
+export function field(id, labelText, control, hint) {
+  control.id = id;
+  const parts = [h('label', { for: id }, labelText), control];
+  if (hint) {
+    const hintId = `${id}-hint`;
+    control.setAttribute('aria-describedby', hintId);
+    parts.push(h('small', { id: hintId, class: 'hint' }, hint));
+  }
+  return h('div', { class: 'field' }, parts);
+}
+
+/// A status line that screen readers announce; showError and showOk write it.
+export function statusLine(id) {
+  return h('p', { id, class: 'status', role: 'status', 'aria-live': 'polite' });
+}
+
+export function showError(el, err) {
+  el.textContent = errorText(err);
+  el.classList.add('error-text');
+}
+
+export function showOk(el, text) {
+  el.textContent = text;
+  el.classList.remove('error-text');
+}
+
+/// The value of a read of the records, or undefined once its error is shown on `status`.
+export async function readOrShow(status, promise) {
+  try {
+    return await promise;
+  } catch (err) {
+    showError(status, err);
+    return undefined;
+  }
+}
+
+/// A link to a view of the page: link('/patients/3', 'Open').
+export function link(path, text, attrs = {}) {
+  return h('a', { href: `#${path}`, ...attrs }, text);
+}
+
+/// Loads a vendor library served as a classic script defining `window[name]` (uPlot, marked) on
+/// first use, once; a failed load is tried again on the next call.
+const scripts = new Map();
+export function loadScript(src, name, what) {
+  if (window[name]) return Promise.resolve(window[name]);
+  if (!scripts.has(src))
+    scripts.set(src, new Promise((resolve, reject) => {
+      const script = document.createElement('script');
+      script.src = src;
+      script.onload = () => resolve(window[name]);
+      script.onerror = () => {
+        scripts.delete(src);
+        reject(new Error(`${what} could not be loaded`));
+      };
+      document.head.append(script);
+    }));
+  return scripts.get(src);
 }
 
 /// At most this many notices at once, so they never stack over the plots: the oldest goes first

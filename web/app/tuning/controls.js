@@ -4,10 +4,10 @@
 import { go } from '../router.js';
 import { h } from '../ui.js';
 import { setSitStandAware } from './sit-stand-rules.js';
-import { legStateView } from '../leg-state.js';
-import { openPresetPicker, presetLabel } from '../preset-picker.js';
-import { createVirtualLegPanel } from '../virtual-leg.js';
-import { createSessionGuide } from '../session-guide.js';
+import { legStateView } from './leg-state.js';
+import { openPresetPicker, presetLabel } from './preset-picker.js';
+import { createVirtualLegPanel } from '../virtual-leg/panel.js';
+import { createSessionGuide } from '../session/guide.js';
 import { parameterValue, parameterNumber, snapToStep, unitText, clock } from '../format.js';
 
 export const controlsMethods = {

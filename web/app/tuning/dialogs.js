@@ -3,7 +3,7 @@
 import { ApiError } from '../api.js';
 import { h, toast, errorText } from '../ui.js';
 import { limitText } from '../text-rules.js';
-import { openCalibration } from '../session-guide.js';
+import { openCalibration } from '../session/guide.js';
 import { parameterValue, when } from '../format.js';
 import * as endpoints from '../endpoints.js';
 

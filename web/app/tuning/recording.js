@@ -1,7 +1,7 @@
 // What records and what goes to the leg: preview, Generate, Try on leg, a stale revision, Export.
 import { ApiError } from '../api.js';
 import { h, toast } from '../ui.js';
-import { crcText } from '../leg-state.js';
+import { crcText } from './leg-state.js';
 import { parameterValue } from '../format.js';
 import * as endpoints from '../endpoints.js';
 

@@ -1,8 +1,8 @@
 // Showing a result: the VAF gauges, activities the model lacks, warnings and excluded tasks, the
 // realized figures and the plots.
 import { h } from '../ui.js';
-import { renderPlots } from '../tuning-plots.js';
-import { renderRealized, renderRealizedBesideControls } from '../realized.js';
+import { renderPlots } from './plots.js';
+import { renderRealized, renderRealizedBesideControls } from './realized.js';
 import { percent, taskText, excludedText } from '../format.js';
 
 export const resultsMethods = {

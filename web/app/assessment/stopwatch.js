@@ -1,8 +1,8 @@
 // A stopwatch for the timed clinical tests (five-times sit-to-stand, timed walk). Start/Stop and
 // Reset are ordinary buttons (keyboard: Tab to them, Space or Enter); the measured time lands in
 // a typed seconds field, which the clinician may correct by hand (a test restarted, a watch used).
-import { h } from './sessions-util.js';
-import { formatSeconds } from './format.js';
+import { h } from '../ui.js';
+import { formatSeconds } from '../format.js';
 
 /**
  * stopwatch({id: 'sts-1', label: 'Five-times sit-to-stand', context: 'first condition'})
@@ -13,13 +13,13 @@ export function stopwatch({ id, label, context = '' }) {
   const where = context ? `, ${context}` : '';
   let startedAt = null; // performance.now() while running
   let timer = null;
-  const display = h('output', { class: 'st-watch-display', id: `${id}-display`, 'aria-live': 'off', for: `${id}-toggle` }, '0.00 s');
+  const display = h('output', { class: 'watch-display', id: `${id}-display`, 'aria-live': 'off', for: `${id}-toggle` }, '0.00 s');
   const input = h('input', {
     type: 'number', id: `${id}-seconds`, name: `${id}-seconds`, min: '0', max: '3600', step: '0.01',
-    inputmode: 'decimal', class: 'st-watch-seconds',
+    inputmode: 'decimal', class: 'watch-seconds',
   });
-  const toggle = h('button', { type: 'button', id: `${id}-toggle`, class: 'st-watch-toggle' }, 'Start');
-  const reset = h('button', { type: 'button', id: `${id}-reset`, class: 'st-small' }, 'Reset');
+  const toggle = h('button', { type: 'button', id: `${id}-toggle`, class: 'watch-toggle' }, 'Start');
+  const reset = h('button', { type: 'button', id: `${id}-reset`, class: 'compact' }, 'Reset');
   const announce = h('span', { class: 'visually-hidden', role: 'status', 'aria-live': 'polite' });
 
   const name = () => {
@@ -67,11 +67,11 @@ export function stopwatch({ id, label, context = '' }) {
     if (input.value !== '' && Number.isFinite(s)) show(s);
   });
 
-  const element = h('fieldset', { class: 'st-watch' },
+  const element = h('fieldset', { class: 'watch' },
     h('legend', {}, label),
-    h('div', { class: 'st-watch-row' },
+    h('div', { class: 'watch-row' },
       display, toggle, reset,
-      h('label', { for: input.id, class: 'st-watch-label' }, 'Seconds', h('span', { class: 'visually-hidden' }, ` (${label.toLowerCase()}${where})`)), input),
+      h('label', { for: input.id, class: 'watch-label' }, 'Seconds', h('span', { class: 'visually-hidden' }, ` (${label.toLowerCase()}${where})`)), input),
     announce);
   return {
     element,

@@ -2,7 +2,7 @@
 // step (HIGH and LOW of each parameter, one row per parameter) and the whole-profile presets
 // (baseline, the paper's case study). One click applies one preset; moving through the dialog
 // with the keyboard applies nothing. The preset the controls show is marked.
-import { h } from './ui.js';
+import { h } from '../ui.js';
 
 function presetButton(preset, text, active, pick) {
   const on = active === preset.name;

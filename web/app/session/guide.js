@@ -2,11 +2,11 @@
 // shows where the session stands, with the one action each step needs and a skip; and the
 // calibration dialog, where one click tries a parameter's HIGH or LOW on the leg and one click
 // records which the patient preferred.
-import { h, errorText } from './ui.js';
-import { throttleLatest } from './api.js';
-import * as endpoints from './endpoints.js';
-import { sessionSteps, currentStep } from './session-steps.js';
-import { presetOf } from './preset-picker.js';
+import { h, errorText } from '../ui.js';
+import { throttleLatest } from '../api.js';
+import * as endpoints from '../endpoints.js';
+import { sessionSteps, currentStep } from './steps.js';
+import { presetOf } from '../tuning/preset-picker.js';
 
 // Reads of the records at most this often (a burst of events gives one read after it).
 const GUIDE_READ_INTERVAL_MS = 100;

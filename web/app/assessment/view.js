@@ -4,62 +4,101 @@
 // name ("trial-2-first") without a checksum, so the page never knows which is which. After each
 // trial the clinician records the preferred presentation and, optionally, the five-times
 // sit-to-stand time and a timed walk (built-in stopwatches) and observations. At the end the
-// service reveals the order and summarizes per condition; this page shows it.
-import * as api from './endpoints.js';
-import { registerView } from './router.js';
+// service reveals the order and summarizes per condition; this page shows it. render(state) draws
+// the screen the state is at (setup, the trials, a trial being corrected, the revealed summary);
+// a trial's form keeps its own stopwatches and exports while it is open.
+import * as api from '../endpoints.js';
+import { registerView } from '../router.js';
 
-import { h, fill, field, statusLine, showError, showOk } from './sessions-util.js';
-import { link } from './sessions-nav.js';
+import { h, fill, field, statusLine, showError, showOk, link } from '../ui.js';
 import { stopwatch } from './stopwatch.js';
-import { summaryTable, orderTable } from './assessment-summary.js';
-import { limitText } from './text-rules.js';
-import { when } from './format.js';
+import { summaryTable, orderTable } from './summary.js';
+import { limitText } from '../text-rules.js';
+import { when } from '../format.js';
+import { profileChoices, trialProgress, PRESENTATIONS, presented, legStanding } from './model.js';
 
 registerView({
   path: '/patients/:id/assessment',
   title: 'Blinded assessment',
-  mount: (section, params) => { renderAssessment(section, params); },
+  mount: (section, params) => {
+    const state = { root: section, id: params.id, status: statusLine('assessment-status'), screen: { kind: 'loading' } };
+    start(state);
+  },
 });
 
-const PRESENTATIONS = ['first', 'second'];
 const capital = (word) => `${word[0].toUpperCase()}${word.slice(1)}`;
 
-export async function renderAssessment(root, { id }) {
-  const status = statusLine('assessment-status');
-  const body = h('div', { id: 'assessment-body' });
-  fill(root, h('div', { class: 'st-view', 'aria-labelledby': 'assessment-title' },
-    h('p', { class: 'st-crumbs' }, link(`/patients/${id}`, '← Patient'), ' · ', link(`/tune/${id}`, 'Tuning screen')),
-    h('h1', { id: 'assessment-title' }, 'Blinded A/B assessment'),
-    status, body));
-  const state = { id, status, body, root };
+/// Opens the comparison still running, else the setup of a new one.
+async function start(state) {
+  state.screen = { kind: 'loading' };
+  render(state);
   try {
-    const { assessments } = await api.listAssessments(id);
+    const { assessments } = await api.listAssessments(state.id);
     const open = assessments.find((x) => !x.revealed && !x.abandoned);
-    if (open) return showAssessment(state, open.id);
-    return showSetup(state, assessments);
+    if (open) return await openAssessment(state, open.id);
+    return await openSetup(state, assessments);
   } catch (err) {
-    showError(status, err);
+    showError(state.status, err);
   }
+}
+
+async function openSetup(state, earlier) {
+  const [{ presets }, { profiles }] = await Promise.all([api.parameters(), api.listProfiles(state.id)]);
+  show(state, { kind: 'setup', earlier, choices: profileChoices(profiles, presets) });
+}
+
+async function openAssessment(state, aid) {
+  try {
+    const assessment = await api.getAssessment(state.id, aid);
+    show(state, { kind: assessment.revealed ? 'summary' : 'trials', assessment });
+  } catch (err) {
+    showError(state.status, err);
+  }
+}
+
+function show(state, screen) {
+  state.screen = screen;
+  render(state);
+}
+
+function render(state) {
+  const { id, screen } = state;
+  const body = {
+    loading: () => null,
+    setup: () => setupScreen(state, screen),
+    trials: () => trialsScreen(state, screen.assessment),
+    correcting: () => trialForm(state, screen.assessment, screen.trial, { correcting: true }),
+    summary: () => summaryScreen(state, screen.assessment),
+  }[screen.kind]();
+  fill(state.root, h('div', { class: 'page', 'aria-labelledby': 'assessment-title' },
+    h('p', { class: 'crumbs' }, link(`/patients/${id}`, '← Patient'), ' · ', link(`/tune/${id}`, 'Tuning screen')),
+    h('h1', { id: 'assessment-title' }, 'Blinded A/B assessment'),
+    state.status, h('div', { id: 'assessment-body' }, body)));
 }
 
 // ---- setup ---------------------------------------------------------------------------------
 
-async function showSetup(state, earlier) {
-  const [{ presets }, { profiles }] = await Promise.all([api.parameters(), api.listProfiles(state.id)]);
-  // Saved names win over presets of the same name (as the service resolves them).
-  const saved = new Set(profiles.map((pr) => pr.name));
-  const names = [...profiles.map((pr) => ({ name: pr.name, text: `${pr.name} (saved profile)` })),
-    ...presets.filter((pr) => !saved.has(pr.name)).map((pr) => ({ name: pr.name, text: `${pr.name} (preset)` }))];
-  const pick = (selected) => h('select', { required: true }, names.map((n) => h('option', { value: n.name, selected: n.name === selected }, n.text)));
-  const tuned = profiles.length ? profiles[profiles.length - 1].name : names[0] && names[0].name;
-  const a = pick('baseline');
-  const b = pick(tuned === 'baseline' && names[1] ? names[1].name : tuned);
-  const trials = h('input', { type: 'number', min: '1', max: '20', step: '1', value: '3', inputmode: 'numeric', required: true });
+function setupScreen(state, { earlier, choices }) {
+  const past = earlier.filter((x) => x.revealed);
+  return [
+    h('section', { class: 'panel' }, h('h2', {}, 'Profiles'),
+      h('p', {}, 'Only saved profiles and presets can be compared. Save the current tuning first if it is not saved yet.'),
+      saveProfileForm(state, earlier)),
+    setupForm(state, choices),
+    past.length ? h('section', { class: 'panel' },
+      h('h2', {}, 'Earlier comparisons'),
+      h('ul', {}, past.map((x) => h('li', {},
+        h('button', { type: 'button', class: 'link', onclick: () => openAssessment(state, x.id) },
+          `${when(x.created_utc)}: ${x.profile_a} against ${x.profile_b}`))))) : null,
+  ];
+}
+
+function saveProfileForm(state, earlier) {
   const saveName = limitText(h('input', { type: 'text', value: 'tuned' }), 'profile.name');
-  const saveForm = h('form', { class: 'st-inline-form', id: 'save-current' },
+  const form = h('form', { class: 'inline-form', id: 'save-current' },
     field('save-current-name', 'Save the current tuning as the profile', saveName),
     h('button', { type: 'submit' }, 'Save profile'));
-  saveForm.addEventListener('submit', async (event) => {
+  form.addEventListener('submit', async (event) => {
     event.preventDefault();
     try {
       const name = saveName.value.trim();
@@ -72,18 +111,26 @@ async function showSetup(state, earlier) {
         saved = await api.saveProfile(state.id, { name, replace: true });
       }
       showOk(state.status, `Saved the current tuning as “${saved.name}”.`);
-      await showSetup(state, earlier);
+      await openSetup(state, earlier);
     } catch (err) {
       showError(state.status, err);
     }
   });
-  const form = h('form', { class: 'st-card st-form', id: 'assessment-setup', 'aria-labelledby': 'setup-title' },
+  return form;
+}
+
+function setupForm(state, { names, a: first, b: second }) {
+  const pick = (selected) => h('select', { required: true }, names.map((n) => h('option', { value: n.name, selected: n.name === selected }, n.text)));
+  const a = pick(first);
+  const b = pick(second);
+  const trials = h('input', { type: 'number', min: '1', max: '20', step: '1', value: '3', inputmode: 'numeric', required: true });
+  const form = h('form', { class: 'panel form', id: 'assessment-setup', 'aria-labelledby': 'setup-title' },
     h('h2', { id: 'setup-title' }, 'New blinded comparison'),
     h('p', {}, 'Pick the two profiles to compare. Each trial puts both on the leg one after the other, in a random order and under neutral names; which one was which stays hidden until you reveal it at the end.'),
-    h('div', { class: 'st-row' },
+    h('div', { class: 'fields' },
       field('assess-a', 'Condition A', a),
       field('assess-b', 'Condition B', b),
-      Object.assign(field('assess-trials', 'Trials', trials, 'The paper ran three.'), { className: 'st-field st-narrow' })),
+      Object.assign(field('assess-trials', 'Trials', trials, 'The paper ran three.'), { className: 'field narrow' })),
     h('button', { type: 'submit', class: 'primary' }, 'Start the blinded comparison'));
   form.addEventListener('submit', async (event) => {
     event.preventDefault();
@@ -94,40 +141,22 @@ async function showSetup(state, earlier) {
     try {
       const created = await api.createAssessment(state.id, { profile_a: a.value, profile_b: b.value, trials: Number(trials.value) });
       showOk(state.status, `Blinded comparison started: ${created.trials.length} trials.`);
-      await showAssessment(state, created.id);
+      await openAssessment(state, created.id);
     } catch (err) {
       showError(state.status, err);
     }
   });
-  const past = earlier.filter((x) => x.revealed);
-  fill(state.body,
-    h('section', { class: 'st-card' }, h('h2', {}, 'Profiles'),
-      h('p', {}, 'Only saved profiles and presets can be compared. Save the current tuning first if it is not saved yet.'), saveForm),
-    form,
-    past.length ? h('section', { class: 'st-card' },
-      h('h2', {}, 'Earlier comparisons'),
-      h('ul', {}, past.map((x) => h('li', {},
-        h('button', { type: 'button', class: 'link', onclick: () => showAssessment(state, x.id) },
-          `${when(x.created_utc)}: ${x.profile_a} against ${x.profile_b}`))))) : null);
+  return form;
 }
 
 // ---- trials --------------------------------------------------------------------------------
 
-async function showAssessment(state, aid) {
-  let assessment;
-  try {
-    assessment = await api.getAssessment(state.id, aid);
-  } catch (err) {
-    showError(state.status, err);
-    return;
-  }
-  if (assessment.revealed) return showSummary(state, assessment);
-  const next = assessment.trials.find((t) => !t.recorded_utc);
-  const done = assessment.trials.filter((t) => t.recorded_utc).length;
-  const total = assessment.trials.length;
-  const progress = h('p', { class: 'st-progress', id: 'assessment-progress' },
+function trialsScreen(state, assessment) {
+  const aid = assessment.id;
+  const { next, done, total } = trialProgress(assessment);
+  const progress = h('p', { class: 'progress-line', id: 'assessment-progress' },
     `Comparing ${assessment.profile_a} and ${assessment.profile_b}, order hidden. ${done} of ${total} trials recorded.`);
-  const revealBox = (text) => h('section', { class: 'st-card', id: 'reveal-box' },
+  const revealBox = (text) => h('section', { class: 'panel', id: 'reveal-box' },
     h('h2', {}, text),
     h('p', {}, 'Revealing ends the comparison: no trial can be recorded after it.'),
     h('button', { type: 'button', class: next ? '' : 'primary', id: 'reveal', onclick: () => doReveal(state, aid) },
@@ -135,11 +164,8 @@ async function showAssessment(state, aid) {
   const abandonBox = h('p', {}, h('button', { type: 'button', class: 'link', id: 'abandon', onclick: () => doAbandon(state, aid) },
     'Abandon this comparison'), ' (it is kept in the records, marked abandoned, and stays blinded).');
   const recorded = done > 0 ? recordedTrials(state, assessment) : null;
-  if (!next) {
-    fill(state.body, progress, revealBox('All trials recorded'), recorded, abandonBox);
-    return;
-  }
-  fill(state.body, progress, trialForm(state, assessment, next), recorded, done > 0 ? revealBox('Stop early') : null, abandonBox);
+  if (!next) return [progress, revealBox('All trials recorded'), recorded, abandonBox];
+  return [progress, trialForm(state, assessment, next), recorded, done > 0 ? revealBox('Stop early') : null, abandonBox];
 }
 
 /// The trials recorded so far, each with its record and a way to correct it (kept as a correction).
@@ -150,15 +176,12 @@ function recordedTrials(state, assessment) {
     h('td', {}, text[t.preference] || '—'),
     h('td', {}, when(t.recorded_utc), t.corrections?.length ? ` (corrected ${t.corrections.length}×)` : ''),
     h('td', {}, h('button', { type: 'button', class: 'link', id: `correct-${t.index}`,
-      onclick: () => fill(state.body, trialForm(state, assessment, t, { correcting: true })) }, 'View or correct'))));
-  return h('section', { class: 'st-card', 'aria-labelledby': 'recorded-title' },
+      onclick: () => show(state, { kind: 'correcting', assessment, trial: t }) }, 'View or correct'))));
+  return h('section', { class: 'panel', 'aria-labelledby': 'recorded-title' },
     h('h2', { id: 'recorded-title' }, 'Recorded trials'),
-    h('table', { class: 'st-table' }, h('thead', {}, h('tr', {}, h('th', {}, 'Trial'), h('th', {}, 'Preferred'), h('th', {}, 'Recorded'), h('th', {}, ''))),
+    h('table', { class: 'table' }, h('thead', {}, h('tr', {}, h('th', {}, 'Trial'), h('th', {}, 'Preferred'), h('th', {}, 'Recorded'), h('th', {}, ''))),
       h('tbody', {}, rows)));
 }
-
-/// Whether each presentation of the trial has been on the leg (the service's record).
-const presented = (trial) => PRESENTATIONS.every((word) => trial[word]?.exported_utc);
 
 function trialForm(state, assessment, trial, { correcting = false } = {}) {
   const n = trial.index;
@@ -170,18 +193,18 @@ function trialForm(state, assessment, trial, { correcting = false } = {}) {
     record.setAttribute('aria-disabled', String(!presented(trial)));
     recordHint.hidden = presented(trial);
   };
-  const preference = h('fieldset', { class: 'st-preference' },
+  const preference = h('fieldset', { class: 'preference' },
     h('legend', {}, 'Which did the user prefer?'),
-    [['first', 'First'], ['second', 'Second'], ['none', 'No preference']].map(([value, text]) => h('label', { class: 'st-radio' },
+    [['first', 'First'], ['second', 'Second'], ['none', 'No preference']].map(([value, text]) => h('label', { class: 'radio' },
       h('input', { type: 'radio', name: `preference-${n}`, value, required: true, checked: correcting && trial.preference === value }), ` ${text}`)));
   const record = h('button', { type: 'submit', class: 'primary', id: `record-${n}` }, correcting ? `Save the correction of trial ${n}` : `Record trial ${n}`);
   const recordHint = h('p', { class: 'small muted', id: `record-${n}-hint` }, 'Put both conditions on the leg before recording: a preference needs both tried.');
-  const form = h('form', { class: 'st-card st-form st-trial', id: `trial-${n}`, 'aria-labelledby': `trial-${n}-title` },
+  const form = h('form', { class: 'panel form trial', id: `trial-${n}`, 'aria-labelledby': `trial-${n}-title` },
     h('h2', { id: `trial-${n}-title` }, correcting ? `Correcting trial ${n}` : `Trial ${n} of ${assessment.trials.length}`),
     h('p', {}, correcting ? 'The earlier record is kept as a correction.' : 'Put the first condition on the leg and run the tests; then the second. The times and observations are optional.'),
-    h('div', { class: 'st-conditions' }, blocks.map((b) => b.element)),
+    h('div', { class: 'conditions' }, blocks.map((b) => b.element)),
     preference, recordHint, record,
-    correcting ? h('button', { type: 'button', onclick: () => showAssessment(state, assessment.id) }, 'Cancel') : null);
+    correcting ? h('button', { type: 'button', onclick: () => openAssessment(state, assessment.id) }, 'Cancel') : null);
   refresh();
   form.addEventListener('submit', async (event) => {
     event.preventDefault();
@@ -206,7 +229,7 @@ function trialForm(state, assessment, trial, { correcting = false } = {}) {
         ...(correcting ? { replace: true } : {}),
       });
       showOk(state.status, correcting ? `Trial ${n} corrected; the earlier record is kept.` : `Trial ${n} recorded.`);
-      await showAssessment(state, assessment.id);
+      await openAssessment(state, assessment.id);
     } catch (err) {
       showError(state.status, err);
     }
@@ -219,13 +242,14 @@ function trialForm(state, assessment, trial, { correcting = false } = {}) {
 function presentationBlock(state, aid, trial, word, onLeg, changed) {
   const n = trial.index;
   const prefix = `t${n}-${word}`;
-  const info = h('p', { class: 'st-export-info', id: `${prefix}-export-info` }, 'Not on the leg yet.');
+  const info = h('p', { class: 'trial-export-info', id: `${prefix}-export-info` }, 'Not on the leg yet.');
   const exportButton = h('button', { type: 'button', id: `${prefix}-export` }, `Put the ${word} on the leg`);
   const name = `trial-${n}-${word}`;
   const show = (latest) => {
     const at = trial[word]?.exported_utc;
-    if (!at) fill(info, 'Not on the leg yet.');
-    else if (latest === word || (!latest && at >= (trial[word === 'first' ? 'second' : 'first']?.exported_utc || ''))) fill(info, 'On the leg now as ', h('code', {}, name), ` since ${when(at)}.`);
+    const standing = legStanding(trial, word, latest);
+    if (standing === 'not yet') fill(info, 'Not on the leg yet.');
+    else if (standing === 'now') fill(info, 'On the leg now as ', h('code', {}, name), ` since ${when(at)}.`);
     else fill(info, 'Tried (was on the leg as ', h('code', {}, name), ` at ${when(at)}).`);
   };
   exportButton.addEventListener('click', async () => {
@@ -243,9 +267,9 @@ function presentationBlock(state, aid, trial, word, onLeg, changed) {
   const sts = stopwatch({ id: `${prefix}-sts`, label: 'Five-times sit-to-stand', context });
   const walk = stopwatch({ id: `${prefix}-walk`, label: 'Timed walk', context });
   const notes = limitText(h('textarea', { rows: 2 }), 'trial.observations');
-  const element = h('section', { class: 'st-condition', 'aria-labelledby': `${prefix}-title`, dataset: { presentation: word } },
+  const element = h('section', { class: 'condition', 'aria-labelledby': `${prefix}-title`, dataset: { presentation: word } },
     h('h3', { id: `${prefix}-title` }, capital(word)),
-    h('div', { class: 'st-export-row' }, exportButton, info),
+    h('div', { class: 'export-row' }, exportButton, info),
     sts.element, walk.element,
     field(`${prefix}-notes`, `Observations`, notes, null));
   notes.setAttribute('aria-label', `Observations, ${context}`);
@@ -272,7 +296,7 @@ async function doAbandon(state, aid) {
   try {
     await api.abandonAssessment(state.id, aid);
     showOk(state.status, 'Comparison abandoned. It is kept in the records.');
-    await renderAssessment(state.root, { id: state.id });
+    await start(state);
   } catch (err) {
     showError(state.status, err);
   }
@@ -282,20 +306,21 @@ async function doReveal(state, aid) {
   try {
     const revealed = await api.reveal(state.id, aid);
     showOk(state.status, 'Revealed.');
-    showSummary(state, revealed);
+    show(state, { kind: 'summary', assessment: revealed });
   } catch (err) {
     showError(state.status, err);
   }
 }
 
-function showSummary(state, assessment) {
-  fill(state.body,
-    h('section', { class: 'st-card', id: 'assessment-summary', 'aria-labelledby': 'summary-title' },
+function summaryScreen(state, assessment) {
+  return [
+    h('section', { class: 'panel', id: 'assessment-summary', 'aria-labelledby': 'summary-title' },
       h('h2', { id: 'summary-title' }, `Revealed: ${assessment.profile_a} (A) against ${assessment.profile_b} (B)`),
       summaryTable(assessment)),
-    h('section', { class: 'st-card', 'aria-labelledby': 'order-title' },
+    h('section', { class: 'panel', 'aria-labelledby': 'order-title' },
       h('h2', { id: 'order-title' }, 'What each trial presented'),
       orderTable(assessment)),
-    h('p', {}, h('button', { type: 'button', id: 'new-assessment', onclick: () => renderAssessment(state.root, { id: state.id }) }, 'Start another comparison'),
-      ' ', link(`/patients/${state.id}/report`, 'Session report')));
+    h('p', {}, h('button', { type: 'button', id: 'new-assessment', onclick: () => { showOk(state.status, ''); start(state); } }, 'Start another comparison'),
+      ' ', link(`/patients/${state.id}/report`, 'Session report')),
+  ];
 }

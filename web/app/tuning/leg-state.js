@@ -2,9 +2,9 @@
 // leg (a revision with its checksum, or a blinded trial condition), whether the current revision
 // is generated but not on the leg, and the one action that puts it there. The service is the one
 // source of this state; every export, generate and trial refreshes it.
-import { legState } from './endpoints.js';
-import { h } from './ui.js';
-import { when, whenShort } from './format.js';
+import { legState } from '../endpoints.js';
+import { h } from '../ui.js';
+import { when, whenShort } from '../format.js';
 
 export function crcText(crc) {
   if (typeof crc === 'number') return `0x${crc.toString(16).toUpperCase().padStart(8, '0')}`;

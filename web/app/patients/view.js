@@ -1,75 +1,71 @@
 // Patients: the clinic's list, a new patient (name or initials, body mass, side, notes), and one
 // patient's page with the sessions (date, clinician) and the ways into tuning, history, the
-// report and the blinded assessment.
-import * as api from './endpoints.js';
+// report and the blinded assessment. Each screen is drawn by one render function from its state
+// (renderList, renderPatient); the handlers change the records, read them again and render.
+import * as api from '../endpoints.js';
 
-import { h, fill, field, statusLine, showError, showOk } from './sessions-util.js';
-import { link } from './sessions-nav.js';
-import { registerView } from './router.js';
-import { limitText } from './text-rules.js';
-import { when, todayIso } from './format.js';
+import { h, fill, field, statusLine, showError, showOk, link, readOrShow } from '../ui.js';
+import { registerView } from '../router.js';
+import { limitText } from '../text-rules.js';
+import { when, todayIso } from '../format.js';
+import { SIDES, sideText, clinicList, correction } from './model.js';
 
 registerView({
   path: '/patients',
   title: 'Patients',
   nav: { label: 'Patients', href: '#/patients', order: 5 },
-  mount: (section) => { renderPatientList(section); },
+  mount: (section) => { loadList(listState(section)); },
 });
 
 registerView({
   path: '/patients/:id',
   title: 'Patient',
-  mount: (section, params) => { renderPatient(section, params); },
+  mount: (section, params) => { loadPatient(patientState(section, params.id)); },
 });
 
-const SIDES = [['unspecified', 'Not given'], ['left', 'Left'], ['right', 'Right']];
+// ---- the clinic list ----------------------------------------------------------------------
 
-export async function renderPatientList(root) {
+/// The list's state: the patients once read (null before), the new-patient form and the status
+/// line, both kept across renders (what is typed stays).
+function listState(root) {
   const status = statusLine('patients-status');
-  const tableSlot = h('div', { class: 'st-table-wrap' });
-  fill(root, h('div', { class: 'st-view', 'aria-labelledby': 'patients-title' },
-    h('h1', { id: 'patients-title' }, 'Patients'),
-    h('div', { class: 'st-columns' },
-      h('div', { class: 'st-col-main' }, h('h2', {}, 'Clinic list'), tableSlot),
-      h('div', { class: 'st-col-side' }, newPatientForm(status), status))));
-  await refreshList(tableSlot, status);
+  return { root, status, form: newPatientForm(status), patients: null };
 }
 
-async function refreshList(slot, status) {
-  try {
-    const { patients } = await api.listPatients();
-    const active = patients.filter((pt) => !pt.archived);
-    const archived = patients.filter((pt) => pt.archived);
-    fill(slot, active.length ? patientTable(active, 'patient-table')
-      : h('p', { class: 'st-empty' }, archived.length ? 'Every patient is archived.' : 'No patients yet. Create the first one with the form.'),
-    archived.length ? h('details', { class: 'st-archived', id: 'archived-patients' },
-      h('summary', {}, `Archived patients (${archived.length})`),
-      patientTable(archived, 'archived-table')) : null);
-  } catch (err) {
-    showError(status, err);
-  }
+async function loadList(state) {
+  renderList(state);
+  state.patients = (await readOrShow(state.status, api.listPatients()))?.patients ?? null;
+  renderList(state);
+}
+
+function renderList(state) {
+  const list = state.patients && clinicList(state.patients);
+  fill(state.root, h('div', { class: 'page', 'aria-labelledby': 'patients-title' },
+    h('h1', { id: 'patients-title' }, 'Patients'),
+    h('div', { class: 'columns' },
+      h('div', { class: 'col-main' }, h('h2', {}, 'Clinic list'), h('div', { class: 'table-wrap' }, list ? [
+        list.empty ? h('p', { class: 'muted' }, list.empty) : patientTable(list.active, 'patient-table'),
+        list.archived.length ? h('details', { class: 'archived', id: 'archived-patients' },
+          h('summary', {}, `Archived patients (${list.archived.length})`),
+          patientTable(list.archived, 'archived-table')) : null] : null)),
+      h('div', { class: 'col-side' }, state.form, state.status))));
 }
 
 function patientTable(patients, id) {
-  return h('table', { class: 'st-table', id },
+  return h('table', { class: 'table', id },
     h('caption', { class: 'visually-hidden' }, 'Patients of this clinic'),
     h('thead', {}, h('tr', {},
-      h('th', { scope: 'col' }, 'Name'), h('th', { scope: 'col', class: 'st-num' }, 'Body mass'),
-      h('th', { scope: 'col' }, 'Side'), h('th', { scope: 'col', class: 'st-num' }, 'Iterations'),
+      h('th', { scope: 'col' }, 'Name'), h('th', { scope: 'col', class: 'num' }, 'Body mass'),
+      h('th', { scope: 'col' }, 'Side'), h('th', { scope: 'col', class: 'num' }, 'Iterations'),
       h('th', { scope: 'col' }, 'Last export'),
       h('th', { scope: 'col' }, h('span', { class: 'visually-hidden' }, 'Actions')))),
     h('tbody', {}, patients.map((pt) => h('tr', { dataset: { patientId: pt.id } },
       h('th', { scope: 'row' }, pt.name),
-      h('td', { class: 'st-num' }, `${pt.mass_kg} kg`),
+      h('td', { class: 'num' }, `${pt.mass_kg} kg`),
       h('td', {}, sideText(pt.side)),
-      h('td', { class: 'st-num' }, String(pt.iterations ?? 0)),
+      h('td', { class: 'num' }, String(pt.iterations ?? 0)),
       h('td', {}, pt.last_export ? when(pt.last_export.created_utc) : '—'),
       h('td', {}, link(`/patients/${pt.id}`, 'Open', { 'aria-label': `Open ${pt.name}` }))))));
-}
-
-function sideText(side) {
-  const found = SIDES.find(([value]) => value === side);
-  return found ? found[1] : (side || '—');
 }
 
 /// The record's controls (name, body mass, side, notes), empty for a new patient or holding
@@ -86,7 +82,7 @@ function patientControls(patient = null) {
 /// or the tuning screen when the form is on the tuning screen's patient picker).
 export function newPatientForm(status, opened = (created) => { location.hash = `#/patients/${created.id}`; }) {
   const { name, mass, side, notes } = patientControls();
-  const form = h('form', { class: 'st-card st-form', id: 'new-patient', 'aria-labelledby': 'new-patient-title' },
+  const form = h('form', { class: 'panel form', id: 'new-patient', 'aria-labelledby': 'new-patient-title' },
     h('h2', { id: 'new-patient-title' }, 'New patient'),
     field('patient-name', 'Name or initials', name, 'Initials are enough; this stays on this computer.'),
     field('patient-mass', 'Body mass (kg)', mass, 'Torques are scaled by it.'),
@@ -112,9 +108,10 @@ export function newPatientForm(status, opened = (created) => { location.hash = `
 
 /// Corrects the record (a typo in the mass scales every exported torque): only the fields changed
 /// are sent, and a new mass is confirmed first, since the next export changes the leg's torques.
-function editPatientForm(patient, status, reload) {
+function editPatientForm(state) {
+  const { patient, status } = state;
   const { name, mass, side, notes } = patientControls(patient);
-  const form = h('form', { class: 'st-card st-form', id: 'edit-patient', 'aria-labelledby': 'edit-patient-title' },
+  const form = h('form', { class: 'panel form', id: 'edit-patient', 'aria-labelledby': 'edit-patient-title' },
     h('h2', { id: 'edit-patient-title' }, 'Correct the record'),
     field('edit-name', 'Name or initials', name),
     field('edit-mass', 'Body mass (kg)', mass, 'A new mass scales every torque of the next export.'),
@@ -123,18 +120,14 @@ function editPatientForm(patient, status, reload) {
     h('button', { type: 'submit' }, 'Save changes'));
   form.addEventListener('submit', async (event) => {
     event.preventDefault();
-    const body = {};
-    if (name.value.trim() !== patient.name) body.name = name.value.trim();
-    if (Number(mass.value) !== patient.mass_kg) body.mass_kg = Number(mass.value);
-    if (side.value !== patient.side) body.side = side.value;
-    if (notes.value !== (patient.notes || '')) body.notes = notes.value;
+    const body = correction(patient, { name: name.value, mass_kg: mass.value, side: side.value, notes: notes.value });
     if (!Object.keys(body).length) return showOk(status, 'Nothing changed.');
     if (body.mass_kg !== undefined &&
         !confirm(`Change the body mass from ${patient.mass_kg} kg to ${body.mass_kg} kg? The next export scales every torque of the leg to the new mass.`)) return;
     try {
       const updated = await api.updatePatient(patient.id, body);
-      await reload();
-      showOk(document.getElementById('patient-status'), ['Saved.', ...(updated.warnings || [])].join(' '));
+      await loadPatient(state);
+      showOk(status, ['Saved.', ...(updated.warnings || [])].join(' '));
     } catch (err) {
       showError(status, err);
     }
@@ -143,39 +136,59 @@ function editPatientForm(patient, status, reload) {
 }
 
 /// Archiving takes the patient out of the clinic list and keeps every record; it can be undone.
-function archiveForm(patient, status, reload) {
+function archiveForm(state) {
+  const { patient, status } = state;
   const archiving = !patient.archived;
   const button = h('button', { type: 'button', id: 'archive-patient' }, archiving ? 'Archive patient' : 'Restore patient');
   button.addEventListener('click', async () => {
     if (archiving && !confirm(`Archive ${patient.name}? The records are kept, and the patient leaves the clinic list until restored.`)) return;
     try {
       await api.updatePatient(patient.id, { archived: archiving });
-      await reload();
-      showOk(document.getElementById('patient-status'), archiving ? 'Archived: every record is kept.' : 'Restored to the clinic list.');
+      await loadPatient(state);
+      showOk(status, archiving ? 'Archived: every record is kept.' : 'Restored to the clinic list.');
     } catch (err) {
       showError(status, err);
     }
   });
-  return h('div', { class: 'st-card' }, h('h2', {}, archiving ? 'Archive' : 'Archived'),
-    h('p', { class: 'st-hint' }, archiving ? 'No longer seen? Archive keeps every record out of the clinic list.'
+  return h('div', { class: 'panel' }, h('h2', {}, archiving ? 'Archive' : 'Archived'),
+    h('p', { class: 'hint' }, archiving ? 'No longer seen? Archive keeps every record out of the clinic list.'
       : `Archived ${when(patient.archived_utc)}; its records are kept.`), button);
 }
 
-export async function renderPatient(root, { id }) {
-  const status = statusLine('patient-status');
-  fill(root, h('p', {}, 'Loading patient…'));
-  let patient;
+// ---- one patient ---------------------------------------------------------------------------
+
+/// The patient page's state: the record and its sessions once read (null before) and the status
+/// line, kept across renders; the forms are made at each read of the record (they hold its values).
+function patientState(root, id) {
+  return { root, id, status: statusLine('patient-status'), patient: null, sessions: null, forms: [] };
+}
+
+async function loadPatient(state) {
+  if (!state.patient) fill(state.root, h('p', {}, 'Loading patient…'));
   try {
-    patient = await api.getPatient(id);
+    state.patient = await api.getPatient(state.id);
   } catch (err) {
-    fill(root, h('div', { class: 'st-view' }, h('h1', {}, 'Patient'), status));
-    showError(status, err);
+    fill(state.root, h('div', { class: 'page' }, h('h1', {}, 'Patient'), state.status));
+    showError(state.status, err);
     return;
   }
-  const sessionsSlot = h('div', { class: 'st-table-wrap' });
-  fill(root, h('div', { class: 'st-view', 'aria-labelledby': 'patient-title' },
-    h('p', { class: 'st-crumbs' }, link('/patients', '← All patients')),
-    h('h1', { id: 'patient-title' }, patient.name, patient.archived ? h('span', { class: 'st-tag', id: 'archived-tag', style: { marginLeft: '0.5em' } }, 'archived') : null),
+  state.forms = [newSessionForm(state), editPatientForm(state), archiveForm(state)];
+  renderPatient(state);
+  await loadSessions(state);
+}
+
+async function loadSessions(state) {
+  const answer = await readOrShow(state.status, api.listSessions(state.id));
+  if (!answer) return;
+  state.sessions = answer.sessions;
+  renderPatient(state);
+}
+
+function renderPatient(state) {
+  const { id, patient, sessions } = state;
+  fill(state.root, h('div', { class: 'page', 'aria-labelledby': 'patient-title' },
+    h('p', { class: 'crumbs' }, link('/patients', '← All patients')),
+    h('h1', { id: 'patient-title' }, patient.name, patient.archived ? h('span', { class: 'badge info', id: 'archived-tag', style: { marginLeft: '0.5em' } }, 'archived') : null),
     h('dl', { class: 'st-facts' },
       h('dt', {}, 'Body mass'), h('dd', {}, `${patient.mass_kg} kg`),
       h('dt', {}, 'Side'), h('dd', {}, sideText(patient.side)),
@@ -183,44 +196,33 @@ export async function renderPatient(root, { id }) {
       h('dt', {}, 'Iterations'), h('dd', {}, String(patient.iterations ?? 0)),
       h('dt', {}, 'Last export'), h('dd', {}, patient.last_export
         ? `${when(patient.last_export.created_utc)} · CRC-32 ${patient.last_export.crc32}` : 'never')),
-    h('nav', { class: 'st-actions', 'aria-label': 'Patient views' },
+    h('nav', { class: 'link-bar', 'aria-label': 'Patient views' },
       link(`/tune/${id}`, 'Tune the leg', { class: 'button primary' }),
       link(`/patients/${id}/history`, 'History and comparison', { class: 'button' }),
       link(`/patients/${id}/assessment`, 'Blinded A/B assessment', { class: 'button' }),
       link(`/patients/${id}/report`, 'Session report', { class: 'button' })),
-    h('div', { class: 'st-columns' },
-      h('div', { class: 'st-col-main' }, h('h2', {}, 'Sessions'), sessionsSlot),
-      h('div', { class: 'st-col-side' }, newSessionForm(id, sessionsSlot, status),
-        editPatientForm(patient, status, () => renderPatient(root, { id })),
-        archiveForm(patient, status, () => renderPatient(root, { id })), status))));
-  await refreshSessions(id, sessionsSlot, status);
-}
-
-async function refreshSessions(id, slot, status) {
-  try {
-    const { sessions } = await api.listSessions(id);
-    fill(slot, sessions.length ? sessionTable(sessions)
-      : h('p', { class: 'st-empty' }, 'No session recorded yet.'));
-  } catch (err) {
-    showError(status, err);
-  }
+    h('div', { class: 'columns' },
+      h('div', { class: 'col-main' }, h('h2', {}, 'Sessions'), h('div', { class: 'table-wrap' },
+        sessions === null ? null
+          : sessions.length ? sessionTable(sessions) : h('p', { class: 'muted' }, 'No session recorded yet.'))),
+      h('div', { class: 'col-side' }, state.forms, state.status))));
 }
 
 function sessionTable(sessions) {
-  return h('table', { class: 'st-table', id: 'session-table' },
+  return h('table', { class: 'table', id: 'session-table' },
     h('caption', { class: 'visually-hidden' }, 'Sessions of this patient'),
     h('thead', {}, h('tr', {},
       h('th', { scope: 'col' }, 'Date'), h('th', { scope: 'col' }, 'Clinician'),
-      h('th', { scope: 'col', class: 'st-num' }, 'Iterations'))),
+      h('th', { scope: 'col', class: 'num' }, 'Iterations'))),
     h('tbody', {}, sessions.map((s) => h('tr', {},
       h('td', {}, s.date), h('td', {}, s.clinician || '—'),
-      h('td', { class: 'st-num' }, String(s.iterations ?? 0))))));
+      h('td', { class: 'num' }, String(s.iterations ?? 0))))));
 }
 
-function newSessionForm(id, slot, status) {
+function newSessionForm(state) {
   const date = h('input', { type: 'date', name: 'date', required: true, value: todayIso() });
   const clinician = limitText(h('input', { type: 'text', name: 'clinician', required: true }), 'session.clinician');
-  const form = h('form', { class: 'st-card st-form', id: 'new-session', 'aria-labelledby': 'new-session-title' },
+  const form = h('form', { class: 'panel form', id: 'new-session', 'aria-labelledby': 'new-session-title' },
     h('h2', { id: 'new-session-title' }, 'Start a session'),
     field('session-date', 'Date', date),
     field('session-clinician', 'Clinician', clinician),
@@ -228,12 +230,12 @@ function newSessionForm(id, slot, status) {
   form.addEventListener('submit', async (event) => {
     event.preventDefault();
     try {
-      await api.createSession(id, { date: date.value, clinician: clinician.value.trim() });
-      showOk(status, `Session of ${date.value} started.`);
+      await api.createSession(state.id, { date: date.value, clinician: clinician.value.trim() });
+      showOk(state.status, `Session of ${date.value} started.`);
       clinician.value = '';
-      await refreshSessions(id, slot, status);
+      await loadSessions(state);
     } catch (err) {
-      showError(status, err);
+      showError(state.status, err);
     }
   });
   return form;

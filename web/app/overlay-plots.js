@@ -3,7 +3,7 @@
 // stand-to-sit knee torque), and the ankle torque per incline as small multiples. Drawn with the
 // shell's linePlot (uPlot), so axes, units and colours match the tuning screen.
 import { linePlot, sharedRange } from './plots.js';
-import { h } from './sessions-util.js';
+import { h } from './ui.js';
 import { styleKey } from './series-styles.js';
 import { inclineText } from './format.js';
 
@@ -31,14 +31,14 @@ function sitStand(plots, activity) {
 /** A legend drawn once for a group of figures (the printed report has no live legends), each key
  * drawn as its line is (colour, dash, marker). */
 export function legendKey(models) {
-  return h('p', { class: 'st-legend-key' }, models.map((m) => styleKey(m, m.label)));
+  return h('p', { class: 'legend-row' }, models.map((m) => styleKey(m, m.label)));
 }
 
 /**
  * models: [{label, plots, colour, dash}] (first is drawn first). Fills `container` with one chart
  * per figure; returns a function destroying the charts.
  */
-export function overlayFigures(container, models, { className = 'st-figure', legend = true } = {}) {
+export function overlayFigures(container, models, { className = 'chart', legend = true } = {}) {
   const charts = [];
   const phase = models[0].plots.phase_pct;
   for (const fig of FIGURES) {
@@ -62,8 +62,8 @@ export function inclineMultiples(container, baseline, tuned) {
   const yRange = sharedRange(tasks.flatMap((t) => [t.ankle.torque_Nm_per_kg, baseOf(t)?.ankle.torque_Nm_per_kg]));
   for (const task of tasks) {
     const base = baseOf(task);
-    const box = h('div', { class: 'plot st-multiple-plot' });
-    container.append(h('figure', { class: 'st-multiple', dataset: { incline: task.incline_deg } },
+    const box = h('div', { class: 'plot incline-multiple-plot' });
+    container.append(h('figure', { class: 'incline-multiple', dataset: { incline: task.incline_deg } },
       h('figcaption', {}, inclineText(task.incline_deg)), box));
     charts.push(linePlot(box, {
       x: tuned.plots.phase_pct, xLabel: 'Cycle (%)', yLabel: 'N·m/kg', compact: true, legend: false, yRange,

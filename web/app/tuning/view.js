@@ -1,11 +1,10 @@
 // The tuning views: #/tune picks a patient (with a minimal new-patient form for a fresh database),
 // #/tune/{id} is that patient's tuning screen (tuning/screen.js and the parts beside it).
-import { api } from './api.js';
-import { registerView, go } from './router.js';
-import { h, errorText } from './ui.js';
-import { TuningScreen } from './tuning/screen.js';
-import { newPatientForm } from './patients.js';
-import { statusLine } from './sessions-util.js';
+import { api } from '../api.js';
+import { registerView, go } from '../router.js';
+import { h, errorText, statusLine } from '../ui.js';
+import { TuningScreen } from './screen.js';
+import { newPatientForm } from '../patients/view.js';
 
 registerView({
   path: '/tune',

@@ -2,8 +2,8 @@
 // and the baseline run on the simulated Open-Source Leg (POST /api/patients/{id}/virtual-leg,
 // docs/api.md): the realized swing knee angle against the reference, toe clearance, the knee's
 // yield at loading, baseline against tuned, and the result in clinical words.
-import { virtualLeg } from './endpoints.js';
-import { h, errorText } from './ui.js';
+import { virtualLeg } from '../endpoints.js';
+import { h, errorText } from '../ui.js';
 
 const SVG = 'http://www.w3.org/2000/svg';
 

@@ -3,11 +3,9 @@
 // push-off change, the trajectories left out of each task's fit, and the knee's torque response to
 // a 5° deviation from the mean trajectory (baseline grey, tuned in colour), which is what the
 // stiffness parameter changes and the torque along the mean trajectory cannot show.
-import { h } from './ui.js';
-import { taskText } from './format.js';
-import { linePlot, baselineColour, tunedColour } from './plots.js';
-
-const fmt = (v, digits = 1) => (Number.isFinite(v) ? `${v >= 0 ? '+' : '−'}${Math.abs(v).toFixed(digits)}` : '–');
+import { h } from '../ui.js';
+import { taskText, signed } from '../format.js';
+import { linePlot, baselineColour, tunedColour } from '../plots.js';
 
 /// The realized figure shown beside each parameter's control, by parameter key: {text, moved}
 /// (moved: some realized figure is at least 0.05 away from zero).
@@ -16,12 +14,12 @@ export function realizedByParameter(realized) {
   const out = {};
   const entry = (values, text) => ({ text, moved: values.some((v) => Number.isFinite(v) && Math.abs(v) >= 0.05) });
   if (level) {
-    out.push_off_pct = entry([level.push_off_pct], `${fmt(level.push_off_pct)} % peak at level`);
+    out.push_off_pct = entry([level.push_off_pct], `${signed(level.push_off_pct, '%', 1)} peak at level`);
     const k = level.knee_stiffness_pct_at_stance_pct || {};
     out.stance_flexion_resistance_pct = entry([k['0'], k['10'], k['20'], k['30']],
-      `K ${fmt(k['0'])} / ${fmt(k['10'])} / ${fmt(k['20'])} / ${fmt(k['30'])} % at 0/10/20/30 % stance`);
+      `K ${['0', '10', '20', '30'].map((at) => signed(k[at], '', 1)).join(' / ')} % at 0/10/20/30 % stance`);
     out.swing_knee_flexion_deg = entry([level.swing_peak_flexion_change_deg],
-      `${fmt(level.swing_peak_flexion_change_deg)}° peak at level`);
+      `${signed(level.swing_peak_flexion_change_deg, 'deg', 1)} peak at level`);
   }
   for (const [key, d] of [['sit_to_stand_pct', realized?.sit_to_stand], ['stand_to_sit_pct', realized?.stand_to_sit]])
     if (d) {
@@ -29,7 +27,7 @@ export function realizedByParameter(realized) {
       const how = Number.isFinite(d.knee_stiffness_change_pct)
         ? ` (K changed ≤ ${d.knee_stiffness_change_pct.toFixed(1)} %, resting angle ≤ ${d.knee_equilibrium_change_deg.toFixed(1)}°)`
         : '';
-      out[key] = entry([d.peak_knee_torque_pct], `${fmt(d.peak_knee_torque_pct)} % peak${how}`);
+      out[key] = entry([d.peak_knee_torque_pct], `${signed(d.peak_knee_torque_pct, '%', 1)} peak${how}`);
     }
   return out;
 }
@@ -55,7 +53,7 @@ export function renderRealized(container, store, result) {
     return;
   }
   const rows = (realized.walking || []).map((w) =>
-    h('tr', {}, h('td', {}, taskText(w)), h('td', { class: 'num' }, `${fmt(w.push_off_pct)} %`)));
+    h('tr', {}, h('td', {}, taskText(w)), h('td', { class: 'num' }, signed(w.push_off_pct, '%', 1))));
   const leftOut = (result.left_out_trajectories || []).map((t) =>
     h('li', {}, `${t.joint} ${taskText(t)}: ${t.left_out.map((e) => e.subject).join(', ')} left out ` +
       `(${t.trajectories_kept} of ${t.trajectories_total} kept)`));

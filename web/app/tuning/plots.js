@@ -7,10 +7,10 @@
 //   impedance over stance      — stiffness, equilibrium, damping per incline for one joint;
 //   swing knee trajectory      — the knee's swing reference per incline;
 //   sit-stand knee torque      — sit-to-stand and stand-to-sit.
-import { h } from './ui.js';
-import { inclineText } from './format.js';
-import { linePlot, sharedRange } from './plots.js';
-import { baselineStyle, tunedStyle, inclineStyle, motionStyle, styleKey } from './series-styles.js';
+import { h } from '../ui.js';
+import { inclineText } from '../format.js';
+import { linePlot, sharedRange } from '../plots.js';
+import { baselineStyle, tunedStyle, inclineStyle, motionStyle, styleKey } from '../series-styles.js';
 
 const JOINTS = [
   ['ankle', 'Ankle'],
