@@ -28,7 +28,7 @@ export function captureToken() {
   history.replaceState(null, '', `${location.pathname}${location.search}#/`);
 }
 
-export function token() {
+function token() {
   return sessionStorage.getItem(TOKEN_KEY) || '';
 }
 

@@ -73,7 +73,7 @@ function unmountCurrent() {
   }
 }
 
-export function route() {
+function route() {
   const { path, query } = parseHash();
   const outlet = document.getElementById('view');
   if (path === '/' || path === '') {

@@ -100,7 +100,7 @@ export function loadScript(src, name, what) {
 
 /// At most this many notices at once, so they never stack over the plots: the oldest goes first
 /// (an information before an error).
-export const MAX_TOASTS = 3;
+const MAX_TOASTS = 3;
 
 /// A short notice at the bottom of the page; errors stay until dismissed (or, for "the service
 /// does not answer", until it answers again), others fade. The same message twice is one notice.

@@ -21,7 +21,7 @@ const readSkipped = (id) => {
 };
 
 /// The parameters a calibration covers: those with a HIGH and a LOW preset that the data can tune.
-export function calibratedParameters(table, presets, available) {
+function calibratedParameters(table, presets, available) {
   return table.filter((p) => available(p) && ['high', 'low'].every((level) => presetOf(presets, p.key, level)));
 }
 

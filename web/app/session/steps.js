@@ -3,7 +3,7 @@
 // read from the records (iterations, exports, calibration preferences, assessments), never kept
 // apart from them; only a skip is the page's own (kept per patient in this browser).
 
-export const STEPS = [
+const STEPS = [
   { id: 'baseline', label: 'Baseline walk', hint: 'Put the untuned model on the leg and let the patient walk.' },
   { id: 'calibrate', label: 'Calibrate', hint: 'Try each parameter\'s HIGH and LOW on the leg; record which the patient prefers.' },
   { id: 'walking', label: 'Iterate walking', hint: 'Adjust the walking parameters and try each change on the leg.' },
