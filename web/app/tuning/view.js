@@ -1,8 +1,8 @@
 // The tuning views: #/tune picks a patient (with a minimal new-patient form for a fresh database),
 // #/tune/{id} is that patient's tuning screen (tuning/screen.js and the parts beside it).
-import { api } from '../api.js';
+import { listPatients } from '../endpoints.js';
 import { registerView, go } from '../router.js';
-import { h, errorText, statusLine } from '../ui.js';
+import { h, fill, errorText, statusLine } from '../ui.js';
 import { TuningScreen } from './screen.js';
 import { newPatientForm } from '../patients/view.js';
 
@@ -22,26 +22,34 @@ registerView({
 
 // ---------------------------------------------------------------- patient picker
 
-function mountPicker(section) {
-  const box = h('div', { class: 'empty' }, h('h1', {}, 'Tuning'), h('p', {}, 'Loading patients…'));
-  section.append(box);
-  const last = localStorage.getItem('legtune.lastPatient');
+/// The last patient tuned in this browser, or the only one, opens at once; otherwise the picker
+/// lists the patients seen, with the new-patient form for a fresh database.
+async function mountPicker(section) {
   const status = statusLine('new-patient-status');
-  api
-    .get('/api/patients')
-    .then(({ patients: all = [] }) => {
-      const patients = all.filter((p) => !p.archived);
-      if (last && patients.some((p) => String(p.id) === last)) return go(`/tune/${last}`);
-      if (patients.length === 1) return go(`/tune/${patients[0].id}`);
-      box.replaceChildren(
-        h('h1', {}, 'Choose a patient to tune'),
-        patients.length
-          ? h('ul', {}, patients.map((p) => h('li', {}, h('a', { href: `#/tune/${p.id}` }, `${p.name} · ${p.mass_kg} kg`))))
-          : h('p', {}, 'No patients yet.'),
-        newPatientForm(status, (created) => go(`/tune/${created.id}`)), status,
-      );
-    })
-    .catch((error) => box.replaceChildren(h('p', { class: 'notice bad' }, errorText(error))));
+  const state = { root: h('div', { class: 'empty' }), status, form: newPatientForm(status, (created) => go(`/tune/${created.id}`)), patients: null, error: null };
+  section.append(state.root);
+  renderPicker(state);
+  try {
+    state.patients = ((await listPatients()).patients ?? []).filter((p) => !p.archived);
+  } catch (error) {
+    state.error = error;
+    return renderPicker(state);
+  }
+  const last = localStorage.getItem('legtune.lastPatient');
+  if (last && state.patients.some((p) => String(p.id) === last)) return go(`/tune/${last}`);
+  if (state.patients.length === 1) return go(`/tune/${state.patients[0].id}`);
+  renderPicker(state);
+}
+
+function renderPicker({ root, status, form, patients, error }) {
+  if (error) fill(root, h('p', { class: 'notice bad' }, errorText(error)));
+  else if (!patients) fill(root, h('h1', {}, 'Tuning'), h('p', {}, 'Loading patients…'));
+  else fill(root,
+    h('h1', {}, 'Choose a patient to tune'),
+    patients.length
+      ? h('ul', {}, patients.map((p) => h('li', {}, h('a', { href: `#/tune/${p.id}` }, `${p.name} · ${p.mass_kg} kg`))))
+      : h('p', {}, 'No patients yet.'),
+    form, status);
 }
 
 // ---------------------------------------------------------------- the tuning screen
