@@ -4,7 +4,7 @@ import { listPatients } from '../endpoints.js';
 import { registerView, go } from '../router.js';
 import { h, fill, errorText, statusLine } from '../ui.js';
 import { TuningScreen } from './screen.js';
-import { newPatientForm } from '../patients/view.js';
+import { newPatientForm } from '../patients/forms.js';
 
 registerView({
   path: '/tune',
