@@ -2,14 +2,14 @@
 // the tuning screen's patient picker (a fresh database has no patient to tune yet).
 import * as api from '../endpoints.js';
 import { h, field, showError, showOk } from '../ui.js';
-import { limitText } from '../text-rules.js';
+import { limitText, limitMass } from '../text-rules.js';
 import { SIDES } from './model.js';
 
 /// The record's controls (name, body mass, side, notes), empty for a new patient or holding
 /// `patient`'s values; the new-patient and the correction forms share them.
 export function patientControls(patient = null) {
   const name = limitText(h('input', { type: 'text', name: 'name', required: true, autocomplete: 'off', value: patient?.name ?? '' }), 'patient.name');
-  const mass = h('input', { type: 'number', name: 'mass_kg', required: true, step: '0.1', inputmode: 'decimal', value: patient ? String(patient.mass_kg) : '' });
+  const mass = limitMass(h('input', { type: 'number', name: 'mass_kg', required: true, step: '0.1', inputmode: 'decimal', value: patient ? String(patient.mass_kg) : '' }));
   const side = h('select', { name: 'side' }, SIDES.map(([v, t]) => h('option', { value: v, selected: v === patient?.side }, t)));
   const notes = limitText(h('textarea', { name: 'notes', rows: 3 }, patient?.notes || ''), 'patient.notes');
   return { name, mass, side, notes };
