@@ -6,7 +6,7 @@ import * as api from './endpoints.js';
 import { h, fill, field, statusLine, showError, showOk } from './sessions-util.js';
 import { link } from './sessions-nav.js';
 import { registerView } from './router.js';
-import { limitText, limitMass } from './text-rules.js';
+import { limitText, massHint } from './text-rules.js';
 import { when, todayIso } from './format.js';
 
 registerView({
@@ -76,7 +76,7 @@ function sideText(side) {
 /// `patient`'s values; the new-patient and the correction forms share them.
 function patientControls(patient = null) {
   const name = limitText(h('input', { type: 'text', name: 'name', required: true, autocomplete: 'off', value: patient?.name ?? '' }), 'patient.name');
-  const mass = limitMass(h('input', { type: 'number', name: 'mass_kg', required: true, step: '0.1', inputmode: 'decimal', value: patient ? String(patient.mass_kg) : '' }));
+  const mass = h('input', { type: 'number', name: 'mass_kg', required: true, step: '0.1', inputmode: 'decimal', value: patient ? String(patient.mass_kg) : '' });
   const side = h('select', { name: 'side' }, SIDES.map(([v, t]) => h('option', { value: v, selected: v === patient?.side }, t)));
   const notes = limitText(h('textarea', { name: 'notes', rows: 3 }, patient?.notes || ''), 'patient.notes');
   return { name, mass, side, notes };
@@ -89,7 +89,7 @@ export function newPatientForm(status, opened = (created) => { location.hash = `
   const form = h('form', { class: 'st-card st-form', id: 'new-patient', 'aria-labelledby': 'new-patient-title' },
     h('h2', { id: 'new-patient-title' }, 'New patient'),
     field('patient-name', 'Name or initials', name, 'Initials are enough; this stays on this computer.'),
-    field('patient-mass', 'Body mass (kg)', mass, 'Torques are scaled by it.'),
+    field('patient-mass', 'Body mass (kg)', mass, massHint('Torques are scaled by it.')),
     field('patient-side', 'Prosthesis side', side),
     field('patient-notes', 'Notes', notes),
     h('button', { type: 'submit', class: 'primary' }, 'Create patient'));
@@ -117,7 +117,7 @@ function editPatientForm(patient, status, reload) {
   const form = h('form', { class: 'st-card st-form', id: 'edit-patient', 'aria-labelledby': 'edit-patient-title' },
     h('h2', { id: 'edit-patient-title' }, 'Correct the record'),
     field('edit-name', 'Name or initials', name),
-    field('edit-mass', 'Body mass (kg)', mass, 'A new mass scales every torque of the next export.'),
+    field('edit-mass', 'Body mass (kg)', mass, massHint('A new mass scales every torque of the next export.')),
     field('edit-side', 'Prosthesis side', side),
     field('edit-notes', 'Notes', notes),
     h('button', { type: 'submit' }, 'Save changes'));

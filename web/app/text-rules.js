@@ -1,8 +1,9 @@
 // The library's rules for what a clinician types (GET /api/parameters): one text rule per
-// free-text field ("text_rules") and the patient's mass bounds ("patient_mass_kg"). Each input
-// takes the limit the service checks, so no limit is typed into the page. maxlength counts UTF-16
-// units, the service characters, so the page is never the looser of the two; control characters
-// are the service's to refuse (its answer names the field, the value and the rule).
+// free-text field ("text_rules") and the patient's mass bounds ("patient_mass_kg"). Each text
+// input takes the length the service checks, and the mass hint says its bounds, so no limit is
+// typed into the page. maxlength counts UTF-16 units, the service characters, so the page is
+// never the looser of the two; control characters are the service's to refuse (its answer names
+// the field, the value and the rule).
 import { parameters } from './endpoints.js';
 
 let table = null;
@@ -21,13 +22,15 @@ export function limitText(input, id) {
   return input;
 }
 
-/** A body-mass `input` with the controller's bounds (kg) once known. */
-export function limitMass(input) {
+/** A body-mass field's hint: `text`, then the controller's bounds once known ("… 20 to 250
+ *  kg."). The bounds are said, not enforced by the browser: the service refuses a mass outside
+ *  them with a sentence naming the bounds and the value entered. */
+export function massHint(text) {
+  const hint = document.createElement('span');
+  hint.textContent = text;
   load().then((p) => {
     const bounds = p.patient_mass_kg;
-    if (!bounds) return;
-    input.min = String(bounds.lower);
-    input.max = String(bounds.upper);
+    if (bounds) hint.textContent = `${text} ${bounds.lower} to ${bounds.upper} kg.`;
   });
-  return input;
+  return hint;
 }
