@@ -150,7 +150,7 @@ TEST_F(IkcSynthetic, CachedMeansAgreeWithTheDataLayerQueries) {
                 1e-12);
     }
   }
-  // One row recomputed from the data layer alone, following the definition.
+  // One row recomputed from the data layer alone, following the definition in docs/analysis.md.
   const IkcStudy study = run_ikc_study(*data_, means, settings);
   const IkcRow& row = study.rows[5 * 15 * 3 + 7 * 3 + 1];  // subject 5, task 7, knee
   ASSERT_EQ(row.subject, 5u);

@@ -129,7 +129,7 @@ TEST(VirtualLegStance, AStifferKneeYieldsLessUnderPlus20Load) {
 }
 
 TEST(VirtualLegStance, FlexionResistancePlus50ReducesTheYieldUnderPlus20Load) {
-  // The check, measured by the stance bench: stance flexion resistance +50 % (the
+  // The check, measured by the stance bench: stance flexion resistance +50 % (the
   // knee's minimum stiffness over weight acceptance, docs/tuning.md) makes the knee
   // yield less under the same +20 % load at every trained task. Measured 1.4-4.4 deg less
   // (docs/simulation.md); 1 deg is the margin that a parameter which did not resist would miss.
