@@ -28,9 +28,9 @@ struct JointLimits {
   /// |velocity| above this is a fault (no human joint turns at 1500 °/s ≈ 26 rad/s).
   double velocity_limit_rad_s = deg_to_rad(1500.0);
   // No clamp on θ_eq: the law is τ = −Kθ + P − Bθ̇ (P = Kθ_eq), and where a fit's K is small its
-  // θ_eq = P/K can lie far outside the range of motion while the torque is ordinary (the fitted
-  // sit-stand ankle: θ_eq ≈ −197° at K ≈ 0.1 N·m/(rad·kg)). Clamping θ_eq would change the torque;
-  // the torque limit is what bounds it.
+  // θ_eq = P/K can lie far outside the range of motion while the torque is ordinary (the fits'
+  // range rows keep θ_eq in each joint's range on their grid, docs/fitting.md, but a model is not
+  // required to). Clamping θ_eq would change the torque; the torque limit is what bounds it.
   /// Swing tracking: θ_d is followed as a stiff impedance (K_swing, B_swing), not a position loop,
   /// so every mode commands the same (K, B, θ_eq) triple the leg's impedance driver accepts.
   double swing_stiffness_Nm_per_rad = 150.0;

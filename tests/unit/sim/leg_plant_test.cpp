@@ -60,7 +60,7 @@ TEST(LegPlant, ReadsTheDocumentedFiguresAndReflectsTheRotorThroughTheTransmissio
   const LegPlant plant = LegPlant::open_source_leg();
   const DeviceFigures& f = plant.figures();
   EXPECT_EQ(f.name, "open_source_leg");
-  // docs/simulation.md's figures: armature = rotor inertia × ratio² ≈ 0.207 kg·m², damping ≈ 0.276 N·m·s/rad.
+  // docs/simulation.md: armature = rotor inertia × ratio² ≈ 0.207 kg·m², damping ≈ 0.276 N·m·s/rad.
   EXPECT_NEAR(f.drive[0].armature_kgm2(), 0.207, 0.001);
   EXPECT_NEAR(f.drive[0].damping_Nms_per_rad(), 0.276, 0.001);
   EXPECT_DOUBLE_EQ(f.drive[0].peak_torque_Nm, 145.0);
