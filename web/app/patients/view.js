@@ -6,7 +6,7 @@ import * as api from '../endpoints.js';
 
 import { h, fill, field, statusLine, showError, showOk, link, readOrShow } from '../ui.js';
 import { registerView } from '../router.js';
-import { limitText } from '../text-rules.js';
+import { limitText, massHint } from '../text-rules.js';
 import { when, todayIso } from '../format.js';
 import { sideText, clinicList, correction } from './model.js';
 import { patientControls, newPatientForm } from './forms.js';
@@ -77,7 +77,7 @@ function editPatientForm(state) {
   const form = h('form', { class: 'panel form', id: 'edit-patient', 'aria-labelledby': 'edit-patient-title' },
     h('h2', { id: 'edit-patient-title' }, 'Correct the record'),
     field('edit-name', 'Name or initials', name),
-    field('edit-mass', 'Body mass (kg)', mass, 'A new mass scales every torque of the next export.'),
+    field('edit-mass', 'Body mass (kg)', mass, massHint('A new mass scales every torque of the next export.')),
     field('edit-side', 'Prosthesis side', side),
     field('edit-notes', 'Notes', notes),
     h('button', { type: 'submit' }, 'Save changes'));
