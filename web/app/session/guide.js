@@ -1,4 +1,4 @@
-// The guided session on the tuning screen: the protocol's steps (session-steps.js) as a bar that
+// The guided session on the tuning screen: the protocol's steps (session/steps.js) as a bar that
 // shows where the session stands, with the one action each step needs and a skip; and the
 // calibration dialog, where one click tries a parameter's HIGH or LOW on the leg and one click
 // records which the patient preferred.
