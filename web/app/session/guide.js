@@ -1,12 +1,12 @@
-// The guided session on the tuning screen: the protocol's steps (session-steps.js) as a bar that
+// The guided session on the tuning screen: the protocol's steps (session/steps.js) as a bar that
 // shows where the session stands, with the one action each step needs and a skip; and the
 // calibration dialog, where one click tries a parameter's HIGH or LOW on the leg and one click
 // records which the patient preferred.
-import { h, errorText } from './ui.js';
-import { throttleLatest } from './api.js';
-import * as endpoints from './endpoints.js';
-import { sessionSteps, currentStep } from './session-steps.js';
-import { presetOf } from './preset-picker.js';
+import { h, errorText } from '../ui.js';
+import { throttleLatest } from '../api.js';
+import * as endpoints from '../endpoints.js';
+import { sessionSteps, currentStep } from './steps.js';
+import { presetOf } from '../tuning/preset-picker.js';
 
 // Reads of the records at most this often (a burst of events gives one read after it).
 const GUIDE_READ_INTERVAL_MS = 100;
@@ -21,7 +21,7 @@ const readSkipped = (id) => {
 };
 
 /// The parameters a calibration covers: those with a HIGH and a LOW preset that the data can tune.
-export function calibratedParameters(table, presets, available) {
+function calibratedParameters(table, presets, available) {
   return table.filter((p) => available(p) && ['high', 'low'].every((level) => presetOf(presets, p.key, level)));
 }
 
