@@ -5,7 +5,26 @@ import { request } from './api.js';
 const p = (id) => `/api/patients/${encodeURIComponent(id)}`;
 const a = (id, aid) => `${p(id)}/assessments/${encodeURIComponent(aid)}`;
 
-export const parameters = () => request('GET', '/api/parameters');
+let parameterTable = null;
+/** The parameter table, presets and rules (`GET /api/parameters`): fixed while the service runs,
+ *  so the page reads it once and every screen shares that one answer, frozen so none can change
+ *  it for the others. A failed read is not kept: the next call asks again. */
+export function parameters() {
+  parameterTable ??= request('GET', '/api/parameters').then(deepFreeze, (err) => {
+    parameterTable = null;
+    throw err;
+  });
+  return parameterTable;
+}
+
+function deepFreeze(value) {
+  if (value && typeof value === 'object' && !Object.isFrozen(value)) {
+    Object.freeze(value);
+    Object.values(value).forEach(deepFreeze);
+  }
+  return value;
+}
+
 export const baselinePlots = () => request('GET', '/api/plots/baseline');
 /** The service's state: fitting the baseline, ready, or failed (`GET /api/status`). */
 export const status = () => request('GET', '/api/status');

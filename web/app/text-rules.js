@@ -6,12 +6,9 @@
 // the field, the value and the rule).
 import { parameters } from './endpoints.js';
 
-let table = null;
-
-function load() {
-  table ??= parameters().catch(() => ({}));
-  return table;
-}
+/// The table (read once per page by endpoints.js), or nothing if it cannot be read: the inputs
+/// then keep no limit and the service still checks every one.
+const load = () => parameters().catch(() => ({}));
 
 /** `input` with the maxlength of the rule `id` ("patient.name", "profile.notes", …) once known. */
 export function limitText(input, id) {
