@@ -10,8 +10,8 @@
 
 namespace legtune::server {
 
-using nlohmann::json;
 using assess::Presentation;
+using nlohmann::json;
 
 namespace {
 
@@ -24,7 +24,9 @@ std::mutex& assessment_writes() {
   return mutex;
 }
 
-std::string name_of(Presentation p) { return std::string(presentation_name(p)); }
+std::string name_of(Presentation p) {
+  return std::string(presentation_name(p));
+}
 
 assess::OutcomeMeasures outcome_of(const json& m) {
   assess::OutcomeMeasures out;

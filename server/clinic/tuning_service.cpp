@@ -42,16 +42,15 @@ void check_revision(Clinic& clinic, std::optional<long long> revision, const Pat
                  to = tuning::value_of(tuning.recorded.parameters, info);
     if (from != to) changed[std::string(info.key)] = {{"from", from}, {"to", to}};
   }
-  throw_conflict(
-      {{"error", "Another screen recorded revision " + std::to_string(tuning.revision) +
-                     " meanwhile: nothing was recorded from this request."},
-       {"field", "revision"},
-       {"value", *revision},
-       {"current_revision", tuning.revision},
-       {"changes", changes},
-       {"changed", changed},
-       {"parameters", parameter_values_json(tuning.recorded.parameters)},
-       {"split_sit_stand", tuning.recorded.advanced.split_sit_stand}});
+  throw_conflict({{"error", "Another screen recorded revision " + std::to_string(tuning.revision) +
+                                " meanwhile: nothing was recorded from this request."},
+                  {"field", "revision"},
+                  {"value", *revision},
+                  {"current_revision", tuning.revision},
+                  {"changes", changes},
+                  {"changed", changed},
+                  {"parameters", parameter_values_json(tuning.recorded.parameters)},
+                  {"split_sit_stand", tuning.recorded.advanced.split_sit_stand}});
 }
 
 /// Refits the session to `parameters`; a parameter the data cannot tune (a sit-stand value on
@@ -75,8 +74,8 @@ bool repeats_recorded(const PatientTuning& tuning, const Change& change) {
 
 /// The recorded state of the patient now, with the fit of the last refit.
 TuningState recorded_state(Clinic& clinic, const PatientTuning& tuning, json fit) {
-  return {tuning.recorded, std::move(fit), plots_json(clinic, tuning.session), tuning.revision,
-          false, std::nullopt};
+  return {tuning.recorded, std::move(fit), plots_json(clinic, tuning.session),
+          tuning.revision, false,          std::nullopt};
 }
 
 /// The iteration `change` becomes. A recorded profile needs a name (profiles are validated when
@@ -89,7 +88,8 @@ IterationRecord next_iteration(Id patient, const PatientTuning& tuning, const Ch
   record.revision = tuning.revision + 1;
   record.kind = change.kind;
   record.profile = change.profile;
-  const bool named = change.kind == IterationKind::kProfile || change.kind == IterationKind::kPreset;
+  const bool named =
+      change.kind == IterationKind::kProfile || change.kind == IterationKind::kPreset;
   if (!named || record.profile.name.empty())
     record.profile.name = "revision " + std::to_string(record.revision);
   record.fit_json = fit.dump();
@@ -135,8 +135,12 @@ TuningState preview(Clinic& clinic, Id patient,
   std::lock_guard lock(tuning->mutex);
   const tuning::Profile profile = candidate(tuning->recorded);
   const tuning::Regeneration regen = apply_parameters(*tuning, profile.parameters);
-  return {profile, fit_json(tuning->session, regen), plots_json(clinic, tuning->session),
-          tuning->revision, false, std::nullopt};
+  return {profile,
+          fit_json(tuning->session, regen),
+          plots_json(clinic, tuning->session),
+          tuning->revision,
+          false,
+          std::nullopt};
 }
 
 void mark_preset(const tuning::TuningSession& session, const std::string& name, Change& change) {
@@ -150,12 +154,12 @@ void mark_preset(const tuning::TuningSession& session, const std::string& name, 
     tuning::value_of(alone, info) = wanted;
     if (sent == info.default_value && session.find_unfitted(alone)) continue;  // not available
     const std::string_view unit = info.unit == "deg" ? "°" : " %";
-    throw HttpError(422, {{"error", fmt::format("These values are not the preset {}: {} is {:g}{}, "
-                                                "the preset's is {:g}{}.",
-                                                preset->label, info.label, sent, unit, wanted,
-                                                unit)},
-                          {"field", "preset"},
-                          {"value", sent}});
+    throw HttpError(422,
+                    {{"error", fmt::format("These values are not the preset {}: {} is {:g}{}, "
+                                           "the preset's is {:g}{}.",
+                                           preset->label, info.label, sent, unit, wanted, unit)},
+                     {"field", "preset"},
+                     {"value", sent}});
   }
   change.kind = IterationKind::kPreset;
   change.profile.name = std::string(preset->name);

@@ -9,8 +9,8 @@
 
 namespace legtune::server {
 
-using nlohmann::json;
 using assess::Presentation;
+using nlohmann::json;
 
 namespace {
 
@@ -75,7 +75,9 @@ json assessment_json(const AssessmentRecord& a, const std::vector<ExportRecord>&
   return j;
 }
 
-Id assessment_id(const httplib::Request& req) { return path_integer(req, 2, "assessment_id"); }
+Id assessment_id(const httplib::Request& req) {
+  return path_integer(req, 2, "assessment_id");
+}
 
 template <class Body>
 TrialRequest<Body> trial_request(const httplib::Request& req, std::function<Body()> read_body) {
@@ -106,8 +108,7 @@ Presentation presentation_field(const httplib::Request& req) {
 json export_route(ApiContext& ctx, const httplib::Request& req) {
   const PatientRecord patient = require_patient(ctx, req);
   const TrialExport e = export_trial(
-      ctx, patient,
-      trial_request<Presentation>(req, [&req] { return presentation_field(req); }));
+      ctx, patient, trial_request<Presentation>(req, [&req] { return presentation_field(req); }));
   return {{"name", e.name}, {"path", e.record.path}, {"created_utc", e.record.created_utc}};
 }
 
@@ -135,10 +136,10 @@ TrialEntry trial_entry(const httplib::Request& req) {
   const auto presentation = presentation_of(preference);
   if (!presentation && preference != "none")
     throw_bad_request("preference", "preference must be first, second or none");
-  TrialEntry entry{presentation,
-                   {{"first", measures_from(body, "first")},
-                    {"second", measures_from(body, "second")}},
-                   false};
+  TrialEntry entry{
+      presentation,
+      {{"first", measures_from(body, "first")}, {"second", measures_from(body, "second")}},
+      false};
   entry.replace = bool_field(body, "replace").value_or(false);
   return entry;
 }
@@ -185,12 +186,10 @@ void register_assessment_routes(httplib::Server& http, ApiContext& ctx) {
             [&ctx](const auto& req, auto&) { return export_route(ctx, req); });
   post_json(http, base + "/([^/]+)/trials/([^/]+)",
             [&ctx](const auto& req, auto&) { return record_route(ctx, req); });
-  post_json(http, base + "/([^/]+)/abandon", [&ctx](const auto& req, auto&) {
-    return close_route(ctx, req, abandon_assessment);
-  });
-  post_json(http, base + "/([^/]+)/reveal", [&ctx](const auto& req, auto&) {
-    return close_route(ctx, req, reveal_assessment);
-  });
+  post_json(http, base + "/([^/]+)/abandon",
+            [&ctx](const auto& req, auto&) { return close_route(ctx, req, abandon_assessment); });
+  post_json(http, base + "/([^/]+)/reveal",
+            [&ctx](const auto& req, auto&) { return close_route(ctx, req, reveal_assessment); });
 }
 
 }  // namespace legtune::server

@@ -33,9 +33,8 @@ json leg_state(ApiContext& ctx, const PatientRecord& patient) {
         last.assessment_id ? ctx.db.assessment(patient.id, *last.assessment_id) : std::nullopt;
     on_leg = {{"kind", trial ? "trial" : "revision"},
               {"revision", trial ? json(nullptr) : json(last.revision)},
-              {"crc32", checksum_shown(last, assessment ? &*assessment : nullptr)
-                            ? json(last.crc32)
-                            : json(nullptr)},
+              {"crc32", checksum_shown(last, assessment ? &*assessment : nullptr) ? json(last.crc32)
+                                                                                  : json(nullptr)},
               {"exported_utc", last.created_utc},
               {"name", last.name},
               {"assessment_id", last.assessment_id ? json(*last.assessment_id) : json(nullptr)}};

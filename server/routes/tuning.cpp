@@ -36,11 +36,10 @@ json change_route(ApiContext& ctx, const httplib::Request& req,
   require_known_keys(body, keys);
   ctx.baseline.require_ready();
   const auto revision = integer_field(body, "revision", false);
-  return state_json(commit_change(ctx, patient.id, revision,
-                                  [&](const PatientTuning& tuning) {
-                                    return read_change(body, tuning);
-                                  }),
-                    true);
+  return state_json(
+      commit_change(ctx, patient.id, revision,
+                    [&](const PatientTuning& tuning) { return read_change(body, tuning); }),
+      true);
 }
 
 json preview_route(ApiContext& ctx, const httplib::Request& req) {
@@ -81,15 +80,15 @@ json save_profile_route(ApiContext& ctx, const httplib::Request& req, httplib::R
 
 void register_tuning_routes(httplib::Server& http, ApiContext& ctx) {
   post_json(http, R"(/api/patients/([^/]+)/generate)", [&ctx](const auto& req, auto&) {
-    return change_route(ctx, req, {"parameters", "split_sit_stand", "revision", "preset"},
-                        [](const json& body, const PatientTuning& tuning) {
-                          Change change{candidate_profile(tuning.recorded, body),
-                                        IterationKind::kGenerate, std::nullopt};
-                          if (const auto preset =
-                                  text_field(body, kProfileNameRule, false, "", "preset"))
-                            mark_preset(tuning.session, *preset, change);
-                          return change;
-                        });
+    return change_route(
+        ctx, req, {"parameters", "split_sit_stand", "revision", "preset"},
+        [](const json& body, const PatientTuning& tuning) {
+          Change change{candidate_profile(tuning.recorded, body), IterationKind::kGenerate,
+                        std::nullopt};
+          if (const auto preset = text_field(body, kProfileNameRule, false, "", "preset"))
+            mark_preset(tuning.session, *preset, change);
+          return change;
+        });
   });
   post_json(http, R"(/api/patients/([^/]+)/preview)",
             [&ctx](const auto& req, auto&) { return preview_route(ctx, req); });
