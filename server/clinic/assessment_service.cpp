@@ -180,12 +180,12 @@ TrialExport export_trial(Clinic& clinic, const PatientRecord& patient,
   const TrialRecord& trial = require_trial(a, request.index());
   require_open(a);
   const Presentation p = request.read_body();
-  const auto condition = trial.order[p == Presentation::kFirst ? 0 : 1];
-  const tuning::Profile& profile = condition == assess::Condition::kA ? a.a : a.b;
+  const bool is_a = trial.order[p == Presentation::kFirst ? 0 : 1] == assess::Condition::kA;
   clinic.baseline.require_ready();
   auto tuning = clinic.sessions.get(patient.id);
   std::lock_guard lock(tuning->mutex);
-  tuning->session.apply(profile.parameters);
+  // Created on data that could fit both conditions; a restart on other data may not (422).
+  apply_parameters(*tuning, (is_a ? a.a : a.b).parameters, is_a ? "profile_a." : "profile_b.");
   const std::string name = trial_name(trial.index, p);
   ExportRecord r = write_patient_package(clinic, patient, tuning->session, tuning->revision, name,
                                          "trial", a.id);

@@ -5,7 +5,7 @@
 #include <memory>
 #include <mutex>
 
-#include "clinic/tuning_json.hpp"
+#include "clinic/records_json.hpp"
 #include "http/http_error.hpp"
 #include "legtune/assess/plot_data.hpp"
 #include "legtune/control/controller_model.hpp"
@@ -51,17 +51,6 @@ void check_revision(Clinic& clinic, std::optional<long long> revision, const Pat
                   {"changed", changed},
                   {"parameters", parameter_values_json(tuning.recorded.parameters)},
                   {"split_sit_stand", tuning.recorded.advanced.split_sit_stand}});
-}
-
-/// Refits the session to `parameters`; a parameter the data cannot tune (a sit-stand value on
-/// walking-only data) is the client's mistake, answered 422 naming it, not a server error.
-tuning::Regeneration apply_parameters(PatientTuning& tuning,
-                                      const tuning::ClinicalParameters& parameters) {
-  try {
-    return tuning.session.apply(parameters);
-  } catch (const ViolationError& e) {  // typed: the session's one check, named as the request's
-    throw_violation(e.violation(), "parameters.");
-  }
 }
 
 /// A plain generate of the values already recorded (a second click, a second tab that sent the
@@ -118,6 +107,16 @@ TuningState commit(Clinic& clinic, Id patient, PatientTuning& tuning, const Chan
 }
 
 }  // namespace
+
+tuning::Regeneration apply_parameters(PatientTuning& tuning,
+                                      const tuning::ClinicalParameters& parameters,
+                                      std::string_view field_prefix) {
+  try {
+    return tuning.session.apply(parameters);
+  } catch (const ViolationError& e) {  // typed: the session's one check, named as the request's
+    throw_violation(e.violation(), field_prefix);
+  }
+}
 
 TuningState commit_change(Clinic& clinic, Id patient, std::optional<long long> client_revision,
                           const ChangeReader& read_change) {

@@ -66,6 +66,13 @@ ProfileRecord save_profile(Clinic& clinic, Id patient, const tuning::Profile& pr
 /// revision (a preview may have left other values applied), and tells the patient's other
 /// clients. The baseline must be ready.
 ExportRecord export_recorded(Clinic& clinic, const PatientRecord& patient);
+/// Refits the patient's session to `parameters` (the caller holds the patient's lock). A parameter
+/// the data cannot tune (a sit-stand value on walking-only data) is the client's mistake,
+/// answered 422 naming it under `field_prefix` (the request's "parameters.", an assessment's
+/// "profile_b."), not a server error.
+tuning::Regeneration apply_parameters(PatientTuning& tuning,
+                                      const tuning::ClinicalParameters& parameters,
+                                      std::string_view field_prefix = "parameters.");
 /// Writes the controller package of the session's current model, scaled to the patient's mass,
 /// into <export dir>/patient-<id>/ (atomically, by the io library) with `profile_name` in its
 /// manifest; records it. The caller holds the patient's lock.

@@ -1,5 +1,5 @@
 #include "clinic/blinding.hpp"
-#include "clinic/tuning_json.hpp"
+#include "clinic/records_json.hpp"
 #include "clinic/tuning_service.hpp"
 #include "http/request_json.hpp"
 #include "routes/routes.hpp"

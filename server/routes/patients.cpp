@@ -1,6 +1,6 @@
 #include <fmt/format.h>
 
-#include "clinic/tuning_json.hpp"
+#include "clinic/records_json.hpp"
 #include "http/http_error.hpp"
 #include "http/request_json.hpp"
 #include "legtune/control/controller_model.hpp"

@@ -1,4 +1,4 @@
-#include "clinic/tuning_json.hpp"
+#include "clinic/records_json.hpp"
 #include "legtune/core/clock.hpp"
 #include "routes/routes.hpp"
 

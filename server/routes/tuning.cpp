@@ -1,4 +1,4 @@
-#include "clinic/tuning_json.hpp"
+#include "clinic/records_json.hpp"
 #include "clinic/tuning_service.hpp"
 #include "http/request_json.hpp"
 #include "routes/parameter_request.hpp"

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <string>
 
-#include "clinic/tuning_json.hpp"
+#include "clinic/records_json.hpp"
 #include "fuzz_support.hpp"
 #include "http/http_error.hpp"
 #include "http/request_json.hpp"

@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
 #include <thread>
+#include <vector>
 
 #include "api_client.hpp"
 #include "legtune/tuning/presets.hpp"
@@ -273,11 +275,11 @@ TEST(ServerRecords, NoTrialIsStoredAfterTheRevealThatSummarisedWithoutIt) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(ServerRecords, AnAssessmentCannotHoldAPresetItsDataCannotRealise) {
-  const auto dir = fresh_dir("records-walking");
+/// Writes <dir>/walking.csv: the walking trials of two subjects of the synthetic population, data
+/// on which no sit-stand model piece can be fitted.
+std::string write_walking_only_data(const std::filesystem::path& dir) {
   const std::string full = (dir / "full.csv").string();
-  ASSERT_EQ(test::run_cli("data export-csv --out " + full).exit_code, 0);
-  // Walking trials of two subjects only: no sit-stand model piece can be fitted.
+  EXPECT_EQ(test::run_cli("data export-csv --out " + full).exit_code, 0);
   std::ifstream in(full);
   std::ofstream out(dir / "walking.csv");
   std::string line;
@@ -289,10 +291,14 @@ TEST(ServerRecords, AnAssessmentCannotHoldAPresetItsDataCannotRealise) {
     const auto second = line.find(',', first + 1);
     if (subject && line.compare(second + 1, 5, "walk,") == 0) out << line << '\n';
   }
-  out.close();
   std::filesystem::remove(full);
+  return (dir / "walking.csv").string();
+}
+
+TEST(ServerRecords, AnAssessmentCannotHoldAPresetItsDataCannotRealise) {
+  const auto dir = fresh_dir("records-walking");
   ServerOptions o = options_in(dir);
-  o.data = (dir / "walking.csv").string();
+  o.data = write_walking_only_data(dir);
   RunningServer server(o);
   Client c = server.client();
   const Id id = new_patient(c);
@@ -303,6 +309,42 @@ TEST(ServerRecords, AnAssessmentCannotHoldAPresetItsDataCannotRealise) {
   EXPECT_EQ(r.status, 422) << r.body.dump();
   EXPECT_EQ(r.body["field"].get<std::string>().rfind("profile_b.", 0), 0u) << r.body.dump();
   EXPECT_TRUE(c.get(patient_path(id, "/assessments")).body["assessments"].empty());
+  std::filesystem::remove_all(dir);
+}
+
+// An assessment created on data that fit both conditions, and the service restarted on data that
+// cannot fit one of them: that condition's trial export is the data's limit, a 422 naming the
+// profile's parameter, never a server error; the other condition still goes on the leg.
+TEST(ServerRecords, ATrialTheDataCannotRealiseAfterARestartIsRefusedNamingTheProfile) {
+  const auto dir = fresh_dir("records-restart");
+  Id id = 0, assessment = 0;
+  {
+    RunningServer full(options_in(dir));
+    Client c = full.client();
+    id = new_patient(c);
+    const Reply r =
+        c.post(patient_path(id, "/assessments"),
+               {{"profile_a", "baseline"}, {"profile_b", sit_stand_preset()}, {"trials", 1}});
+    ASSERT_EQ(r.status, 201) << r.body.dump();
+    assessment = r.body["id"].get<Id>();
+  }
+  ServerOptions o = options_in(dir);
+  o.data = write_walking_only_data(dir);
+  RunningServer walking(o);
+  Client c = walking.client();
+  const std::string trial =
+      patient_path(id, "/assessments/" + std::to_string(assessment) + "/trials/1/export");
+  std::vector<int> statuses;
+  for (const char* presentation : {"first", "second"}) {
+    const Reply r = c.post(trial, {{"presentation", presentation}});
+    statuses.push_back(r.status);
+    if (r.status != 200) {
+      EXPECT_EQ(r.status, 422) << r.body.dump();
+      EXPECT_EQ(r.body["field"].get<std::string>().rfind("profile_b.", 0), 0u) << r.body.dump();
+    }
+  }
+  std::sort(statuses.begin(), statuses.end());
+  EXPECT_EQ(statuses, (std::vector<int>{200, 422}));  // A (baseline) on the leg, B refused
   std::filesystem::remove_all(dir);
 }
 

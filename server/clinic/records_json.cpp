@@ -1,4 +1,4 @@
-#include "clinic/tuning_json.hpp"
+#include "clinic/records_json.hpp"
 
 #include "clinic/record_fields.hpp"
 #include "legtune/io/fit_json.hpp"
