@@ -62,12 +62,25 @@ std::string generate_token() {
   return token;
 }
 
+/// The clinic's notifier: a patient's events go to the patient's topic of the event hub.
+class HubNotifier final : public Notifier {
+ public:
+  explicit HubNotifier(EventHub& hub) : hub_(hub) {}
+  void tell(Id patient, const std::string& event, const nlohmann::json& data) override {
+    hub_.publish(patient_topic(patient), event, data);
+  }
+
+ private:
+  EventHub& hub_;
+};
+
 struct Server::Impl {
   ServerOptions options;
   ClinicDb db;
   Baseline baseline;
   PatientSessions sessions;
   EventHub hub;
+  HubNotifier notifier{hub};
   RequestPolicy policy;
   ApiContext ctx;
   GuardedServer http;
@@ -77,7 +90,7 @@ struct Server::Impl {
         db(resolved_db(options)),
         sessions(db, baseline, options.max_patient_sessions),
         policy(options.host, options.token),
-        ctx{{db, baseline, sessions, hub, resolved_export_dir(options, db.path())}, options},
+        ctx{{db, baseline, sessions, notifier, resolved_export_dir(options, db.path())}, hub, options},
         http(limits_of(options), options.max_body_bytes) {
     configure();
   }

@@ -4,7 +4,7 @@
 #include <random>
 
 #include "clinic/tuning_service.hpp"
-#include "http/http_error.hpp"
+#include "clinic/clinic_error.hpp"
 #include "legtune/core/clock.hpp"
 #include "legtune/package/json_input.hpp"
 
@@ -52,18 +52,16 @@ assess::TrialOutcome outcome_of(const TrialRecord& t) {
 TrialRecord& require_trial(AssessmentRecord& a, long long n) {
   for (TrialRecord& t : a.trials)
     if (t.index == n) return t;
-  throw_not_found("trial",
-                  "assessment " + std::to_string(a.id) + " has no trial " + std::to_string(n));
+  throw ClinicError(ClinicErrorKind::kNotFound,
+                "assessment " + std::to_string(a.id) + " has no trial " + std::to_string(n), "trial");
 }
 
 /// 409 once the assessment is revealed or abandoned: its trials are closed.
 void require_open(const AssessmentRecord& a) {
   if (!a.revealed_utc.empty())
-    throw_conflict({{"error", "The assessment has been revealed: its trials are closed."},
-                    {"field", "assessment_id"}});
+    throw ClinicError(ClinicErrorKind::kConflict, "The assessment has been revealed: its trials are closed.", "assessment_id");
   if (!a.abandoned_utc.empty())
-    throw_conflict({{"error", "The assessment was abandoned: its trials are closed."},
-                    {"field", "assessment_id"}});
+    throw ClinicError(ClinicErrorKind::kConflict, "The assessment was abandoned: its trials are closed.", "assessment_id");
 }
 
 /// 409 unless both presentations of the trial were put on the leg (a preference between two
@@ -74,11 +72,11 @@ void require_both_presented(const std::vector<ExportRecord>& exports, const Asse
   for (std::size_t p = 0; p < 2; ++p) {
     if (exported[p]) continue;
     const std::string name = name_of(kPresentations[p]);
-    throw_conflict({{"error", "Trial " + std::to_string(trial.index) + "'s " + name +
-                                  " condition has not been put on the leg yet: put it on the "
-                                  "leg and let the patient try it before recording the trial."},
-                    {"field", name},
-                    {"missing", name}});
+    throw ClinicError(ClinicErrorKind::kConflict,
+                  "Trial " + std::to_string(trial.index) + "'s " + name +
+                      " condition has not been put on the leg yet: put it on the leg and let the "
+                      "patient try it before recording the trial.",
+                  name, MissingPresentation{name});
   }
 }
 
@@ -86,11 +84,11 @@ void require_both_presented(const std::vector<ExportRecord>& exports, const Asse
 void keep_correction(TrialRecord& trial, bool replace) {
   if (trial.recorded_utc.empty()) return;
   if (!replace) {
-    throw_conflict({{"error", "Trial " + std::to_string(trial.index) +
-                                  " is already recorded. To correct it, send the corrected "
-                                  "values with replace: true; the earlier record is kept."},
-                    {"field", "replace"},
-                    {"recorded_utc", trial.recorded_utc}});
+    throw ClinicError(ClinicErrorKind::kConflict,
+                  "Trial " + std::to_string(trial.index) +
+                      " is already recorded. To correct it, send the corrected values with "
+                      "replace: true; the earlier record is kept.",
+                  "replace", AlreadyRecorded{trial.recorded_utc});
   }
   json corrections = corrections_of(trial);
   corrections.push_back({{"preference", preference_text(trial.preference)},
@@ -101,7 +99,7 @@ void keep_correction(TrialRecord& trial, bool replace) {
 }
 
 void publish(Clinic& clinic, Id patient, json event) {
-  clinic.hub.publish(patient_topic(patient), "assessment", std::move(event));
+  clinic.notifier.tell(patient, "assessment", std::move(event));
 }
 
 /// How an assessment is closed (abandoned or revealed): the other closing, which refuses it (409
@@ -119,7 +117,7 @@ AssessmentRecord close(Clinic& clinic, Id patient, Id assessment_id, const Closi
   std::lock_guard lock(assessment_writes());
   AssessmentRecord a = require_assessment(clinic, patient, assessment_id);
   if (!(a.*closing.refused_by).empty())
-    throw_conflict({{"error", closing.refusal}, {"field", "assessment_id"}});
+    throw ClinicError(ClinicErrorKind::kConflict, closing.refusal, "assessment_id");
   if ((a.*closing.stamp).empty()) {
     a.*closing.stamp = utc_now_iso8601();
     (clinic.db.*closing.record)(a.id, a.*closing.stamp);
@@ -144,7 +142,9 @@ json corrections_of(const TrialRecord& t) {
 
 AssessmentRecord require_assessment(Clinic& clinic, Id patient, Id assessment_id) {
   auto a = clinic.db.assessment(patient, assessment_id);
-  if (!a) throw_not_found("assessment_id", "no assessment " + std::to_string(assessment_id));
+  if (!a)
+    throw ClinicError(ClinicErrorKind::kNotFound, "no assessment " + std::to_string(assessment_id),
+                  "assessment_id");
   return *a;
 }
 
@@ -162,7 +162,7 @@ AssessmentRecord create_assessment(Clinic& clinic, Id patient, const std::string
   for (const auto& [profile, field] :
        {std::pair{&a.a, "profile_a."}, std::pair{&a.b, "profile_b."}}) {
     if (const auto unfitted = clinic.baseline.session().find_unfitted(profile->parameters))
-      throw_violation(*unfitted, field);
+      throw ClinicError::of(*unfitted, field);
   }
   const auto orders =
       assess::blinded_orders(static_cast<std::size_t>(trials), std::random_device{}());
@@ -188,8 +188,8 @@ TrialExport export_trial(Clinic& clinic, const PatientRecord& patient,
   apply_parameters(*tuning, (is_a ? a.a : a.b).parameters, is_a ? "profile_a." : "profile_b.");
   const std::string name = trial_name(trial.index, p);
   ExportRecord r = write_patient_package(clinic, patient, tuning->session, tuning->revision, name,
-                                         "trial", a.id);
-  clinic.hub.publish(patient_topic(patient.id), "export", {{"name", name}});
+                                         ExportKind::kTrial, a.id);
+  clinic.notifier.tell(patient.id, "export", {{"name", name}});
   return {name, std::move(r)};
 }
 
@@ -229,7 +229,7 @@ std::array<std::optional<std::string>, 2> presentation_exports(
     const std::vector<ExportRecord>& exports, Id id, int index) {
   std::array<std::optional<std::string>, 2> out;
   for (const ExportRecord& r : exports) {
-    if (r.kind != "trial" || r.assessment_id != id) continue;
+    if (r.kind != ExportKind::kTrial || r.assessment_id != id) continue;
     for (std::size_t p = 0; p < 2; ++p)
       if (r.name == trial_name(index, kPresentations[p])) out[p] = r.created_utc;
   }

@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-#include "http/http_error.hpp"
+#include "clinic/clinic_error.hpp"
 #include "legtune/assess/plot_data.hpp"
 #include "legtune/core/hash.hpp"
 #include "legtune/data/load.hpp"
@@ -103,9 +103,10 @@ void Baseline::require_ready() const {
   const State s = state();
   if (s == State::kReady) return;
   std::lock_guard lock(mutex_);
-  throw_unavailable(to_string(s), progress_,
-                    s == State::kFailed ? "the baseline model could not be prepared: " + message_
-                                        : "the baseline model is not ready yet (" + message_ + ")");
+  throw ClinicError(ClinicErrorKind::kUnavailable,
+                s == State::kFailed ? "the baseline model could not be prepared: " + message_
+                                    : "the baseline model is not ready yet (" + message_ + ")",
+                "", NotReady{std::string(to_string(s)), progress_});
 }
 
 }  // namespace legtune::server

@@ -37,7 +37,7 @@ class Baseline {
   State state() const { return state_.load(std::memory_order_acquire); }
   /// The /api/status object.
   nlohmann::json status_json() const;
-  /// Throws a 503 HttpError unless ready.
+  /// Throws an unavailable ClinicError (its state and progress) unless ready.
   void require_ready() const;
 
   // Only once ready:

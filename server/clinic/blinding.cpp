@@ -8,7 +8,7 @@ Disclosure disclosure(const AssessmentRecord& a) {
 }
 
 bool checksum_shown(const ExportRecord& r, const AssessmentRecord* assessment) {
-  if (r.kind != "trial") return true;
+  if (r.kind != ExportKind::kTrial) return true;
   return assessment != nullptr && assessment->id == r.assessment_id &&
          disclosure(*assessment).checksums;
 }

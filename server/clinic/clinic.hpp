@@ -4,10 +4,10 @@
 #include "clinic/baseline.hpp"
 #include "clinic/clinic_db.hpp"
 #include "clinic/patient_sessions.hpp"
-#include "http/event_hub.hpp"
+#include "clinic/notifier.hpp"
 
 // What the clinic's services work on: the records, the baseline, the patients' tuning sessions,
-// the event hub (a patient's other clients are told of every change) and where exports go.
+// the notifier (a patient's other clients are told of every change) and where exports go.
 
 namespace legtune::server {
 
@@ -15,7 +15,7 @@ struct Clinic {
   ClinicDb& db;
   Baseline& baseline;
   PatientSessions& sessions;
-  EventHub& hub;
+  Notifier& notifier;
   std::filesystem::path export_dir;
 };
 

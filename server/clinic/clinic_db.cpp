@@ -1,5 +1,6 @@
 #include "clinic/clinic_db.hpp"
 
+#include <array>
 #include <chrono>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
@@ -171,6 +172,9 @@ void read_column(const sql::Statement& q, int column, std::string& value) {
 void read_column(const sql::Statement& q, int column, std::optional<Id>& value) {
   value = q.optional_integer(column);
 }
+void read_column(const sql::Statement& q, int column, ExportKind& value) {
+  value = export_kind(q.text(column));
+}
 
 /// A row whose columns are the record's fields in order (clinic/record_fields.hpp).
 template <class Record, std::size_t N>
@@ -243,6 +247,24 @@ std::optional<Row> first(std::vector<Row> rows) {
 }
 
 }  // namespace
+
+/// The export kinds' words, each written once: the records store them, the API shows them.
+constexpr std::array<std::pair<ExportKind, std::string_view>, 2> kExportKindWords{{
+    {ExportKind::kExport, "export"},
+    {ExportKind::kTrial, "trial"},
+}};
+
+std::string_view to_string(ExportKind kind) {
+  for (const auto& [k, word] : kExportKindWords)
+    if (k == kind) return word;
+  throw Error("clinic records: an export kind without a word");
+}
+
+ExportKind export_kind(std::string_view word) {
+  for (const auto& [k, w] : kExportKindWords)
+    if (w == word) return k;
+  throw Error("clinic records: an export's kind is '" + std::string(word) + "', not export or trial");
+}
 
 std::string_view to_string(IterationKind kind) {
   switch (kind) {
@@ -512,7 +534,7 @@ void ClinicDb::add_export(Id patient_id, const ExportRecord& r) {
   write(
       "INSERT INTO exports (patient_id, revision, kind, name, path, crc32, created_utc, "
       "assessment_id) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
-      patient_id, r.revision, r.kind, r.name, r.path, r.crc32, r.created_utc, r.assessment_id);
+      patient_id, r.revision, to_string(r.kind), r.name, r.path, r.crc32, r.created_utc, r.assessment_id);
 }
 
 std::vector<ExportRecord> ClinicDb::exports(Id patient_id) {

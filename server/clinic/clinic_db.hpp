@@ -65,8 +65,16 @@ struct ProfileRecord {
   std::string created_utc;
 };
 
+/// An export of a recorded revision, or of a blinded trial's condition.
+enum class ExportKind { kExport, kTrial };
+/// The word the records and the API hold for it ("export", "trial").
+std::string_view to_string(ExportKind kind);
+/// The kind a stored word names, or an Error naming the word.
+ExportKind export_kind(std::string_view word);
+
 struct ExportRecord {
-  std::string path, crc32, created_utc, kind = "export";  ///< kind: "export" or "trial"
+  std::string path, crc32, created_utc;
+  ExportKind kind = ExportKind::kExport;
   int revision = 0;
   std::string name;                 ///< the manifest's profile name (neutral for a trial)
   std::optional<Id> assessment_id;  ///< the assessment of a trial export

@@ -18,7 +18,8 @@ namespace legtune::server {
 template <class Record>
 struct Field {
   std::string_view name;
-  std::variant<Id Record::*, int Record::*, std::string Record::*, std::optional<Id> Record::*>
+  std::variant<Id Record::*, int Record::*, std::string Record::*, std::optional<Id> Record::*,
+               ExportKind Record::*>
       member;
   bool shown = true;
 };
@@ -61,8 +62,11 @@ nlohmann::json fields_json(const Record& r, const std::array<Field<Record>, N>& 
     std::visit(
         [&](auto member) {
           const auto& value = r.*member;
-          if constexpr (std::is_same_v<std::decay_t<decltype(value)>, std::optional<Id>>)
+          using Value = std::decay_t<decltype(value)>;
+          if constexpr (std::is_same_v<Value, std::optional<Id>>)
             j[std::string(f.name)] = value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+          else if constexpr (std::is_same_v<Value, ExportKind>)
+            j[std::string(f.name)] = to_string(value);
           else
             j[std::string(f.name)] = value;
         },

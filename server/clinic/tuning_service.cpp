@@ -6,7 +6,7 @@
 #include <mutex>
 
 #include "clinic/records_json.hpp"
-#include "http/http_error.hpp"
+#include "clinic/clinic_error.hpp"
 #include "legtune/assess/plot_data.hpp"
 #include "legtune/control/controller_model.hpp"
 #include "legtune/core/clock.hpp"
@@ -30,27 +30,15 @@ json plots_json(Clinic& clinic, const tuning::TuningSession& session) {
 void check_revision(Clinic& clinic, std::optional<long long> revision, const PatientTuning& tuning,
                     Id patient) {
   if (!revision || *revision == tuning.revision) return;
-  json changes = json::array();
-  tuning::ClinicalParameters seen;  // the parameters at the client's revision (baseline: zero)
+  StaleRevision stale{*revision, tuning.revision, {}, {}, tuning.recorded};
   for (const IterationRecord& r : clinic.db.iterations(patient)) {
-    if (r.revision <= *revision) seen = r.profile.parameters;
-    if (r.revision > *revision) changes.push_back(iteration_json(r));
+    if (r.revision <= *revision) stale.seen = r.profile.parameters;
+    if (r.revision > *revision) stale.since.push_back(r);
   }
-  json changed = json::object();
-  for (const auto& info : tuning::kParameters) {
-    const double from = tuning::value_of(seen, info),
-                 to = tuning::value_of(tuning.recorded.parameters, info);
-    if (from != to) changed[std::string(info.key)] = {{"from", from}, {"to", to}};
-  }
-  throw_conflict({{"error", "Another screen recorded revision " + std::to_string(tuning.revision) +
-                                " meanwhile: nothing was recorded from this request."},
-                  {"field", "revision"},
-                  {"value", *revision},
-                  {"current_revision", tuning.revision},
-                  {"changes", changes},
-                  {"changed", changed},
-                  {"parameters", parameter_values_json(tuning.recorded.parameters)},
-                  {"split_sit_stand", tuning.recorded.advanced.split_sit_stand}});
+  throw ClinicError(ClinicErrorKind::kConflict,
+                "Another screen recorded revision " + std::to_string(tuning.revision) +
+                    " meanwhile: nothing was recorded from this request.",
+                "revision", std::move(stale));
 }
 
 /// A plain generate of the values already recorded (a second click, a second tab that sent the
@@ -98,7 +86,7 @@ TuningState commit(Clinic& clinic, Id patient, PatientTuning& tuning, const Chan
   TuningState state = recorded_state(clinic, tuning, std::move(fit));
   state.recorded = true;
   state.iteration = record;
-  clinic.hub.publish(patient_topic(patient), "iteration",
+  clinic.notifier.tell(patient, "iteration",
                      {{"revision", tuning.revision},
                       {"kind", to_string(change.kind)},
                       {"parameters", parameter_values_json(tuning.recorded.parameters)},
@@ -114,7 +102,7 @@ tuning::Regeneration apply_parameters(PatientTuning& tuning,
   try {
     return tuning.session.apply(parameters);
   } catch (const ViolationError& e) {  // typed: the session's one check, named as the request's
-    throw_violation(e.violation(), field_prefix);
+    throw ClinicError::of(e.violation(), field_prefix);
   }
 }
 
@@ -144,7 +132,8 @@ TuningState preview(Clinic& clinic, Id patient,
 
 void mark_preset(const tuning::TuningSession& session, const std::string& name, Change& change) {
   const tuning::Preset* preset = tuning::find_preset(name);
-  if (preset == nullptr) throw_not_found("preset", "there is no built-in preset '" + name + "'");
+  if (preset == nullptr)
+    throw ClinicError(ClinicErrorKind::kNotFound, "there is no built-in preset '" + name + "'", "preset");
   for (const auto& info : tuning::kParameters) {
     const double sent = tuning::value_of(change.profile.parameters, info);
     const double wanted = tuning::value_of(preset->parameters, info);
@@ -153,12 +142,11 @@ void mark_preset(const tuning::TuningSession& session, const std::string& name, 
     tuning::value_of(alone, info) = wanted;
     if (sent == info.default_value && session.find_unfitted(alone)) continue;  // not available
     const std::string_view unit = info.unit == "deg" ? "°" : " %";
-    throw HttpError(422,
-                    {{"error", fmt::format("These values are not the preset {}: {} is {:g}{}, "
-                                           "the preset's is {:g}{}.",
-                                           preset->label, info.label, sent, unit, wanted, unit)},
-                     {"field", "preset"},
-                     {"value", sent}});
+    throw ClinicError(ClinicErrorKind::kUnprocessable,
+                  fmt::format("These values are not the preset {}: {} is {:g}{}, the preset's is "
+                              "{:g}{}.",
+                              preset->label, info.label, sent, unit, wanted, unit),
+                  "preset", RefusedValue{sent});
   }
   change.kind = IterationKind::kPreset;
   change.profile.name = std::string(preset->name);
@@ -174,7 +162,8 @@ Change revert_change(Clinic& clinic, Id patient, long long to) {
       return change;
     }
   }
-  throw_not_found("to_revision", "patient has no iteration " + std::to_string(to));
+  throw ClinicError(ClinicErrorKind::kNotFound, "patient has no iteration " + std::to_string(to),
+                "to_revision");
 }
 
 tuning::Profile find_profile(Clinic& clinic, Id patient, const std::string& name,
@@ -182,7 +171,8 @@ tuning::Profile find_profile(Clinic& clinic, Id patient, const std::string& name
   if (auto saved = clinic.db.profile(patient, name)) return saved->profile;
   if (const tuning::Preset* preset = tuning::find_preset(name))
     return tuning::profile_from_preset(*preset);
-  throw_not_found(field, "no saved profile or preset named '" + name + "'");
+  throw ClinicError(ClinicErrorKind::kNotFound, "no saved profile or preset named '" + name + "'",
+                std::string(field));
 }
 
 tuning::Profile latest_profile(Clinic& clinic, Id patient) {
@@ -193,10 +183,10 @@ tuning::Profile latest_profile(Clinic& clinic, Id patient) {
 ProfileRecord save_profile(Clinic& clinic, Id patient, const tuning::Profile& profile,
                            bool replace) {
   if (!clinic.db.save_profile(patient, profile, replace)) {
-    throw_conflict({{"error", "a profile named '" + profile.name + "' exists (send replace: true)"},
-                    {"field", "name"}});
+    throw ClinicError(ClinicErrorKind::kConflict,
+                  "a profile named '" + profile.name + "' exists (send replace: true)", "name");
   }
-  clinic.hub.publish(patient_topic(patient), "profile", {{"name", profile.name}});
+  clinic.notifier.tell(patient, "profile", {{"name", profile.name}});
   return *clinic.db.profile(patient, profile.name);
 }
 
@@ -210,14 +200,14 @@ ExportRecord export_recorded(Clinic& clinic, const PatientRecord& patient) {
                                      std::to_string(tuning->revision)
                                : tuning->recorded.name;
   const ExportRecord record =
-      write_patient_package(clinic, patient, tuning->session, tuning->revision, name, "export");
-  clinic.hub.publish(patient_topic(patient.id), "export", export_json(record));
+      write_patient_package(clinic, patient, tuning->session, tuning->revision, name, ExportKind::kExport);
+  clinic.notifier.tell(patient.id, "export", export_json(record));
   return record;
 }
 
 ExportRecord write_patient_package(Clinic& clinic, const PatientRecord& patient,
                                    const tuning::TuningSession& session, int revision,
-                                   const std::string& profile_name, const std::string& kind,
+                                   const std::string& profile_name, ExportKind kind,
                                    std::optional<Id> assessment_id) {
   // The directory name comes from the patient's id only, never from user text.
   const std::filesystem::path dir = clinic.export_dir / ("patient-" + std::to_string(patient.id));

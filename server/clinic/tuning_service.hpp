@@ -10,7 +10,7 @@
 // The tuning service: what a change of a patient's parameters does (the revision check, the refit,
 // the iteration recorded, the patient's other clients told), previews, reverts, presets, saved
 // profiles and exports to the leg. The routes read the request and write the answer's JSON; the
-// errors are the API's (HttpError: 404, 409, 422 naming the field).
+// errors are ClinicErrors (clinic/clinic_error.hpp: not found, conflict, unprocessable naming the field).
 
 namespace legtune::server {
 
@@ -78,7 +78,7 @@ tuning::Regeneration apply_parameters(PatientTuning& tuning,
 /// manifest; records it. The caller holds the patient's lock.
 ExportRecord write_patient_package(Clinic& clinic, const PatientRecord& patient,
                                    const tuning::TuningSession& session, int revision,
-                                   const std::string& profile_name, const std::string& kind,
+                                   const std::string& profile_name, ExportKind kind,
                                    std::optional<Id> assessment_id = std::nullopt);
 
 }  // namespace legtune::server

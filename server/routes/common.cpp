@@ -2,6 +2,7 @@
 
 #include "http/guarded_server.hpp"
 #include "http/http_error.hpp"
+#include "routes/clinic_error.hpp"
 #include "routes/routes.hpp"
 
 namespace legtune::server {
@@ -17,10 +18,21 @@ void run(const JsonHandler& handler, const httplib::Request& req, httplib::Respo
     send_json(res, res.status, body);
   } catch (const HttpError& e) {
     send_json(res, e.status, e.body);
+  } catch (const ClinicError& r) {
+    send_clinic_error(res, r);
   } catch (const std::exception& e) {
     send_json(res, 500, {{"error", e.what()}});
   }
 }
+
+}  // namespace
+
+void send_clinic_error(httplib::Response& res, const ClinicError& refusal) {
+  const HttpError e = http_error_of(refusal);
+  send_json(res, e.status, e.body);
+}
+
+namespace {
 
 httplib::Server::Handler wrap(JsonHandler handler) {
   return [handler = std::move(handler)](const httplib::Request& req, httplib::Response& res) {

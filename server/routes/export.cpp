@@ -28,7 +28,7 @@ json leg_state(ApiContext& ctx, const PatientRecord& patient) {
   bool current_exported = false;
   if (!exports.empty()) {
     const ExportRecord& last = exports.back();
-    const bool trial = last.kind == "trial";
+    const bool trial = last.kind == ExportKind::kTrial;
     const auto assessment =
         last.assessment_id ? ctx.db.assessment(patient.id, *last.assessment_id) : std::nullopt;
     on_leg = {{"kind", trial ? "trial" : "revision"},

@@ -19,7 +19,7 @@ namespace {
 json last_export_json(ApiContext& ctx, Id patient_id) {
   const auto exports = ctx.db.exports(patient_id);
   for (auto it = exports.rbegin(); it != exports.rend(); ++it)
-    if (it->kind == "export") return export_json(*it);
+    if (it->kind == ExportKind::kExport) return export_json(*it);
   return nullptr;
 }
 
@@ -148,6 +148,8 @@ void register_patient_routes(httplib::Server& http, ApiContext& ctx) {
                stream_events(ctx, res, patient_topic(p.id), EventHub::format("connected", hello));
              } catch (const HttpError& e) {
                send_json(res, e.status, e.body);
+             } catch (const ClinicError& r) {
+               send_clinic_error(res, r);
              }
            });
   post_json(http, R"(/api/patients/([^/]+)/calibrations)", [&ctx](const auto& req, auto& res) {

@@ -6,6 +6,8 @@
 #include <string>
 
 #include "clinic/clinic.hpp"
+#include "clinic/clinic_error.hpp"
+#include "http/event_hub.hpp"
 #include "http/http.hpp"
 #include "legtune/tuning/profile.hpp"
 #include "server.hpp"
@@ -18,16 +20,20 @@ namespace legtune::server {
 
 /// The clinic the services work on, and the server's options.
 struct ApiContext : Clinic {
+  EventHub& hub;  ///< the event streams (the clinic's notifier publishes on it too)
   const ServerOptions& options;
 };
 
-/// A handler that returns the response body; it may set res.status (default 200). HttpError
-/// becomes its status and body; any other exception a 500 with its message.
+/// A handler that returns the response body; it may set res.status (default 200). An HttpError
+/// or a clinic ClinicError (mapped by http_error_of) becomes its status and body; any other exception
+/// a 500 with its message.
 using JsonHandler = std::function<nlohmann::json(const httplib::Request&, httplib::Response&)>;
 void get_json(httplib::Server& http, const std::string& pattern, JsonHandler handler);
 void post_json(httplib::Server& http, const std::string& pattern, JsonHandler handler);
 void patch_json(httplib::Server& http, const std::string& pattern, JsonHandler handler);
 void send_json(httplib::Response& res, int status, const nlohmann::json& body);
+/// The API's error for a clinic refusal (routes/clinic_error.hpp's one mapping), sent.
+void send_clinic_error(httplib::Response& res, const ClinicError& refusal);
 
 /// With the charset parameter on purpose: cpp-httplib 0.11 compresses every `text/*` and exact
 /// `application/json` response on the fly, with brotli at its slowest quality when the browser

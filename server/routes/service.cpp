@@ -93,8 +93,8 @@ void register_service_routes(httplib::Server& http, ApiContext& ctx) {
   http.Get("/api/plots/baseline", [&ctx](const httplib::Request& req, httplib::Response& res) {
     try {
       ctx.baseline.require_ready();
-    } catch (const HttpError& e) {
-      send_json(res, e.status, e.body);
+    } catch (const ClinicError& r) {
+      send_clinic_error(res, r);
       return;
     }
     res.set_header("ETag", ctx.baseline.plots_etag());

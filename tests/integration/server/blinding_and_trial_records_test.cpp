@@ -25,7 +25,7 @@ namespace {
 
 ExportRecord trial_export(Id assessment) {
   ExportRecord r;
-  r.kind = "trial";
+  r.kind = ExportKind::kTrial;
   r.crc32 = "0x01234567";
   r.assessment_id = assessment;
   return r;
