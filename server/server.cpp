@@ -90,7 +90,9 @@ struct Server::Impl {
         db(resolved_db(options)),
         sessions(db, baseline, options.max_patient_sessions),
         policy(options.host, options.token),
-        ctx{{db, baseline, sessions, notifier, resolved_export_dir(options, db.path())}, hub, options},
+        ctx{{db, baseline, sessions, notifier, resolved_export_dir(options, db.path())},
+            hub,
+            options},
         http(limits_of(options), options.max_body_bytes) {
     configure();
   }

@@ -3,8 +3,8 @@
 #include <mutex>
 #include <random>
 
-#include "clinic/tuning_service.hpp"
 #include "clinic/clinic_error.hpp"
+#include "clinic/tuning_service.hpp"
 #include "legtune/core/clock.hpp"
 #include "legtune/package/json_input.hpp"
 
@@ -53,15 +53,18 @@ TrialRecord& require_trial(AssessmentRecord& a, long long n) {
   for (TrialRecord& t : a.trials)
     if (t.index == n) return t;
   throw ClinicError(ClinicErrorKind::kNotFound,
-                "assessment " + std::to_string(a.id) + " has no trial " + std::to_string(n), "trial");
+                    "assessment " + std::to_string(a.id) + " has no trial " + std::to_string(n),
+                    "trial");
 }
 
 /// 409 once the assessment is revealed or abandoned: its trials are closed.
 void require_open(const AssessmentRecord& a) {
   if (!a.revealed_utc.empty())
-    throw ClinicError(ClinicErrorKind::kConflict, "The assessment has been revealed: its trials are closed.", "assessment_id");
+    throw ClinicError(ClinicErrorKind::kConflict,
+                      "The assessment has been revealed: its trials are closed.", "assessment_id");
   if (!a.abandoned_utc.empty())
-    throw ClinicError(ClinicErrorKind::kConflict, "The assessment was abandoned: its trials are closed.", "assessment_id");
+    throw ClinicError(ClinicErrorKind::kConflict,
+                      "The assessment was abandoned: its trials are closed.", "assessment_id");
 }
 
 /// 409 unless both presentations of the trial were put on the leg (a preference between two
@@ -72,11 +75,12 @@ void require_both_presented(const std::vector<ExportRecord>& exports, const Asse
   for (std::size_t p = 0; p < 2; ++p) {
     if (exported[p]) continue;
     const std::string name = name_of(kPresentations[p]);
-    throw ClinicError(ClinicErrorKind::kConflict,
-                  "Trial " + std::to_string(trial.index) + "'s " + name +
-                      " condition has not been put on the leg yet: put it on the leg and let the "
-                      "patient try it before recording the trial.",
-                  name, MissingPresentation{name});
+    throw ClinicError(
+        ClinicErrorKind::kConflict,
+        "Trial " + std::to_string(trial.index) + "'s " + name +
+            " condition has not been put on the leg yet: put it on the leg and let the "
+            "patient try it before recording the trial.",
+        name, MissingPresentation{name});
   }
 }
 
@@ -85,10 +89,10 @@ void keep_correction(TrialRecord& trial, bool replace) {
   if (trial.recorded_utc.empty()) return;
   if (!replace) {
     throw ClinicError(ClinicErrorKind::kConflict,
-                  "Trial " + std::to_string(trial.index) +
-                      " is already recorded. To correct it, send the corrected values with "
-                      "replace: true; the earlier record is kept.",
-                  "replace", AlreadyRecorded{trial.recorded_utc});
+                      "Trial " + std::to_string(trial.index) +
+                          " is already recorded. To correct it, send the corrected values with "
+                          "replace: true; the earlier record is kept.",
+                      "replace", AlreadyRecorded{trial.recorded_utc});
   }
   json corrections = corrections_of(trial);
   corrections.push_back({{"preference", preference_text(trial.preference)},
@@ -144,7 +148,7 @@ AssessmentRecord require_assessment(Clinic& clinic, Id patient, Id assessment_id
   auto a = clinic.db.assessment(patient, assessment_id);
   if (!a)
     throw ClinicError(ClinicErrorKind::kNotFound, "no assessment " + std::to_string(assessment_id),
-                  "assessment_id");
+                      "assessment_id");
   return *a;
 }
 

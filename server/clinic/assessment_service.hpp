@@ -12,7 +12,8 @@
 // put a trial's presentation on the leg under a neutral name, record the preference and outcome
 // measures (a correction keeps what it replaces), abandon, reveal, and the summary once revealed.
 // Writes of one assessment are serialised, so a trial is never stored after the reveal that
-// summarised the assessment without it. The errors are ClinicErrors (clinic/clinic_error.hpp: not found, conflict, unprocessable).
+// summarised the assessment without it. The errors are ClinicErrors (clinic/clinic_error.hpp: not
+// found, conflict, unprocessable).
 
 namespace legtune::server {
 

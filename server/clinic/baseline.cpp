@@ -104,9 +104,9 @@ void Baseline::require_ready() const {
   if (s == State::kReady) return;
   std::lock_guard lock(mutex_);
   throw ClinicError(ClinicErrorKind::kUnavailable,
-                s == State::kFailed ? "the baseline model could not be prepared: " + message_
-                                    : "the baseline model is not ready yet (" + message_ + ")",
-                "", NotReady{std::string(to_string(s)), progress_});
+                    s == State::kFailed ? "the baseline model could not be prepared: " + message_
+                                        : "the baseline model is not ready yet (" + message_ + ")",
+                    "", NotReady{std::string(to_string(s)), progress_});
 }
 
 }  // namespace legtune::server

@@ -3,8 +3,8 @@
 
 #include "clinic/baseline.hpp"
 #include "clinic/clinic_db.hpp"
-#include "clinic/patient_sessions.hpp"
 #include "clinic/notifier.hpp"
+#include "clinic/patient_sessions.hpp"
 
 // What the clinic's services work on: the records, the baseline, the patients' tuning sessions,
 // the notifier (a patient's other clients are told of every change) and where exports go.

@@ -263,7 +263,8 @@ std::string_view to_string(ExportKind kind) {
 ExportKind export_kind(std::string_view word) {
   for (const auto& [k, w] : kExportKindWords)
     if (w == word) return k;
-  throw Error("clinic records: an export's kind is '" + std::string(word) + "', not export or trial");
+  throw Error("clinic records: an export's kind is '" + std::string(word) +
+              "', not export or trial");
 }
 
 std::string_view to_string(IterationKind kind) {
@@ -534,7 +535,8 @@ void ClinicDb::add_export(Id patient_id, const ExportRecord& r) {
   write(
       "INSERT INTO exports (patient_id, revision, kind, name, path, crc32, created_utc, "
       "assessment_id) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
-      patient_id, r.revision, to_string(r.kind), r.name, r.path, r.crc32, r.created_utc, r.assessment_id);
+      patient_id, r.revision, to_string(r.kind), r.name, r.path, r.crc32, r.created_utc,
+      r.assessment_id);
 }
 
 std::vector<ExportRecord> ClinicDb::exports(Id patient_id) {

@@ -51,11 +51,12 @@ struct NotReady {
 
 /// Violation: a bounded rule (its value and bounds).
 using ClinicErrorFacts = std::variant<std::monostate, Violation, RefusedValue, StaleRevision,
-                                  MissingPresentation, AlreadyRecorded, NotReady>;
+                                      MissingPresentation, AlreadyRecorded, NotReady>;
 
 class ClinicError : public std::exception {
  public:
-  ClinicError(ClinicErrorKind kind, std::string message, std::string field = "", ClinicErrorFacts facts = {})
+  ClinicError(ClinicErrorKind kind, std::string message, std::string field = "",
+              ClinicErrorFacts facts = {})
       : kind_(kind),
         message_(std::move(message)),
         field_(std::move(field)),

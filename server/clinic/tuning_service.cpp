@@ -5,8 +5,8 @@
 #include <memory>
 #include <mutex>
 
-#include "clinic/records_json.hpp"
 #include "clinic/clinic_error.hpp"
+#include "clinic/records_json.hpp"
 #include "legtune/assess/plot_data.hpp"
 #include "legtune/control/controller_model.hpp"
 #include "legtune/core/clock.hpp"
@@ -36,9 +36,9 @@ void check_revision(Clinic& clinic, std::optional<long long> revision, const Pat
     if (r.revision > *revision) stale.since.push_back(r);
   }
   throw ClinicError(ClinicErrorKind::kConflict,
-                "Another screen recorded revision " + std::to_string(tuning.revision) +
-                    " meanwhile: nothing was recorded from this request.",
-                "revision", std::move(stale));
+                    "Another screen recorded revision " + std::to_string(tuning.revision) +
+                        " meanwhile: nothing was recorded from this request.",
+                    "revision", std::move(stale));
 }
 
 /// A plain generate of the values already recorded (a second click, a second tab that sent the
@@ -87,10 +87,10 @@ TuningState commit(Clinic& clinic, Id patient, PatientTuning& tuning, const Chan
   state.recorded = true;
   state.iteration = record;
   clinic.notifier.tell(patient, "iteration",
-                     {{"revision", tuning.revision},
-                      {"kind", to_string(change.kind)},
-                      {"parameters", parameter_values_json(tuning.recorded.parameters)},
-                      {"split_sit_stand", tuning.recorded.advanced.split_sit_stand}});
+                       {{"revision", tuning.revision},
+                        {"kind", to_string(change.kind)},
+                        {"parameters", parameter_values_json(tuning.recorded.parameters)},
+                        {"split_sit_stand", tuning.recorded.advanced.split_sit_stand}});
   return state;
 }
 
@@ -133,7 +133,8 @@ TuningState preview(Clinic& clinic, Id patient,
 void mark_preset(const tuning::TuningSession& session, const std::string& name, Change& change) {
   const tuning::Preset* preset = tuning::find_preset(name);
   if (preset == nullptr)
-    throw ClinicError(ClinicErrorKind::kNotFound, "there is no built-in preset '" + name + "'", "preset");
+    throw ClinicError(ClinicErrorKind::kNotFound, "there is no built-in preset '" + name + "'",
+                      "preset");
   for (const auto& info : tuning::kParameters) {
     const double sent = tuning::value_of(change.profile.parameters, info);
     const double wanted = tuning::value_of(preset->parameters, info);
@@ -142,11 +143,12 @@ void mark_preset(const tuning::TuningSession& session, const std::string& name, 
     tuning::value_of(alone, info) = wanted;
     if (sent == info.default_value && session.find_unfitted(alone)) continue;  // not available
     const std::string_view unit = info.unit == "deg" ? "°" : " %";
-    throw ClinicError(ClinicErrorKind::kUnprocessable,
-                  fmt::format("These values are not the preset {}: {} is {:g}{}, the preset's is "
-                              "{:g}{}.",
-                              preset->label, info.label, sent, unit, wanted, unit),
-                  "preset", RefusedValue{sent});
+    throw ClinicError(
+        ClinicErrorKind::kUnprocessable,
+        fmt::format("These values are not the preset {}: {} is {:g}{}, the preset's is "
+                    "{:g}{}.",
+                    preset->label, info.label, sent, unit, wanted, unit),
+        "preset", RefusedValue{sent});
   }
   change.kind = IterationKind::kPreset;
   change.profile.name = std::string(preset->name);
@@ -163,7 +165,7 @@ Change revert_change(Clinic& clinic, Id patient, long long to) {
     }
   }
   throw ClinicError(ClinicErrorKind::kNotFound, "patient has no iteration " + std::to_string(to),
-                "to_revision");
+                    "to_revision");
 }
 
 tuning::Profile find_profile(Clinic& clinic, Id patient, const std::string& name,
@@ -172,7 +174,7 @@ tuning::Profile find_profile(Clinic& clinic, Id patient, const std::string& name
   if (const tuning::Preset* preset = tuning::find_preset(name))
     return tuning::profile_from_preset(*preset);
   throw ClinicError(ClinicErrorKind::kNotFound, "no saved profile or preset named '" + name + "'",
-                std::string(field));
+                    std::string(field));
 }
 
 tuning::Profile latest_profile(Clinic& clinic, Id patient) {
@@ -184,7 +186,7 @@ ProfileRecord save_profile(Clinic& clinic, Id patient, const tuning::Profile& pr
                            bool replace) {
   if (!clinic.db.save_profile(patient, profile, replace)) {
     throw ClinicError(ClinicErrorKind::kConflict,
-                  "a profile named '" + profile.name + "' exists (send replace: true)", "name");
+                      "a profile named '" + profile.name + "' exists (send replace: true)", "name");
   }
   clinic.notifier.tell(patient, "profile", {{"name", profile.name}});
   return *clinic.db.profile(patient, profile.name);
@@ -199,8 +201,8 @@ ExportRecord export_recorded(Clinic& clinic, const PatientRecord& patient) {
                                ? "patient-" + std::to_string(patient.id) + "-revision-" +
                                      std::to_string(tuning->revision)
                                : tuning->recorded.name;
-  const ExportRecord record =
-      write_patient_package(clinic, patient, tuning->session, tuning->revision, name, ExportKind::kExport);
+  const ExportRecord record = write_patient_package(clinic, patient, tuning->session,
+                                                    tuning->revision, name, ExportKind::kExport);
   clinic.notifier.tell(patient.id, "export", export_json(record));
   return record;
 }

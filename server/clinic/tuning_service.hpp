@@ -10,7 +10,8 @@
 // The tuning service: what a change of a patient's parameters does (the revision check, the refit,
 // the iteration recorded, the patient's other clients told), previews, reverts, presets, saved
 // profiles and exports to the leg. The routes read the request and write the answer's JSON; the
-// errors are ClinicErrors (clinic/clinic_error.hpp: not found, conflict, unprocessable naming the field).
+// errors are ClinicErrors (clinic/clinic_error.hpp: not found, conflict, unprocessable naming the
+// field).
 
 namespace legtune::server {
 

@@ -25,8 +25,8 @@ struct ApiContext : Clinic {
 };
 
 /// A handler that returns the response body; it may set res.status (default 200). An HttpError
-/// or a clinic ClinicError (mapped by http_error_of) becomes its status and body; any other exception
-/// a 500 with its message.
+/// or a clinic ClinicError (mapped by http_error_of) becomes its status and body; any other
+/// exception a 500 with its message.
 using JsonHandler = std::function<nlohmann::json(const httplib::Request&, httplib::Response&)>;
 void get_json(httplib::Server& http, const std::string& pattern, JsonHandler handler);
 void post_json(httplib::Server& http, const std::string& pattern, JsonHandler handler);
