@@ -57,7 +57,7 @@ TrialRecord& require_trial(AssessmentRecord& a, long long n) {
                     "trial");
 }
 
-/// 409 once the assessment is revealed or abandoned: its trials are closed.
+/// A conflict once the assessment is revealed or abandoned: its trials are closed.
 void require_open(const AssessmentRecord& a) {
   if (!a.revealed_utc.empty())
     throw ClinicError(ClinicErrorKind::kConflict,
@@ -67,7 +67,7 @@ void require_open(const AssessmentRecord& a) {
                       "The assessment was abandoned: its trials are closed.", "assessment_id");
 }
 
-/// 409 unless both presentations of the trial were put on the leg (a preference between two
+/// A conflict unless both presentations of the trial were put on the leg (a preference between two
 /// conditions the patient did not both walk on records nothing real).
 void require_both_presented(const std::vector<ExportRecord>& exports, const AssessmentRecord& a,
                             const TrialRecord& trial) {
@@ -106,9 +106,9 @@ void publish(Clinic& clinic, Id patient, json event) {
   clinic.notifier.tell(patient, "assessment", std::move(event));
 }
 
-/// How an assessment is closed (abandoned or revealed): the other closing, which refuses it (409
-/// with `refusal`); the time it stamps once (a second request changes nothing); the record of it;
-/// the event the patient's other clients are told.
+/// How an assessment is closed (abandoned or revealed): the other closing, which refuses it (a
+/// conflict with `refusal`); the time it stamps once (a second request changes nothing); the record
+/// of it; the event the patient's other clients are told.
 struct Closing {
   std::string AssessmentRecord::*refused_by;
   const char* refusal;
@@ -188,7 +188,8 @@ TrialExport export_trial(Clinic& clinic, const PatientRecord& patient,
   clinic.baseline.require_ready();
   auto tuning = clinic.sessions.get(patient.id);
   std::lock_guard lock(tuning->mutex);
-  // Created on data that could fit both conditions; a restart on other data may not (422).
+  // Created on data that could fit both conditions; a restart on other data may not
+  // (unprocessable).
   apply_parameters(*tuning, (is_a ? a.a : a.b).parameters, is_a ? "profile_a." : "profile_b.");
   const std::string name = trial_name(trial.index, p);
   ExportRecord r = write_patient_package(clinic, patient, tuning->session, tuning->revision, name,

@@ -22,18 +22,18 @@ inline constexpr int kMaxTrials = 20;
 /// "trial-<index>-first" / "-second": the neutral name of a presentation's export.
 std::string trial_name(int index, assess::Presentation presentation);
 
-/// The assessment of the patient; 404 naming "assessment_id".
+/// The assessment of the patient; not found naming "assessment_id".
 AssessmentRecord require_assessment(Clinic& clinic, Id patient, Id assessment_id);
 
-/// A new assessment of profiles `profile_a` and `profile_b` (saved profiles or presets, 404 naming
-/// the field) in `trials` trials, each order drawn at random; 422 for a profile the data cannot
-/// realise (its trial's export would fail in front of the patient and so unblind it). Tells the
-/// patient's other clients.
+/// A new assessment of profiles `profile_a` and `profile_b` (saved profiles or presets, not found
+/// naming the field) in `trials` trials, each order drawn at random; unprocessable for a profile
+/// the data cannot realise (its trial's export would fail in front of the patient and so unblind
+/// it). Tells the patient's other clients.
 AssessmentRecord create_assessment(Clinic& clinic, Id patient, const std::string& profile_a,
                                    const std::string& profile_b, int trials);
 
 /// A request on one trial: its index (read after the assessment is found) and the body's reading
-/// (after the trial is found open: a closed assessment is 409 whatever the body says).
+/// (after the trial is found open: a closed assessment is a conflict whatever the body says).
 template <class Body>
 struct TrialRequest {
   Id assessment_id = 0;
@@ -62,12 +62,12 @@ struct RecordedTrial {
   TrialRecord trial;
   std::vector<ExportRecord> exports;  ///< the patient's
 };
-/// Records an open trial once both its presentations were on the leg (409 otherwise); a recorded
-/// trial only with `replace`, keeping what it held. Tells the patient's other clients.
+/// Records an open trial once both its presentations were on the leg (a conflict otherwise); a
+/// recorded trial only with `replace`, keeping what it held. Tells the patient's other clients.
 RecordedTrial record_trial(Clinic& clinic, Id patient, const TrialRequest<TrialEntry>& request);
-/// Abandons the assessment (409 once revealed); kept, never deleted. Idempotent.
+/// Abandons the assessment (a conflict once revealed); kept, never deleted. Idempotent.
 AssessmentRecord abandon_assessment(Clinic& clinic, Id patient, Id assessment_id);
-/// Reveals the assessment (409 once abandoned). Idempotent.
+/// Reveals the assessment (a conflict once abandoned). Idempotent.
 AssessmentRecord reveal_assessment(Clinic& clinic, Id patient, Id assessment_id);
 
 /// When each presentation of trial `index` of assessment `id` was last put on the leg, if ever.

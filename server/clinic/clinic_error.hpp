@@ -11,8 +11,8 @@
 
 // How the clinic's services refuse a request: what kind of refusal it is, the sentence, the
 // request field at fault and the facts the client needs to recover (what was recorded since a
-// stale revision, the broken rule's bounds, …). Nothing here knows HTTP: routes/clinic_error.cpp is
-// the one mapping to the API's status and body (docs/api.md, "Errors").
+// stale revision, the broken rule's bounds, …). Nothing here knows HTTP: routes/clinic_error.cpp
+// is the one mapping to the API's status and body (docs/api.md, "Errors").
 
 namespace legtune::server {
 

@@ -25,7 +25,7 @@ json plots_json(Clinic& clinic, const tuning::TuningSession& session) {
       assess::run_open_loop(session.model(), clinic.baseline.reference(), plot_settings()));
 }
 
-/// 409 unless the client's revision (when it sent one) is the current one, with what changed
+/// A conflict unless the client's revision (when it sent one) is the current one, with what changed
 /// since the client's revision.
 void check_revision(Clinic& clinic, std::optional<long long> revision, const PatientTuning& tuning,
                     Id patient) {

@@ -36,10 +36,10 @@ struct TuningState {
 /// Reads the change from the request under the patient's lock (it may build on the recorded state).
 using ChangeReader = std::function<Change(const PatientTuning&)>;
 
-/// Under the patient's lock: 409 (with what changed since) unless `client_revision`, when given,
-/// is the current revision; refits to the change (422 naming a parameter the data cannot tune);
-/// records it as the next iteration unless it is a plain generate of the recorded values; tells
-/// the patient's other clients. The baseline must be ready.
+/// Under the patient's lock: a conflict (with what changed since) unless `client_revision`, when
+/// given, is the current revision; refits to the change (unprocessable naming a parameter the data
+/// cannot tune); records it as the next iteration unless it is a plain generate of the recorded
+/// values; tells the patient's other clients. The baseline must be ready.
 TuningState commit_change(Clinic& clinic, Id patient, std::optional<long long> client_revision,
                           const ChangeReader& read_change);
 /// The state of the candidate profile `candidate(recorded)`, nothing recorded.
@@ -47,18 +47,18 @@ TuningState preview(Clinic& clinic, Id patient,
                     const std::function<tuning::Profile(const tuning::Profile&)>& candidate);
 
 /// Marks a generate as preset `name` when the values sent are the preset's, except those this
-/// session's data cannot fit, which stay normative (404 for an unknown preset, 422 naming the
-/// first value that differs).
+/// session's data cannot fit, which stay normative (not found for an unknown preset, unprocessable
+/// naming the first value that differs).
 void mark_preset(const tuning::TuningSession& session, const std::string& name, Change& change);
-/// A revert to iteration `to` (0: the baseline); 404 when the patient has no such iteration.
+/// A revert to iteration `to` (0: the baseline); not found when the patient has no such iteration.
 Change revert_change(Clinic& clinic, Id patient, long long to);
 
-/// A saved profile of the patient, else a built-in preset of that name; 404 naming `field`.
+/// A saved profile of the patient, else a built-in preset of that name; not found naming `field`.
 tuning::Profile find_profile(Clinic& clinic, Id patient, const std::string& name,
                              std::string_view field);
 /// The parameters of the patient's last iteration (the baseline's before any).
 tuning::Profile latest_profile(Clinic& clinic, Id patient);
-/// Saves the profile (409 when its name is taken and not `replace`) and tells the patient's
+/// Saves the profile (a conflict when its name is taken and not `replace`) and tells the patient's
 /// other clients; returns it as stored.
 ProfileRecord save_profile(Clinic& clinic, Id patient, const tuning::Profile& profile,
                            bool replace);
@@ -69,8 +69,8 @@ ProfileRecord save_profile(Clinic& clinic, Id patient, const tuning::Profile& pr
 ExportRecord export_recorded(Clinic& clinic, const PatientRecord& patient);
 /// Refits the patient's session to `parameters` (the caller holds the patient's lock). A parameter
 /// the data cannot tune (a sit-stand value on walking-only data) is the client's mistake,
-/// answered 422 naming it under `field_prefix` (the request's "parameters.", an assessment's
-/// "profile_b."), not a server error.
+/// answered unprocessable naming it under `field_prefix` (the request's "parameters.", an
+/// assessment's "profile_b."), not a server error.
 tuning::Regeneration apply_parameters(PatientTuning& tuning,
                                       const tuning::ClinicalParameters& parameters,
                                       std::string_view field_prefix = "parameters.");
