@@ -6,7 +6,7 @@ import { h, errorText } from '../ui.js';
 import { throttleLatest } from '../api.js';
 import * as endpoints from '../endpoints.js';
 import { sessionSteps, currentStep } from './steps.js';
-import { presetOf } from '../tuning/preset-picker.js';
+import { presetOf } from '../presets.js';
 
 // Reads of the records at most this often (a burst of events gives one read after it).
 const GUIDE_READ_INTERVAL_MS = 100;

@@ -5,6 +5,7 @@ import { h, toast, errorText } from '../ui.js';
 import { limitText } from '../text-rules.js';
 import { openCalibration } from '../session/guide.js';
 import { parameterValue, when } from '../format.js';
+import { presetNamed } from '../presets.js';
 import * as endpoints from '../endpoints.js';
 
 export const dialogsMethods = {
@@ -31,7 +32,7 @@ export const dialogsMethods = {
   applyPreset(name, { quiet = false } = {}) {
     const t = this;
     const { s } = this;
-    const preset = s.presets.find((p) => p.name === name);
+    const preset = presetNamed(s.presets, name);
     if (!preset) return;
     // What the model cannot hold stays normative: the service refuses tuning a missing activity.
     const missing = s.table.filter((p) => !t.available(p) && preset.values[p.key] !== p.normative);

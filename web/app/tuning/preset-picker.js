@@ -3,6 +3,7 @@
 // (baseline, the paper's case study). One click applies one preset; moving through the dialog
 // with the keyboard applies nothing. The preset the controls show is marked.
 import { h } from '../ui.js';
+import { presetOf } from '../presets.js';
 
 function presetButton(preset, text, active, pick) {
   const on = active === preset.name;
@@ -10,11 +11,6 @@ function presetButton(preset, text, active, pick) {
     type: 'button', class: `preset-btn${on ? ' active' : ''}`, 'aria-pressed': String(on),
     'data-preset': preset.name, title: preset.description, onclick: () => pick(preset.name),
   }, text);
-}
-
-/// The calibration preset of parameter `key` at `level` ('high' or 'low'), or undefined.
-export function presetOf(presets, key, level) {
-  return presets.find((p) => p.parameter === key && p.level === level);
 }
 
 /// Opens the dialog inside `container`; `pick(name)` is called once, for the preset clicked.
@@ -43,10 +39,4 @@ export function openPresetPicker(container, { presets, table, active, pick }) {
   dialog.showModal();
   (dialog.querySelector('.preset-btn.active') || dialog.querySelector('.preset-btn'))?.focus();
   return dialog;
-}
-
-/// The label of the preset the controls show: the last one applied, while its values stand.
-export function presetLabel(presets, applied, sameAsApplied) {
-  if (!applied || !sameAsApplied) return null;
-  return presets.find((p) => p.name === applied.name)?.label ?? applied.name;
 }
