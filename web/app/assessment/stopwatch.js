@@ -71,7 +71,7 @@ export function stopwatch({ id, label, context = '' }) {
     h('legend', {}, label),
     h('div', { class: 'watch-row' },
       display, toggle, reset,
-      h('label', { for: input.id, class: 'watch-label' }, 'Seconds', h('span', { class: 'visually-hidden' }, ` (${label.toLowerCase()}${where})`)), input),
+      h('label', { for: input.id, class: 'hint watch-label' }, 'Seconds', h('span', { class: 'visually-hidden' }, ` (${label.toLowerCase()}${where})`)), input),
     announce);
   return {
     element,

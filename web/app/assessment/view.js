@@ -198,7 +198,7 @@ function trialForm(state, assessment, trial, { correcting = false } = {}) {
     [['first', 'First'], ['second', 'Second'], ['none', 'No preference']].map(([value, text]) => h('label', { class: 'radio' },
       h('input', { type: 'radio', name: `preference-${n}`, value, required: true, checked: correcting && trial.preference === value }), ` ${text}`)));
   const record = h('button', { type: 'submit', class: 'primary', id: `record-${n}` }, correcting ? `Save the correction of trial ${n}` : `Record trial ${n}`);
-  const recordHint = h('p', { class: 'small muted', id: `record-${n}-hint` }, 'Put both conditions on the leg before recording: a preference needs both tried.');
+  const recordHint = h('p', { class: 'hint', id: `record-${n}-hint` }, 'Put both conditions on the leg before recording: a preference needs both tried.');
   const form = h('form', { class: 'panel form trial', id: `trial-${n}`, 'aria-labelledby': `trial-${n}-title` },
     h('h2', { id: `trial-${n}-title` }, correcting ? `Correcting trial ${n}` : `Trial ${n} of ${assessment.trials.length}`),
     h('p', {}, correcting ? 'The earlier record is kept as a correction.' : 'Put the first condition on the leg and run the tests; then the second. The times and observations are optional.'),
@@ -242,7 +242,7 @@ function trialForm(state, assessment, trial, { correcting = false } = {}) {
 function presentationBlock(state, aid, trial, word, onLeg, changed) {
   const n = trial.index;
   const prefix = `t${n}-${word}`;
-  const info = h('p', { class: 'trial-export-info', id: `${prefix}-export-info` }, 'Not on the leg yet.');
+  const info = h('p', { class: 'hint trial-export-info', id: `${prefix}-export-info` }, 'Not on the leg yet.');
   const exportButton = h('button', { type: 'button', id: `${prefix}-export` }, `Put the ${word} on the leg`);
   const name = `trial-${n}-${word}`;
   const show = (latest) => {

@@ -188,7 +188,7 @@ function virtualLegSection(data) {
   return h('section', { class: 'report-section', 'aria-labelledby': 'virtual-leg-title', id: 'report-virtual-leg' },
     h('h2', { id: 'virtual-leg-title' }, 'Virtual leg: baseline against final tuning'),
     h('ul', {}, v.summary.map((line) => h('li', {}, line))),
-    h('p', { class: 'small muted' }, `Simulated Open-Source Leg at ${v.user_mass_kg} kg running the exported controller; `
+    h('p', { class: 'hint' }, `Simulated Open-Source Leg at ${v.user_mass_kg} kg running the exported controller; `
       + 'swing from toe-off to heel strike, stance under the recorded load and 20 % more.'));
 }
 

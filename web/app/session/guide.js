@@ -2,7 +2,7 @@
 // shows where the session stands, with the one action each step needs and a skip; and the
 // calibration dialog, where one click tries a parameter's HIGH or LOW on the leg and one click
 // records which the patient preferred.
-import { h, errorText } from '../ui.js';
+import { h, showOk, showError } from '../ui.js';
 import { throttleLatest } from '../api.js';
 import * as endpoints from '../endpoints.js';
 import { sessionSteps, currentStep } from './steps.js';
@@ -111,16 +111,14 @@ function calibrationRow(p, presets, preferred, status, tryPreset, prefer) {
   return h('div', { class: 'calibration-row', role: 'row', dataset: { parameter: p.key } },
     h('span', { class: 'calibration-param', role: 'rowheader' }, p.label),
     h('span', { role: 'cell', class: 'calibration-tries' }, ...tries),
-    h('span', { role: 'cell', class: 'calibration-prefs', 'aria-label': `${p.label}: the patient preferred` }, h('span', { class: 'small muted' }, 'Preferred'), ...choices));
+    h('span', { role: 'cell', class: 'calibration-prefs', 'aria-label': `${p.label}: the patient preferred` }, h('span', { class: 'hint' }, 'Preferred'), ...choices));
 }
 
 async function run(status, pending, action) {
-  status.textContent = pending;
-  status.classList.remove('bad');
+  showOk(status, pending);
   try {
-    status.textContent = await action();
+    showOk(status, await action());
   } catch (error) {
-    status.textContent = errorText(error);
-    status.classList.add('bad');
+    showError(status, error);
   }
 }

@@ -21,7 +21,7 @@ export const controlsMethods = {
     ui.controls = t.buildControls();
     ui.gauges = h('div', { class: 'gauges', role: 'group', 'aria-label': 'Model fit (variance accounted for)' });
     ui.warnings = h('div', { class: 'warnings', 'aria-live': 'polite' });
-    ui.fitInfo = h('div', { class: 'fit-info small muted num', 'aria-live': 'polite' });
+    ui.fitInfo = h('div', { class: 'fit-info hint num', 'aria-live': 'polite' });
     ui.plots = h('div', { class: 'plots' });
     ui.realized = h('div', { class: 'realized', id: 'realized', 'aria-live': 'polite' });
     ui.realizedState = {};
@@ -87,7 +87,7 @@ export const controlsMethods = {
     ui.rows = {};
     const walking = s.table.filter((p) => !t.isSitStand(p));
     const sit = s.table.filter(t.isSitStand);
-    ui.splitNote = h('p', { class: 'notice warn small', hidden: true, id: 'separation-note' });
+    ui.splitNote = h('p', { class: 'notice warn', hidden: true, id: 'separation-note' });
     ui.sitFieldset = h('fieldset', { class: 'group' },
       h('legend', {}, 'Sit-stand knee torque'),
       ...sit.map((p) => t.parameterRow(p, p.linked_to ? 'split' : 'linked')),
@@ -97,11 +97,11 @@ export const controlsMethods = {
       onclick: () => openPresetPicker(section, { presets: s.presets, table: s.table, active: t.activePreset(), pick: t.applyPreset }) },
       'Choose a preset…');
     ui.generate = h('button', { type: 'button', class: 'primary generate', id: 'generate', onclick: t.generate }, 'Generate');
-    ui.generateHint = h('div', { class: 'small muted', id: 'generate-hint', 'aria-live': 'polite' });
+    ui.generateHint = h('div', { class: 'hint', id: 'generate-hint', 'aria-live': 'polite' });
     ui.exportBtn = h('button', { type: 'button', id: 'export', class: 'grow', onclick: t.exportToLeg }, 'Export to leg');
     ui.tryBtn = h('button', { type: 'button', id: 'try-on-leg', class: 'grow', onclick: t.tryOnLeg,
       title: 'Generate the values shown (if changed) and put the model on the leg' }, 'Try on leg');
-    ui.exportInfo = h('div', { class: 'small num export-info', id: 'export-info', 'aria-live': 'polite' }, 'Not exported yet');
+    ui.exportInfo = h('div', { class: 'hint num export-info', id: 'export-info', 'aria-live': 'polite' }, 'Not exported yet');
     ui.leg = legStateView(ui.exportInfo, patientId, t.exportToLeg);
     ui.walkFieldset = h('fieldset', { class: 'group' }, h('legend', {}, 'Walking'), ...walking.map((p) => t.parameterRow(p)));
     return h('aside', { class: 'controls', 'aria-label': 'Tuning parameters' },
@@ -149,7 +149,7 @@ export const controlsMethods = {
       t.preview.flush();
     }
     const label = h('label', { for: id, class: 'p-label' }, t.rowLabel(p, role));
-    const error = h('div', { class: 'row-error small', role: 'alert', hidden: true });
+    const error = h('div', { class: 'error-text small row-error', role: 'alert', hidden: true });
     const help = h('div', { class: 'visually-hidden', id: `${id}-help` },
       `${p.help || ''} Normative ${parameterValue(p.normative, p)}, range ${parameterValue(p.lower, p)} to ${parameterValue(p.upper, p)}, in steps of ${p.step}.${regeneratesText(p)}`);
     const row = h('div', { class: 'param', dataset: { key: p.key, role: role || '' }, title: `${p.help || ''}${regeneratesText(p)}` },
@@ -157,7 +157,7 @@ export const controlsMethods = {
       h('div', { class: 'slider-wrap', style: { '--normative': `${normativeAt}%` } },
         slider,
         h('span', { class: 'normative-mark', 'aria-hidden': 'true', title: `Normative (${parameterValue(p.normative, p)})` })),
-      h('div', { class: 'scale small muted num', 'aria-hidden': 'true' },
+      h('div', { class: 'scale hint num', 'aria-hidden': 'true' },
         h('span', {}, parameterValue(p.lower, p)),
         h('span', { class: 'scale-normative', style: { left: `${normativeAt}%` } }, 'normative'),
         h('span', {}, parameterValue(p.upper, p))),
@@ -207,7 +207,7 @@ export const controlsMethods = {
       const n = (100 * (p.normative - p.lower)) / (p.upper - p.lower);
       r.slider.style.setProperty('--from', `${Math.min(at, n)}%`);
       r.slider.style.setProperty('--to', `${Math.max(at, n)}%`);
-      r.row.classList.toggle('changed', v !== p.normative);
+      r.row.classList.toggle('st-changed', v !== p.normative);
       r.label.textContent = t.rowLabel(p, r.role);
       t.showRowError(key, '');
     }

@@ -54,7 +54,7 @@ export const dialogsMethods = {
     const name = limitText(h('input', { type: 'text', id: 'profile-name', required: true, autocomplete: 'off' }), 'profile.name');
     const notes = limitText(h('textarea', { id: 'profile-notes', rows: 3 }), 'profile.notes');
     const dialog = t.modal('Save profile', [
-      h('p', { class: 'small muted' }, 'Saves the values on the controls now under a name, for this patient.'),
+      h('p', { class: 'hint' }, 'Saves the values on the controls now under a name, for this patient.'),
       h('div', { class: 'form-grid' },
         h('label', { for: 'profile-name' }, 'Name'), name,
         h('label', { for: 'profile-notes' }, 'Notes'), notes),
@@ -85,8 +85,8 @@ export const dialogsMethods = {
     const list = h('div', { class: 'profile-list', role: 'radiogroup', 'aria-label': 'Saved profiles' },
       profiles.length ? profiles.map((p, i) => h('label', { class: 'profile-item' },
         h('input', { type: 'radio', name: 'profile', value: String(i), checked: i === 0 }),
-        h('span', {}, h('strong', {}, p.name), ' ', h('span', { class: 'small muted' }, t.summary(p.parameters), ` · ${when(p.created_utc)}`),
-          p.notes ? h('div', { class: 'small muted' }, p.notes) : null)))
+        h('span', {}, h('strong', {}, p.name), ' ', h('span', { class: 'hint' }, t.summary(p.parameters), ` · ${when(p.created_utc)}`),
+          p.notes ? h('div', { class: 'hint' }, p.notes) : null)))
         : h('p', { class: 'muted' }, 'No profiles saved for this patient yet.'));
     const dialog = t.modal('Load profile', [list], 'Load', async () => {
       const picked = list.querySelector('input:checked');
@@ -124,7 +124,7 @@ export const dialogsMethods = {
       h('label', { class: 'row', for: 'split-sit-stand' }, toggle, `Tune ${A.label.toLowerCase()} and ${B.label.toLowerCase()} separately`),
       h('p', { class: 'small' }, A.help),
       h('p', { class: 'small' }, B.help),
-      limit === null ? null : h('p', { class: 'small muted' }, `The two may differ by at most ${limit} percentage points. The leg blends them over the last part of standing up and the first part of sitting down, so that small changes in thigh speed do not switch abruptly between the two; beyond ${limit} points that blend misbehaves. Turning this off sets ${B.label.toLowerCase()} back to the ${A.label.toLowerCase()} value.`),
+      limit === null ? null : h('p', { class: 'hint' }, `The two may differ by at most ${limit} percentage points. The leg blends them over the last part of standing up and the first part of sitting down, so that small changes in thigh speed do not switch abruptly between the two; beyond ${limit} points that blend misbehaves. Turning this off sets ${B.label.toLowerCase()} back to the ${A.label.toLowerCase()} value.`),
     ], 'Apply', async () => {
       s.split = toggle.checked;
       if (!s.split) s.values[b] = s.values[a];
@@ -140,7 +140,7 @@ export const dialogsMethods = {
   /// A modal dialog with Cancel and one action; the action's errors show inside the dialog.
   modal(title, body, actionLabel, action, actionDisabled) {
     const { section } = this;
-    const error = h('p', { class: 'notice bad small', hidden: true, role: 'alert' });
+    const error = h('p', { class: 'notice bad', hidden: true, role: 'alert' });
     const ok = h('button', { type: 'submit', class: 'primary', disabled: !!actionDisabled }, actionLabel);
     const dialog = h('dialog', { 'aria-labelledby': 'dialog-title' },
       h('form', {

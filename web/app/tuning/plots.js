@@ -47,7 +47,7 @@ function build(container, store, baseline) {
     store.joint = v;
     draw(store);
   }, 'joint');
-  store.badge = h('span', { class: 'badge preview-badge', id: 'preview-badge', hidden: true }, 'Preview — not recorded');
+  store.badge = h('span', { class: 'badge warn preview-badge', id: 'preview-badge', hidden: true }, 'Preview — not recorded');
 
   const legend = h('div', { class: 'plot-legend small', 'aria-label': 'Legend', id: 'plots-legend' },
     styleKey(baselineStyle(), 'baseline (untuned)'),
@@ -67,7 +67,7 @@ function build(container, store, baseline) {
   }
   const torquePanel = h('section', { class: 'plot-panel torque-panel', 'aria-labelledby': 'torque-title' },
     h('header', {}, h('h2', { id: 'torque-title' }, 'Commanded torque per task'),
-      h('span', { class: 'small muted' }, 'N·m/kg over the gait cycle (%), every trained incline'), speedPicker),
+      h('span', { class: 'hint' }, 'N·m/kg over the gait cycle (%), every trained incline'), speedPicker),
     torqueGrid, unavailableNote('walking'));
 
   const impedanceRow = h('div', { class: 'impedance-row' });
@@ -161,14 +161,14 @@ function draw(store) {
 /// The impedance panel's speed, which need not be the torque panel's: on a narrow screen only
 /// "at 1 m/s" stays, never hidden.
 function speedNote(speed) {
-  return h('span', { class: 'small muted speed-note', id: 'impedance-speed-note' },
+  return h('span', { class: 'hint muted speed-note', id: 'impedance-speed-note' },
     h('span', { class: 'speed-note-extra' }, 'per incline '), `at ${speed} m/s`);
 }
 
 /// Shown in place of a panel's plots (by the .plots element's no-walking / no-sit-stand class)
 /// when the model does not hold the activity.
 function unavailableNote(activity) {
-  return h('p', { class: `small muted unavailable-note ${activity}-note` }, `Not available: the data set has no ${activity} trials.`);
+  return h('p', { class: `hint unavailable-note ${activity}-note` }, `Not available: the data set has no ${activity} trials.`);
 }
 
 function plot(entry, spec) {

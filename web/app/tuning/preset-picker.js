@@ -30,7 +30,7 @@ export function openPresetPicker(container, { presets, table, active, pick }) {
   const whole = presets.filter((p) => !p.parameter).map((p) => presetButton(p, p.label, active, choose));
   const dialog = h('dialog', { 'aria-labelledby': 'preset-title', class: 'preset-dialog' },
     h('h2', { id: 'preset-title' }, 'Presets'),
-    h('p', { class: 'small muted' }, 'HIGH and LOW put one parameter at 80 % of its range, the others normative: try each on the leg to learn what the patient prefers.'),
+    h('p', { class: 'hint' }, 'HIGH and LOW put one parameter at 80 % of its range, the others normative: try each on the leg to learn what the patient prefers.'),
     h('div', { class: 'preset-grid' }, ...rows),
     h('div', { class: 'preset-whole' }, ...whole),
     h('div', { class: 'actions' }, h('button', { type: 'button', onclick: () => dialog.close() }, 'Close')));

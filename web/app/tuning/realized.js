@@ -61,7 +61,7 @@ export function renderRealized(container, store, result) {
     store.chartBox = h('div', { class: 'realized-chart' });
     store.plot = h('div', { class: 'realized-plot', id: 'deviation-response-plot' },
       h('div', {
-        class: 'small muted realized-caption',
+        class: 'hint realized-caption',
         title: 'The knee torque change if the knee bends 5° more than on the mean trajectory, over stance at level ground (N·m/kg against the gait cycle %): what stance flexion resistance changes',
       }, 'Knee, 5° more bend (N·m/kg): ',
         h('span', { class: 'realized-key-baseline' }, 'baseline'), ' / ', h('span', { class: 'realized-key-tuned' }, 'tuned')),
@@ -71,7 +71,7 @@ export function renderRealized(container, store, result) {
     h('details', { class: 'realized-tasks' },
       h('summary', {}, 'Push-off per task'),
       h('table', { class: 'small num', id: 'realized-push-off' }, h('tbody', {}, ...rows))),
-    h('div', { class: leftOut.length ? 'notice warn small' : 'small muted', id: 'left-out-trajectories' },
+    h('div', { class: leftOut.length ? 'notice warn' : 'hint', id: 'left-out-trajectories' },
       leftOut.length ? h('strong', {}, 'Left out of the fit: ') : 'No trajectory left out of any fit.',
       leftOut.length ? h('ul', {}, ...leftOut) : null),
     store.plot);

@@ -44,7 +44,7 @@ export const resultsMethods = {
       fieldset.querySelector(`#${id}`)?.remove();
       if (on) return;
       const why = (result.unavailable || []).find((u) => u.activity === activity)?.reason;
-      fieldset.append(h('p', { class: 'notice small', id }, why ? `Not available: ${why}.` : 'Not available.'));
+      fieldset.append(h('p', { class: 'notice', id }, why ? `Not available: ${why}.` : 'Not available.'));
     };
     mark(ui.walkFieldset, 'walking', 'walking-unavailable');
     mark(ui.sitFieldset, 'sit_stand', 'sit-stand-unavailable');

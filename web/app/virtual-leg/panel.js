@@ -65,7 +65,7 @@ function render(body, r) {
       h('thead', {}, h('tr', {}, h('th', {}, 'Task'), h('th', {}, 'Peak swing flexion'),
         h('th', {}, 'Toe clearance'), h('th', {}, 'Knee yield at loading'), h('th', {}, 'Flags (tuned)'))),
       h('tbody', {}, ...rows)),
-    h('div', { class: 'small muted num' },
+    h('div', { class: 'hint num' },
       `Simulated Open-Source Leg, ${r.user_mass_kg} kg, baseline → tuned; ${r.sim_ms.toFixed(0)} ms`));
 }
 
@@ -91,7 +91,7 @@ export function createVirtualLegPanel() {
     } catch (error) {
       if (mine === latest) {
         line.textContent = 'not available';
-        body.replaceChildren(h('div', { class: 'error' }, `Virtual leg: ${errorText(error)}`));
+        body.replaceChildren(h('div', { class: 'error-text' }, `Virtual leg: ${errorText(error)}`));
       }
     } finally {
       if (mine === latest) body.classList.remove('busy');
