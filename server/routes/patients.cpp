@@ -72,7 +72,7 @@ json update_patient(ApiContext& ctx, const httplib::Request& req) {
         before.mass_kg, after.mass_kg, after.mass_kg));
   }
   j["warnings"] = warnings;
-  ctx.hub.publish(patient_topic(after.id), "patient", patient_summary(ctx, after));
+  ctx.notifier.tell(after.id, "patient", patient_summary(ctx, after));
   return j;
 }
 
@@ -93,7 +93,7 @@ CalibrationRecord calibration_from_body(const json& body, Id patient_id) {
 
 /// A new record of the patient: 201 with `record`, told to the patient's other clients as `event`.
 json created(ApiContext& ctx, httplib::Response& res, Id patient, const char* event, json record) {
-  ctx.hub.publish(patient_topic(patient), event, record);
+  ctx.notifier.tell(patient, event, record);
   res.status = 201;
   return record;
 }
