@@ -61,9 +61,11 @@ std::string apply_assignment(Profile& profile, std::string_view assignment) {
     const bool split = parse_switch(key, text);
     const auto effect = tuning::set_split_sit_stand(profile, split);
     std::string line = fmt::format("split_sit_stand = {}", split ? "on" : "off");
-    if (effect == tuning::SetEffect::kSetAndLinked)
-      line += fmt::format(" (stand_to_sit_pct now follows sit_to_stand_pct = {})",
-                          format_number(profile.parameters.sit_to_stand_pct));
+    if (effect != tuning::SetEffect::kSetAndLinked) return line;
+    for (const auto& info : tuning::kParameters)
+      if (const auto* leader = tuning::linked_parameter(info))
+        line += fmt::format(" ({} now follows {} = {})", info.key, leader->key,
+                            format_number(tuning::value_of(profile.parameters, *leader)));
     return line;
   }
   if (tuning::find_parameter(key) == nullptr) {
@@ -73,8 +75,10 @@ std::string apply_assignment(Profile& profile, std::string_view assignment) {
   const double value = parse_number(key, text);
   const auto effect = tuning::set_value(profile, key, value);
   std::string line = fmt::format("{} = {}", key, format_number(value));
-  if (effect == tuning::SetEffect::kSetAndLinked)
-    line += " (stand_to_sit_pct follows it: split_sit_stand is off)";
+  if (effect != tuning::SetEffect::kSetAndLinked) return line;
+  for (const auto& info : tuning::kParameters)  // the parameters linked to the one set
+    if (const auto* leader = tuning::linked_parameter(info); leader && leader->key == key)
+      line += fmt::format(" ({} follows it: split_sit_stand is off)", info.key);
   return line;
 }
 

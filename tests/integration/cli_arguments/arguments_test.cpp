@@ -52,5 +52,25 @@ TEST(CliArguments, MalformedNumbersAreRefusedNamingOptionAndValue) {
             0);
 }
 
+// What `profile set` prints when the sit-stand link moves a value, word for word as a clinician
+// reads it (the command line's output is kept byte for byte across refactorings).
+TEST(CliArguments, ProfileSetSaysWhatTheSitStandLinkDid) {
+  TempDir dir;
+  const std::string path = (dir / "p.json").string(), file = shell_quoted(path);
+  const std::string wrote = "wrote " + path + "\n";
+  ASSERT_EQ(test::run_cli("profile new " + file, true).exit_code, 0);
+  EXPECT_EQ(test::run_cli("profile set " + file + " sit_to_stand_pct=20").output,
+            "sit_to_stand_pct = 20 (stand_to_sit_pct follows it: split_sit_stand is off)\n" + wrote);
+  EXPECT_EQ(test::run_cli("profile set " + file + " push_off_pct=5").output, "push_off_pct = 5\n" + wrote);
+  ASSERT_EQ(test::run_cli("profile set " + file + " split_sit_stand=on stand_to_sit_pct=-5", true)
+                .exit_code,
+            0);
+  EXPECT_EQ(test::run_cli("profile set " + file + " split_sit_stand=off").output,
+            "split_sit_stand = off (stand_to_sit_pct now follows sit_to_stand_pct = 20)\n" + wrote);
+  expect_refused("profile set " + file + " stand_to_sit_pct=7.5",
+                 "set: stand_to_sit_pct = 7.5 differs from sit_to_stand_pct = 20 while "
+                 "split_sit_stand is off: set split_sit_stand=on first");
+}
+
 }  // namespace
 }  // namespace legtune
