@@ -59,9 +59,11 @@ TEST(CliArguments, ProfileSetSaysWhatTheSitStandLinkDid) {
   const std::string path = (dir / "p.json").string(), file = shell_quoted(path);
   const std::string wrote = "wrote " + path + "\n";
   ASSERT_EQ(test::run_cli("profile new " + file, true).exit_code, 0);
-  EXPECT_EQ(test::run_cli("profile set " + file + " sit_to_stand_pct=20").output,
-            "sit_to_stand_pct = 20 (stand_to_sit_pct follows it: split_sit_stand is off)\n" + wrote);
-  EXPECT_EQ(test::run_cli("profile set " + file + " push_off_pct=5").output, "push_off_pct = 5\n" + wrote);
+  EXPECT_EQ(
+      test::run_cli("profile set " + file + " sit_to_stand_pct=20").output,
+      "sit_to_stand_pct = 20 (stand_to_sit_pct follows it: split_sit_stand is off)\n" + wrote);
+  EXPECT_EQ(test::run_cli("profile set " + file + " push_off_pct=5").output,
+            "push_off_pct = 5\n" + wrote);
   ASSERT_EQ(test::run_cli("profile set " + file + " split_sit_stand=on stand_to_sit_pct=-5", true)
                 .exit_code,
             0);
