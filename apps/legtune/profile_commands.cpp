@@ -62,10 +62,9 @@ std::string apply_assignment(Profile& profile, std::string_view assignment) {
     const auto effect = tuning::set_split_sit_stand(profile, split);
     std::string line = fmt::format("split_sit_stand = {}", split ? "on" : "off");
     if (effect != tuning::SetEffect::kSetAndLinked) return line;
-    for (const auto& info : tuning::kParameters)
-      if (const auto* leader = tuning::linked_parameter(info))
-        line += fmt::format(" ({} now follows {} = {})", info.key, leader->key,
-                            format_number(tuning::value_of(profile.parameters, *leader)));
+    for (const auto& [follower, leader] : tuning::parameter_links())
+      line += fmt::format(" ({} now follows {} = {})", follower.key, leader.key,
+                          format_number(tuning::value_of(profile.parameters, leader)));
     return line;
   }
   if (tuning::find_parameter(key) == nullptr) {
@@ -76,9 +75,9 @@ std::string apply_assignment(Profile& profile, std::string_view assignment) {
   const auto effect = tuning::set_value(profile, key, value);
   std::string line = fmt::format("{} = {}", key, format_number(value));
   if (effect != tuning::SetEffect::kSetAndLinked) return line;
-  for (const auto& info : tuning::kParameters)  // the parameters linked to the one set
-    if (const auto* leader = tuning::linked_parameter(info); leader && leader->key == key)
-      line += fmt::format(" ({} follows it: split_sit_stand is off)", info.key);
+  for (const auto& [follower, leader] : tuning::parameter_links())  // linked to the one set
+    if (leader.key == key)
+      line += fmt::format(" ({} follows it: split_sit_stand is off)", follower.key);
   return line;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "legtune/core/error.hpp"
 
@@ -46,6 +47,16 @@ const ParameterInfo* linked_parameter(const ParameterInfo& info) {
   return info.linked_to ? &parameter_info(*info.linked_to) : nullptr;
 }
 
+std::span<const ParameterLink> parameter_links() {
+  static const std::vector<ParameterLink> links = [] {
+    std::vector<ParameterLink> out;
+    for (const auto& info : kParameters)
+      if (const ParameterInfo* leader = linked_parameter(info)) out.push_back({info, *leader});
+    return out;
+  }();
+  return links;
+}
+
 namespace {
 
 /// A linked parameter more than kMaxSitStandSeparationPct from its leader, as the Violation the
@@ -80,11 +91,8 @@ std::optional<Violation> find_violation(const ClinicalParameters& parameters) {
     if (!std::isfinite(v) || v < info.lower || v > info.upper)
       return out_of_bounds(info.key, v, info.lower, info.upper);
   }
-  for (const auto& info : kParameters) {
-    const ParameterInfo* leader = linked_parameter(info);
-    if (leader == nullptr) continue;
-    if (auto violation = find_separation_violation(info, *leader, parameters)) return violation;
-  }
+  for (const auto& [follower, leader] : parameter_links())
+    if (auto violation = find_separation_violation(follower, leader, parameters)) return violation;
   return std::nullopt;
 }
 

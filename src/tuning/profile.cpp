@@ -24,12 +24,10 @@ const ParameterInfo& known_parameter(std::string_view key) {
 /// Whether a value changed.
 bool link_parameters(Profile& profile) {
   bool changed = false;
-  for (const ParameterInfo& info : kParameters) {
-    const ParameterInfo* leader = linked_parameter(info);
-    if (leader == nullptr) continue;
-    double& value = value_of(profile.parameters, info);
-    changed = changed || value != value_of(profile.parameters, *leader);
-    value = value_of(profile.parameters, *leader);
+  for (const auto& [follower, leader] : parameter_links()) {
+    double& value = value_of(profile.parameters, follower);
+    changed = changed || value != value_of(profile.parameters, leader);
+    value = value_of(profile.parameters, leader);
   }
   return changed;
 }
@@ -49,16 +47,15 @@ std::optional<Violation> find_violation(const Profile& profile) {
   if (auto violation = find_violation(profile.parameters)) return violation;
   if (profile.advanced.split_sit_stand) return std::nullopt;
   const auto& p = profile.parameters;
-  for (const ParameterInfo& info : kParameters) {
-    const ParameterInfo* leader = linked_parameter(info);
-    if (leader == nullptr || value_of(p, info) == value_of(p, *leader)) continue;
+  for (const auto& [follower, leader] : parameter_links()) {
+    if (value_of(p, follower) == value_of(p, leader)) continue;
     return Violation{
-        std::string(info.key),
-        differs_text(info, *leader, p) + " (it must then equal " + std::string(leader->key) + ")",
+        std::string(follower.key),
+        differs_text(follower, leader, p) + " (it must then equal " + std::string(leader.key) + ")",
         true,
-        value_of(p, info),
-        value_of(p, *leader),
-        value_of(p, *leader)};
+        value_of(p, follower),
+        value_of(p, leader),
+        value_of(p, leader)};
   }
   return std::nullopt;
 }
@@ -81,11 +78,10 @@ std::variant<Profile, Violation> apply_changes(const Profile& profile,
     sent[static_cast<std::size_t>(info->id)] = true;
   }
   // A leader sent alone carries its followers along; a follower sent too is checked as sent.
-  for (const ParameterInfo& info : kParameters) {
-    const ParameterInfo* leader = linked_parameter(info);
-    if (leader != nullptr && !p.advanced.split_sit_stand &&
-        sent[static_cast<std::size_t>(leader->id)] && !sent[static_cast<std::size_t>(info.id)])
-      value_of(p.parameters, info) = value_of(p.parameters, *leader);
+  for (const auto& [follower, leader] : parameter_links()) {
+    if (!p.advanced.split_sit_stand && sent[static_cast<std::size_t>(leader.id)] &&
+        !sent[static_cast<std::size_t>(follower.id)])
+      value_of(p.parameters, follower) = value_of(p.parameters, leader);
   }
   if (auto violation = find_violation(p)) return std::move(*violation);
   return p;

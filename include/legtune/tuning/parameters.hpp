@@ -100,6 +100,14 @@ inline constexpr std::array<ParameterInfo, 5> kParameters{{
      ParameterId::kSitToStand},
 }};
 
+/// Each row at the index of its ParameterId, so an id indexes per-parameter arrays.
+consteval bool ids_in_table_order() {
+  for (std::size_t i = 0; i < kParameters.size(); ++i)
+    if (static_cast<std::size_t>(kParameters[i].id) != i) return false;
+  return true;
+}
+static_assert(ids_in_table_order(), "kParameters' rows must be in ParameterId order");
+
 /// Every bound and default a multiple of its step: a snapped value inside the bounds stays inside.
 consteval bool bounds_on_steps() {
   auto on_step = [](double v, double step) {
@@ -147,6 +155,14 @@ double snap_to_step(const ParameterInfo& info, double value);
 const ParameterInfo* find_parameter(std::string_view key);
 /// The parameter `info` is linked to (its linked_to), nullptr when it is not linked.
 const ParameterInfo* linked_parameter(const ParameterInfo& info);
+
+/// A link of the table: `follower`'s linked_to is `leader`.
+struct ParameterLink {
+  const ParameterInfo& follower;
+  const ParameterInfo& leader;
+};
+/// Every link of the table, in table order: what the link and separation rules walk.
+std::span<const ParameterLink> parameter_links();
 
 inline double value_of(const ClinicalParameters& p, const ParameterInfo& info) {
   return p.*(info.member);

@@ -140,5 +140,13 @@ TEST(Parameters, GroupIsTheActivityTheParameterTunes) {
   }
 }
 
+// The paper's one link: with split sit-stand off, stand-to-sit takes the sit-to-stand value.
+TEST(Parameters, TheOnlyLinkIsStandToSitFollowingSitToStand) {
+  const auto links = parameter_links();
+  ASSERT_EQ(links.size(), 1u);
+  EXPECT_EQ(links[0].follower.key, "stand_to_sit_pct");
+  EXPECT_EQ(links[0].leader.key, "sit_to_stand_pct");
+}
+
 }  // namespace
 }  // namespace legtune::tuning
